@@ -1,0 +1,45 @@
+# exploreai: `make demo` runs the main job on the embedded world, `make test` runs the suite.
+# Both set up what they need. The heavy dependencies (~8 GB, torch included) live in a shared
+# environment keyed by the hash of requirements.lock and the Python version, so a fresh clone
+# on a machine that already built it reuses it; each clone gets a thin .venv on top of it.
+SHELL := /bin/bash
+PYTHON ?= python3
+CACHE ?= $(HOME)/.cache/exploreai
+PYVER := $(shell $(PYTHON) -c 'import sys; print("%d.%d" % sys.version_info[:2])')
+KEY := $(shell sha256sum requirements.lock | cut -c1-12)-py$(PYVER)
+DEPS := $(CACHE)/deps-$(KEY)
+VENV := .venv
+PY := $(VENV)/bin/python
+SITE = lib/python$(PYVER)/site-packages
+OUT ?= out
+
+.PHONY: setup demo test bench clean
+
+setup: $(VENV)/.ready-$(KEY)
+
+# No prerequisites on purpose: a fresh clone has a new requirements.lock mtime, the key is its hash.
+$(DEPS)/.complete:
+	rm -rf "$(DEPS)"
+	$(PYTHON) -m venv "$(DEPS)"
+	"$(DEPS)/bin/python" -m pip install -q --upgrade pip
+	"$(DEPS)/bin/python" -m pip install -r requirements.lock
+	touch "$@"
+
+$(VENV)/.ready-$(KEY): $(DEPS)/.complete pyproject.toml
+	rm -rf "$(VENV)"
+	$(PYTHON) -m venv --without-pip "$(VENV)"
+	echo "$(DEPS)/$(SITE)" > "$(VENV)/$(SITE)/_exploreai_deps.pth"
+	"$(PY)" -m pip install -q --no-deps --no-build-isolation -e .
+	touch "$@"
+
+demo: setup
+	"$(PY)" -m exploreai demo --out "$(OUT)/demo"
+
+test: setup
+	"$(PY)" -m pytest -q
+
+bench: setup
+	"$(PY)" benchmarks/render.py
+
+clean:
+	rm -rf "$(VENV)" "$(OUT)" .pytest_cache

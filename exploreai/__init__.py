@@ -1,0 +1,28 @@
+"""exploreai: agentic exploration knowledge bases for black-box VR and 3D applications.
+
+``import exploreai`` is cheap: it sets the offline environment and exposes the public API;
+heavy libraries (open3d, ultralytics, torch) load on first use.
+"""
+
+from __future__ import annotations
+
+from ._env import configure_offline
+
+configure_offline()
+
+from .app import Action, App, Observation, Pose, make, register, registered  # noqa: E402
+from .errors import ExploreAIError  # noqa: E402
+
+__version__ = "0.1.0"
+
+__all__ = [
+    "Action",
+    "App",
+    "ExploreAIError",
+    "Observation",
+    "Pose",
+    "make",
+    "register",
+    "registered",
+    "__version__",
+]

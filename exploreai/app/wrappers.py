@@ -1,0 +1,78 @@
+"""Cross-cutting behaviour as wrappers around an :class:`App`, one concern each."""
+
+from __future__ import annotations
+
+from .protocol import App, AppBase
+from .types import Action, AppInfo, Observation
+from ..errors import AppError
+
+__all__ = ["Wrapper", "RecordFrames", "StepLimit", "StepLimitReached"]
+
+
+class Wrapper(AppBase):
+    """Forwards everything to the wrapped app; subclasses override one method."""
+
+    def __init__(self, app: App) -> None:
+        self.app = app
+
+    @property
+    def info(self) -> AppInfo:
+        return self.app.info
+
+    @property
+    def unwrapped(self) -> App:
+        inner = self.app
+        return inner.unwrapped if isinstance(inner, Wrapper) else inner
+
+    def reset(self, *, seed: int | None = None) -> Observation:
+        return self.app.reset(seed=seed)
+
+    def act(self, action: Action) -> Observation:
+        return self.app.act(action)
+
+    def close(self) -> None:
+        self.app.close()
+
+    def __repr__(self) -> str:
+        return f"{type(self).__name__}({self.app!r})"
+
+
+class RecordFrames(Wrapper):
+    """Keeps every observation's RGB frame in ``frames`` (for videos of a run)."""
+
+    def __init__(self, app: App) -> None:
+        super().__init__(app)
+        self.frames: list = []
+
+    def reset(self, *, seed: int | None = None) -> Observation:
+        obs = self.app.reset(seed=seed)
+        self.frames = [obs.rgb]
+        return obs
+
+    def act(self, action: Action) -> Observation:
+        obs = self.app.act(action)
+        self.frames.append(obs.rgb)
+        return obs
+
+
+class StepLimitReached(AppError):
+    """The wrapped app's step budget is spent."""
+
+
+class StepLimit(Wrapper):
+    """Refuses inputs past ``max_steps`` with :class:`StepLimitReached`."""
+
+    def __init__(self, app: App, max_steps: int) -> None:
+        super().__init__(app)
+        self.max_steps = max_steps
+        self.steps_ = 0
+
+    def reset(self, *, seed: int | None = None) -> Observation:
+        self.steps_ = 0
+        return self.app.reset(seed=seed)
+
+    def act(self, action: Action) -> Observation:
+        if self.steps_ >= self.max_steps:
+            raise StepLimitReached(f"step budget of {self.max_steps} inputs is spent")
+        self.steps_ += 1
+        return self.app.act(action)

@@ -1,0 +1,116 @@
+"""The ``exploreai`` command line: the same API the notebooks use, from a terminal or CI."""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+from typing import Optional
+
+import typer
+
+from .errors import ExploreAIError
+
+app = typer.Typer(add_completion=False, no_args_is_help=True,
+                  help="Explore black-box 3D apps and keep what was seen as a queryable knowledge base.")
+
+
+def _fail(message: str) -> None:
+    typer.echo(f"error: {message}", err=True)
+    raise typer.Exit(2)
+
+
+def _pose(text: str) -> tuple[float, float, float]:
+    parts = text.split(",")
+    try:
+        x, z, yaw = (float(p) for p in parts)
+    except ValueError:
+        _fail(f"--pose must be X,Z,YAW in metres and degrees (got {text!r})")
+    return x, z, yaw
+
+
+@app.command()
+def scenes() -> None:
+    """List the built-in scenes and their versions."""
+    from rich.console import Console
+    from rich.table import Table
+
+    from .world.spec import builtin_scenes, builtin_versions, load_spec
+
+    table = Table("scene", "versions", "environment", "objects", "title")
+    for name in builtin_scenes():
+        spec = load_spec(name)
+        versions = ", ".join(builtin_versions(name))
+        table.add_row(name, versions, spec.environment, str(len(spec.objects)), spec.title)
+    Console().print(table)
+
+
+@app.command()
+def render(
+    scene: str = typer.Argument(..., help="built-in scene (bar, bar@version) or a spec .yaml"),
+    pose: str = typer.Option(..., help="camera X,Z,YAW (metres, compass degrees: 0 faces +z)"),
+    pitch: float = typer.Option(0.0, help="degrees, positive looks up"),
+    height: Optional[float] = typer.Option(None, "--eye-height", help="eye height in metres (default: scene's)"),
+    width: int = typer.Option(640), rows: int = typer.Option(360, "--rows", help="image height in pixels"),
+    out: Path = typer.Option(Path("frame.png"), help="PNG to write"),
+) -> None:
+    """Render one frame of a scene from a pose."""
+    from .app.types import Pose
+    from .media import write_png
+    from .world.app import load_world
+    from .world.render import Renderer
+
+    x, z, yaw = _pose(pose)
+    world = load_world(scene)
+    eye = world.spec.eye_height_m if height is None else height
+    if not (16 <= width <= 1280 and 16 <= rows <= 720):
+        _fail(f"resolution must be within 16x16..1280x720 (got {width}x{rows})")
+    result = Renderer(world.geometry, width, rows).render(Pose(x, eye, z, yaw, pitch))
+    typer.echo(str(write_png(out, result.rgb)))
+
+
+@app.command()
+def tour(
+    scene: str = typer.Argument(..., help="built-in scene or a spec .yaml"),
+    out: Path = typer.Option(Path("tour.mp4"), help="video to write"),
+    frames_dir: Optional[Path] = typer.Option(None, help="also write sampled PNG frames here"),
+    steps: int = typer.Option(48, help="walking steps after the sweep"),
+) -> None:
+    """Walk a scripted tour (360° sweep, then an obstacle-avoiding walk) and encode it."""
+    from .app import make
+    from .explore.tour import TourConfig, run_tour
+
+    with make(_app_id(scene)) as world_app:
+        result = run_tour(world_app, frames_dir, out, TourConfig(walk_steps=steps))
+    typer.echo(f"{result.frames} frames ({result.blocked} blocked moves) -> {result.video}")
+
+
+@app.command()
+def demo(out: Path = typer.Option(Path("out/demo"), help="folder for frames and video"),
+         scene: str = typer.Option("bar")) -> None:
+    """The main job on the embedded world (for now: a scripted tour with frames and video)."""
+    from .app import make
+    from .explore.tour import TourConfig, run_tour
+
+    frames = out / "frames"
+    video = out / "tour.mp4"
+    with make(_app_id(scene)) as world_app:
+        result = run_tour(world_app, frames, video, TourConfig())
+    typer.echo(f"scene {scene}: {result.frames} frames, {result.blocked} blocked moves")
+    typer.echo(f"frames: {frames.resolve()}")
+    typer.echo(f"video:  {video.resolve()}")
+
+
+def _app_id(scene: str) -> str:
+    return scene if ":" in scene and not Path(scene).exists() else f"world:{scene}"
+
+
+def main() -> None:
+    try:
+        app()
+    except ExploreAIError as exc:
+        typer.echo(f"error: {exc}", err=True)
+        sys.exit(2)
+
+
+if __name__ == "__main__":
+    main()

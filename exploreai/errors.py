@@ -1,0 +1,52 @@
+"""The one error tree of exploreai.
+
+Every error the toolkit raises on purpose derives from :class:`ExploreAIError`, so a
+notebook or CI job can catch one type. Messages name the file, the field and the value
+that is wrong, in one line.
+"""
+
+from __future__ import annotations
+
+__all__ = [
+    "ExploreAIError",
+    "SceneSpecError",
+    "AppError",
+    "UnknownAppError",
+    "ActionError",
+    "EnvironmentSetupError",
+]
+
+
+class ExploreAIError(Exception):
+    """Base of every deliberate exploreai error."""
+
+
+class SceneSpecError(ExploreAIError, ValueError):
+    """A scene spec (YAML) is malformed or inconsistent.
+
+    ``str(err)`` is one line: ``<file>: <field>: <problem> (got <value>)``.
+    """
+
+    def __init__(self, file: str, field: str, problem: str, value: object = None) -> None:
+        self.file, self.field, self.problem, self.value = file, field, problem, value
+        got = "" if value is None else f" (got {value!r})"
+        super().__init__(f"{file}: {field}: {problem}{got}")
+
+
+class AppError(ExploreAIError):
+    """An application under test failed or was used wrongly (e.g. ``act`` before ``reset``)."""
+
+
+class UnknownAppError(AppError, KeyError):
+    """No app is registered under the requested id."""
+
+    def __str__(self) -> str:  # KeyError would quote the message
+        return str(self.args[0])
+
+
+class ActionError(AppError, ValueError):
+    """An action is not one the app understands, or its amount is out of range."""
+
+
+class EnvironmentSetupError(ExploreAIError, RuntimeError):
+    """A native dependency could not be loaded (e.g. ``libusb-1.0`` for open3d)."""

@@ -1,0 +1,9 @@
+"""The embedded 3D world: procedural assets, YAML scene specs, a CPU renderer, a walker.
+
+Exploration code must not import this package (it holds the scene graph); it reaches the
+world through ``exploreai.app.make("world:<scene>")`` only.
+"""
+
+from .spec import SceneSpec, builtin_scenes, builtin_versions, load_spec, parse_spec
+
+__all__ = ["SceneSpec", "builtin_scenes", "builtin_versions", "load_spec", "parse_spec"]

@@ -1,0 +1,75 @@
+"""The CLI as a user runs it: a real subprocess, real files."""
+
+import subprocess
+import sys
+
+import cv2
+import pytest
+
+
+def run(*args, cwd=None):
+    return subprocess.run([sys.executable, "-m", "exploreai", *args], capture_output=True, text=True, cwd=cwd)
+
+
+def test_scenes_lists_the_six_scenes():
+    out = run("scenes")
+    assert out.returncode == 0, out.stderr
+    for name in ("bar", "cabin", "living-room", "road", "city", "parking"):
+        assert name in out.stdout
+    assert "missing-stool" in out.stdout
+
+
+def test_render_writes_a_frame(tmp_path):
+    target = tmp_path / "f.png"
+    out = run("render", "bar", "--pose", "4.75,0.6,0", "--pitch", "-10", "--width", "320", "--rows", "180",
+              "--out", str(target))
+    assert out.returncode == 0, out.stderr
+    img = cv2.imread(str(target))
+    assert img.shape == (180, 320, 3) and img.std() > 10
+
+
+def test_render_accepts_a_spec_path(tmp_path):
+    spec = tmp_path / "room.yaml"
+    spec.write_text("name: r\nbounds: [0, 0, 4, 4]\nspawn: {position: [2, 2]}\nobjects:\n"
+                    "  - {id: c, category: chair, position: [2, 3.2]}\n")
+    out = run("render", str(spec), "--pose", "2,1,0", "--width", "64", "--rows", "36", "--out", str(tmp_path / "r.png"))
+    assert out.returncode == 0, out.stderr
+
+
+@pytest.mark.parametrize("args, words", [
+    (("render", "bar", "--pose", "1,2"), "--pose must be X,Z,YAW"),
+    (("render", "atlantis", "--pose", "1,2,3"), "no built-in scene 'atlantis'"),
+])
+def test_errors_are_one_line(args, words, tmp_path):
+    out = run(*args, "--out", str(tmp_path / "x.png"))
+    assert out.returncode == 2
+    assert words in out.stderr
+    assert len(out.stderr.strip().splitlines()) == 1
+
+
+def test_bad_spec_file_is_one_line(tmp_path):
+    spec = tmp_path / "bad.yaml"
+    spec.write_text("name: r\nbounds: [0, 0, 4, 4]\nspawn: {position: [2, 2]}\nobjects:\n"
+                    "  - {id: c, category: unicorn, position: [2, 3]}\n")
+    out = run("render", str(spec), "--pose", "2,1,0", "--out", str(tmp_path / "x.png"))
+    assert out.returncode == 2
+    assert out.stderr.strip() == (f"error: {spec}: objects[0].category: unknown category; known: "
+                                  + out.stderr.split("known: ")[1].split(" (got")[0] + " (got 'unicorn')")
+
+
+def test_tour_encodes_a_video(tmp_path):
+    video = tmp_path / "tour.mp4"
+    out = run("tour", "parking", "--steps", "6", "--out", str(video), "--frames-dir", str(tmp_path / "frames"))
+    assert out.returncode == 0, out.stderr
+    cap = cv2.VideoCapture(str(video))
+    n = int(cap.get(cv2.CAP_PROP_FRAME_COUNT))
+    cap.release()
+    assert n >= 19  # reset + 12 sweep turns + 6 steps
+    assert list((tmp_path / "frames").glob("frame_*.png"))
+
+
+def test_demo_prints_where_its_outputs_are(tmp_path):
+    out = run("demo", "--out", str(tmp_path / "demo"), "--scene", "living-room")
+    assert out.returncode == 0, out.stderr
+    assert f"video:  {tmp_path / 'demo' / 'tour.mp4'}" in out.stdout
+    assert (tmp_path / "demo" / "tour.mp4").stat().st_size > 10_000
