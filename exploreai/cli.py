@@ -100,6 +100,50 @@ def demo(out: Path = typer.Option(Path("out/demo"), help="folder for frames and 
     typer.echo(f"video:  {video.resolve()}")
 
 
+detector = typer.Typer(no_args_is_help=True, help="Build the detector's dataset and train it.")
+app.add_typer(detector, name="detector")
+
+
+@detector.command("dataset")
+def detector_dataset(
+    out: Path = typer.Option(..., help="dataset folder (YOLO layout, data.yaml)"),
+    images: int = typer.Option(1000, help="frames to render (train + val)"),
+    seed: int = typer.Option(0),
+    val_fraction: float = typer.Option(0.15, help="share of frames from held-out layouts"),
+    builtin_share: float = typer.Option(0.3, help="share of training frames from the six built-in scenes"),
+) -> None:
+    """Render oracle-labelled frames from the built-in scenes and randomised layouts."""
+    from rich.progress import Progress
+
+    from .training.dataset import build_dataset
+
+    with Progress() as bar:
+        task = bar.add_task("rendering", total=images)
+        info = build_dataset(out, images, seed=seed, val_fraction=val_fraction, builtin_share=builtin_share,
+                             progress=lambda done, total: bar.update(task, completed=done))
+    typer.echo(f"{info.images['train']} train / {info.images['val']} val frames, "
+               f"{info.boxes['train']} / {info.boxes['val']} boxes -> {Path(out) / 'data.yaml'}")
+
+
+@detector.command("train")
+def detector_train(
+    data: Path = typer.Option(..., help="dataset folder made by `detector dataset`"),
+    out: Path = typer.Option(Path("runs/detector"), help="training folder; best weights at OUT/best.pt"),
+    model: str = typer.Option("yolo11n.yaml", help="model yaml (from scratch) or .pt to fine-tune"),
+    epochs: int = typer.Option(30), imgsz: int = typer.Option(512), batch: int = typer.Option(16),
+    time_h: Optional[float] = typer.Option(None, help="wall-clock budget in hours (overrides epochs)"),
+    seed: int = typer.Option(0),
+) -> None:
+    """Train the YOLO detector with ultralytics on the CPU (offline, no pretrained weights)."""
+    from .training.train import TrainConfig, train_detector
+
+    result = train_detector(data, out, TrainConfig(model=model, epochs=epochs, imgsz=imgsz, batch=batch,
+                                                   time_h=time_h, seed=seed))
+    keys = ("metrics/mAP50(B)", "metrics/mAP50-95(B)", "metrics/recall(B)")
+    summary = ", ".join(f"{k.split('/')[1]} {result.metrics[k]:.3f}" for k in keys if k in result.metrics)
+    typer.echo(f"{result.epochs_run} epochs: {summary} -> {result.weights}")
+
+
 def _app_id(scene: str) -> str:
     return scene if ":" in scene and not Path(scene).exists() else f"world:{scene}"
 
