@@ -13,6 +13,14 @@ configure_offline()
 from .app import Action, App, Observation, Pose, make, register, registered  # noqa: E402
 from .errors import ExploreAIError  # noqa: E402
 
+
+def load(run_dir):
+    """Load a run folder as an :class:`~exploreai.ekb.EKB` (graph, presets, networkx view, metrics)."""
+    from .ekb import load as _load
+
+    return _load(run_dir)
+
+
 __version__ = "0.1.0"
 
 __all__ = [
@@ -21,6 +29,7 @@ __all__ = [
     "ExploreAIError",
     "Observation",
     "Pose",
+    "load",
     "make",
     "register",
     "registered",

@@ -144,6 +144,97 @@ def detector_train(
     typer.echo(f"{result.epochs_run} epochs: {summary} -> {result.weights}")
 
 
+manifest_cli = typer.Typer(no_args_is_help=True, help="Draft, freeze and check evaluation manifests.")
+app.add_typer(manifest_cli, name="manifest")
+
+
+@manifest_cli.command("draft")
+def manifest_draft(scene: str = typer.Argument(..., help="built-in scene, scene@version or spec .yaml"),
+                   out: Path = typer.Option(..., help="draft manifest to write (YAML)")) -> None:
+    """Draft a manifest from ground truth: visible objects and reachable orbit sides."""
+    from .evaluation.manifest import draft_manifest, save_manifest
+
+    m = draft_manifest(scene)
+    save_manifest(m, out)
+    typer.echo(f"{len(m.targets)} targets, {len(m.excluded)} excluded -> {out} (review it, then `manifest freeze`)")
+
+
+@manifest_cli.command("freeze")
+def manifest_freeze(draft: Path = typer.Argument(..., help="a reviewed draft"),
+                    out: Optional[Path] = typer.Option(None, help="frozen manifest (default: overwrite the draft)"),
+                    notes: Optional[str] = typer.Option(None, help="review notes to record")) -> None:
+    """Freeze a reviewed draft: stamp the checksum scoring verifies."""
+    from .evaluation.manifest import freeze, load_manifest, save_manifest
+
+    m = freeze(load_manifest(draft, verify=False), notes)
+    save_manifest(m, out or draft)
+    typer.echo(f"frozen {m.ref}: {len(m.targets)} targets, {m.checksum} -> {out or draft}")
+
+
+@app.command()
+def score(run_dir: Path = typer.Argument(..., help="a run folder"),
+          manifest: Optional[Path] = typer.Option(None, help="frozen manifest (default: manifests/<scene>.yaml)"),
+          as_json: bool = typer.Option(False, "--json", help="print JSON"),
+          detail: bool = typer.Option(False, help="per-target rows")) -> None:
+    """Object / view / path / log completeness of a run against a frozen manifest."""
+    import json
+
+    from .ekb import load
+    from .evaluation.manifest import load_manifest, manifest_path
+    from .evaluation.score import score as score_run
+
+    ekb = load(run_dir)
+    run = ekb.run
+    path = manifest or manifest_path(run.get("scene", ""), run.get("sceneVersion", "base"))
+    result = score_run(ekb, load_manifest(path))
+    if as_json:
+        payload = result.summary()
+        if detail:
+            payload["detail"] = result.rows()
+        typer.echo(json.dumps(payload, indent=2))
+        return
+    s = result.summary()
+    typer.echo(f"{ekb.run_id} vs {path}: {s['targets']} targets ({s['mode']}), {s['traces']} traces")
+    typer.echo(f"object {s['object']:.3f}  view {s['view']:.3f}  path {s['path']:.3f}  log {s['log']:.3f}")
+    if detail:
+        _print_table(result.rows())
+
+
+@app.command()
+def query(run_dir: Path = typer.Argument(..., help="a run folder"),
+          sparql: Optional[str] = typer.Argument(None, help="a read-only SPARQL query"),
+          preset: Optional[str] = typer.Option(None, help="a preset: traces, lost-views, failed-paths, ..."),
+          category: Optional[str] = typer.Option(None, help="preset filter: only this category"),
+          as_json: bool = typer.Option(False, "--json"), as_csv: bool = typer.Option(False, "--csv")) -> None:
+    """Query an EKB with SPARQL or a preset; prints a table (or JSON / CSV)."""
+    from .ekb import PRESETS, load
+
+    if (sparql is None) == (preset is None):
+        _fail("give a SPARQL query or --preset NAME (presets: " + ", ".join(PRESETS) + ")")
+    ekb = load(run_dir)
+    result = ekb.preset(preset, category=category) if preset else ekb.query(sparql)
+    if isinstance(result, bool):
+        typer.echo("true" if result else "false")
+    elif as_json:
+        typer.echo(result.to_json(orient="records", indent=2))
+    elif as_csv:
+        typer.echo(result.to_csv(index=False).rstrip())
+    else:
+        _print_table(result.to_dict("records"), columns=list(result.columns))
+
+
+def _print_table(rows: list[dict], columns: list[str] | None = None) -> None:
+    from rich.console import Console
+    from rich.table import Table
+
+    columns = columns or (list(rows[0]) if rows else [])
+    table = Table(*columns)
+    for row in rows:
+        table.add_row(*("" if row[c] is None else str(row[c]) for c in columns))
+    Console(width=200).print(table)
+    typer.echo(f"{len(rows)} rows")
+
+
 def _app_id(scene: str) -> str:
     return scene if ":" in scene and not Path(scene).exists() else f"world:{scene}"
 

@@ -14,6 +14,10 @@ __all__ = [
     "UnknownAppError",
     "ActionError",
     "EnvironmentSetupError",
+    "RunFolderError",
+    "QueryError",
+    "ReadOnlyQueryError",
+    "ManifestError",
 ]
 
 
@@ -50,3 +54,27 @@ class ActionError(AppError, ValueError):
 
 class EnvironmentSetupError(ExploreAIError, RuntimeError):
     """A native dependency could not be loaded (e.g. ``libusb-1.0`` for open3d)."""
+
+
+class RunFolderError(ExploreAIError):
+    """A run folder is missing a file, or a file in it is malformed. Names the file."""
+
+    def __init__(self, file: str, problem: str) -> None:
+        self.file, self.problem = file, problem
+        super().__init__(f"{file}: {problem}")
+
+
+class QueryError(ExploreAIError, ValueError):
+    """A SPARQL query could not be parsed or run, or a preset got bad parameters."""
+
+
+class ReadOnlyQueryError(QueryError):
+    """An update (INSERT, DELETE, LOAD, CLEAR, ...) was sent through the read-only query API."""
+
+
+class ManifestError(ExploreAIError, ValueError):
+    """A manifest is missing, malformed, or does not match its frozen checksum. Names the file."""
+
+    def __init__(self, file: str, field: str, problem: str) -> None:
+        self.file, self.field, self.problem = file, field, problem
+        super().__init__(f"{file}: {field}: {problem}")

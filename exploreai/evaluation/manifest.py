@@ -1,0 +1,250 @@
+"""Frozen manifests: the objects a tester should observe and the views that should be reachable.
+
+A manifest is the evaluation oracle, never an output of the system under test. It is drafted
+from ground truth (:func:`draft_manifest`: visibility from walkable space, which orbit sides a
+walker can reach), reviewed, then frozen with a checksum that scoring verifies
+(``docs/manifest-format.md``).
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import math
+from dataclasses import asdict, dataclass, replace
+from pathlib import Path
+
+import numpy as np
+import yaml
+
+from ..errors import ManifestError
+
+__all__ = ["MANIFEST_FORMAT", "ManifestTarget", "Manifest", "load_manifest", "save_manifest", "freeze",
+           "draft_manifest", "DraftConfig", "manifest_path", "manifests_dir", "scene_sha256", "SIDE_OFFSETS_DEG"]
+
+MANIFEST_FORMAT = "exploreai-manifest/1"
+#: compass offset from an object's yaw to the side a camera stands on for each view
+SIDE_OFFSETS_DEG = {"front": 0.0, "right": 90.0, "back": 180.0, "left": 270.0}
+
+
+@dataclass(frozen=True)
+class ManifestTarget:
+    id: str
+    category: str
+    asset: str
+    position: tuple[float, float, float]
+    size: tuple[float, float, float]
+    views: tuple[str, ...]  # reachable angles (E_m)
+    required: int  # views that complete the target: 4 free-standing, 2 wall-adjacent, fewer if fewer reachable
+    reason: str
+    group: str | None = None
+
+
+@dataclass(frozen=True)
+class Manifest:
+    scene: str
+    version: str
+    targets: tuple[ManifestTarget, ...]
+    excluded: tuple[dict, ...] = ()
+    status: str = "draft"  # draft | frozen
+    scene_sha256: str = ""
+    tolerance_m: float = 0.75
+    notes: str = ""
+    checksum: str = ""
+    source: str = "<memory>"
+
+    @property
+    def ref(self) -> str:
+        return self.scene if self.version == "base" else f"{self.scene}@{self.version}"
+
+    def content(self) -> dict:
+        """Everything the checksum covers (all but ``checksum`` and ``source``)."""
+        d = {"format": MANIFEST_FORMAT, "scene": self.scene, "version": self.version, "status": self.status,
+             "scene_sha256": self.scene_sha256, "tolerance_m": self.tolerance_m, "notes": self.notes,
+             "targets": [_target_dict(t) for t in self.targets], "excluded": [dict(e) for e in self.excluded]}
+        return d
+
+
+def _target_dict(t: ManifestTarget) -> dict:
+    d = asdict(t)
+    d["position"] = [round(float(v), 3) for v in t.position]
+    d["size"] = [round(float(v), 3) for v in t.size]
+    d["views"] = list(t.views)
+    if d["group"] is None:
+        del d["group"]
+    return d
+
+
+def _checksum(content: dict) -> str:
+    blob = json.dumps(content, sort_keys=True, separators=(",", ":")).encode()
+    return "sha256:" + hashlib.sha256(blob).hexdigest()
+
+
+def freeze(manifest: Manifest, notes: str | None = None) -> Manifest:
+    """Mark a reviewed draft frozen and stamp its checksum."""
+    frozen = replace(manifest, status="frozen", notes=manifest.notes if notes is None else notes)
+    return replace(frozen, checksum=_checksum(frozen.content()))
+
+
+def save_manifest(manifest: Manifest, path: str | Path) -> Path:
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    data = manifest.content()
+    data["checksum"] = manifest.checksum
+    targets = data.pop("targets")
+    excluded = data.pop("excluded")
+    head = yaml.safe_dump(data, sort_keys=False, width=120)
+    lines = [f"# Manifest of {manifest.ref}: {len(manifest.targets)} targets. Frozen manifests are verified by checksum;",
+             "# edit only a draft, then `exploreai manifest freeze`.", head.rstrip(), "targets:"]
+    for t in targets:
+        lines.append("  - " + json.dumps(t))
+    lines.append("excluded:" + ("" if excluded else " []"))
+    for e in excluded:
+        lines.append("  - " + json.dumps(e))
+    path.write_text("\n".join(lines) + "\n")
+    return path
+
+
+def load_manifest(path: str | Path, verify: bool = True) -> Manifest:
+    """Read a manifest; a frozen one must match its checksum."""
+    path = Path(path)
+    src = str(path)
+    if not path.exists():
+        raise ManifestError(src, "file", "does not exist")
+    try:
+        data = yaml.safe_load(path.read_text())
+    except yaml.YAMLError as exc:
+        mark = getattr(exc, "problem_mark", None)
+        where = f"line {mark.line + 1}" if mark else "document"
+        raise ManifestError(src, f"yaml ({where})", "invalid YAML") from None
+    if not isinstance(data, dict):
+        raise ManifestError(src, "<document>", "must be a mapping")
+    if data.get("format") != MANIFEST_FORMAT:
+        raise ManifestError(src, "format", f"must be {MANIFEST_FORMAT!r} (got {data.get('format')!r})")
+    targets = []
+    for i, t in enumerate(data.get("targets") or []):
+        try:
+            targets.append(ManifestTarget(
+                id=str(t["id"]), category=str(t["category"]), asset=str(t.get("asset", "")),
+                position=tuple(float(v) for v in t["position"]), size=tuple(float(v) for v in t.get("size", (0, 0, 0))),
+                views=tuple(t["views"]), required=int(t["required"]), reason=str(t.get("reason", "")),
+                group=t.get("group")))
+        except (KeyError, TypeError, ValueError) as exc:
+            raise ManifestError(src, f"targets[{i}]", f"malformed target ({type(exc).__name__}: {exc})") from None
+        if targets[-1].required > len(targets[-1].views) or targets[-1].required < 1:
+            raise ManifestError(src, f"targets[{i}].required", f"must be 1..{len(targets[-1].views)} "
+                                                               f"(got {targets[-1].required})")
+    manifest = Manifest(scene=str(data.get("scene", "")), version=str(data.get("version", "base")),
+                        targets=tuple(targets), excluded=tuple(data.get("excluded") or ()),
+                        status=str(data.get("status", "draft")), scene_sha256=str(data.get("scene_sha256", "")),
+                        tolerance_m=float(data.get("tolerance_m", 0.75)), notes=str(data.get("notes", "")),
+                        checksum=str(data.get("checksum", "")), source=src)
+    if verify and manifest.status == "frozen":
+        expected = _checksum(manifest.content())
+        if manifest.checksum != expected:
+            raise ManifestError(src, "checksum", f"does not match the content ({manifest.checksum or 'none'} != "
+                                                 f"{expected}): edited after freezing? re-review and re-freeze")
+    return manifest
+
+
+def manifests_dir() -> Path:
+    """``manifests/`` at the top of the repository (override with ``EXPLOREAI_MANIFESTS``)."""
+    import os
+
+    env = os.environ.get("EXPLOREAI_MANIFESTS")
+    return Path(env) if env else Path(__file__).resolve().parents[2] / "manifests"
+
+
+def manifest_path(scene: str, version: str = "base") -> Path:
+    name = scene if version in ("", "base") else f"{scene}@{version}"
+    return manifests_dir() / f"{name}.yaml"
+
+
+# --- drafting from ground truth ------------------------------------------------------------------
+def scene_sha256(spec) -> str:
+    """A hash of a scene version's objects (what a manifest is a manifest of)."""
+    objs = [[o.id, o.category, o.variant, list(o.position), o.yaw_deg, o.elevation_m,
+             None if o.on is None else [o.on.object, o.on.level, list(o.on.offset)]] for o in spec.objects]
+    blob = json.dumps({"bounds": list(spec.bounds), "objects": objs}, sort_keys=True).encode()
+    return hashlib.sha256(blob).hexdigest()
+
+
+def _connected_free(grid, spawn: tuple[float, float]) -> np.ndarray:
+    """Free cells connected to the spawn cell."""
+    import cv2
+
+    free = (~grid.blocked).astype(np.uint8)
+    r, c = grid.cell(*spawn)
+    n, labels = cv2.connectedComponents(free, connectivity=4)
+    return labels == labels[r, c]
+
+
+@dataclass(frozen=True)
+class DraftConfig:
+    width: int = 160
+    height: int = 90
+    min_pixels: int = 12  # visible pixels at 160x90 for a view to count (~0.0008 of the frame)
+    spread_deg: tuple[float, ...] = (0.0, -20.0, 20.0, -35.0, 35.0)
+    min_share: float = 0.3  # of the best side's visible pixels
+
+
+def draft_manifest(scene: str, config: "DraftConfig | None" = None) -> Manifest:
+    """Machine-assisted draft of a scene version's manifest, from the oracle."""
+    from ..app.types import Pose
+    from ..oracle.world import WorldOracle
+    from ..training.dataset import DETECTOR_CLASSES
+    from ..world.app import load_world
+
+    cfg = config or DraftConfig()
+    world = load_world(scene)
+    spec = world.spec
+    oracle = WorldOracle(world, cfg.width, cfg.height)
+    reach = _connected_free(world.grid, spec.spawn[:2])
+    outdoor = spec.environment == "outdoor"
+    targets, excluded = [], []
+
+    def walkable(x: float, z: float) -> bool:
+        r, c = world.grid.cell(x, z)
+        return 0 <= r < reach.shape[0] and 0 <= c < reach.shape[1] and bool(reach[r, c])
+
+    for obj in oracle.objects():
+        if obj.category not in DETECTOR_CLASSES:
+            continue
+        half = max(obj.size_m[0], obj.size_m[2]) / 2
+        distances = (half + d for d in ((1.5, 3.0, 5.0, 8.0) if outdoor else (0.6, 1.0, 1.5, 2.2)))
+        distances = tuple(distances)
+        cy = obj.position[1] + obj.size_m[1] / 2
+        best: dict[str, int] = {}
+        for angle, offset in SIDE_OFFSETS_DEG.items():
+            best[angle] = 0
+            for dist in distances:
+                for spread in cfg.spread_deg:
+                    bearing = math.radians(obj.yaw_deg + offset + spread)
+                    x = obj.position[0] + dist * math.sin(bearing)
+                    z = obj.position[2] + dist * math.cos(bearing)
+                    if not walkable(x, z):
+                        continue
+                    yaw = math.degrees(math.atan2(obj.position[0] - x, obj.position[2] - z))
+                    pitch = math.degrees(math.atan2(cy - spec.eye_height_m, dist))
+                    ids = oracle.instance_ids(Pose(x, spec.eye_height_m, z, yaw, pitch))
+                    best[angle] = max(best[angle], int((ids == obj.instance_id).sum()))
+        # a side counts when it shows a fair share of the object (not a sliver through a doorway)
+        floor = max(cfg.min_pixels, cfg.min_share * max(best.values()))
+        views = [a for a in SIDE_OFFSETS_DEG if best[a] >= floor]
+        if not views:
+            excluded.append({"id": obj.id, "category": obj.category,
+                             "reason": "not visible from any reachable orbit position"})
+            continue
+        if len(views) == 4:
+            required, reason = 4, "free-standing: all four sides reachable"
+        else:
+            required = min(2, len(views))
+            blocked = [a for a in SIDE_OFFSETS_DEG if a not in views]
+            reason = f"wall-adjacent or hemmed in: {', '.join(blocked)} not reachable"
+        targets.append(ManifestTarget(obj.id, obj.category, obj.variant, tuple(round(v, 3) for v in obj.position),
+                                      tuple(round(v, 3) for v in obj.size_m), tuple(views), required, reason,
+                                      obj.group))
+    return Manifest(scene=spec.name, version=spec.version, targets=tuple(targets), excluded=tuple(excluded),
+                    status="draft", scene_sha256=scene_sha256(spec), tolerance_m=2.0 if outdoor else 0.75,
+                    notes="drafted from the oracle: visibility from walkable space connected to the spawn, "
+                          "orbit sides reachable at 0.6-2.2 m (indoor) / 1.5-8 m (outdoor) beyond the object's half size")
