@@ -168,7 +168,7 @@ class KnowledgeBase:
                     (pi, EKB.returned, trace.path.returned)]
             for i, w in enumerate(trace.path.waypoints):
                 wi = self._iri("trace", trace.id, "path", f"w{i:04d}")
-                out += [(pi, EKB.hasWaypoint, wi), (wi, RDF.type, EKB.Waypoint), (wi, EKB.index, i),
+                out += [(pi, EKB.hasWaypoint, wi), (wi, RDF.type, EKB.Waypoint), (wi, EKB["index"], i),
                         (wi, EKB.x, float(w.x_m)), (wi, EKB.z, float(w.z_m)), (wi, EKB.yaw, float(w.yaw_deg)),
                         (wi, EKB.phase, w.phase), (wi, EKB.step, w.step)]
         for i, v in enumerate(trace.views):
@@ -178,6 +178,7 @@ class KnowledgeBase:
             out += [(t, EKB.expects, ei), (ei, RDF.type, EKB.ExpectedViews), (ei, EKB.required, trace.expected.required),
                     (ei, EKB.reason, trace.expected.reason)]
             out += [(ei, EKB.expectedAngle, a) for a in trace.expected.angles]
+            out.append((ei, EKB.expectedAngles, ",".join(trace.expected.angles)))  # the same, as one value
         if trace.recovery is not None:
             out += self._recovery_triples(t, trace.id, trace.recovery)
         for i, f in enumerate(trace.failures):

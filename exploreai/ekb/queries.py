@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import re
 from dataclasses import dataclass
+from typing import Callable
 
 import pandas as pd
 from rdflib import Graph
@@ -18,7 +19,6 @@ from ..errors import QueryError, ReadOnlyQueryError
 __all__ = ["PRESETS", "Preset", "run_query", "run_preset", "check_read_only"]
 
 _PREFIX = "PREFIX ekb: <urn:exploreai:ekb:>\n"
-_STATUS = "OPTIONAL { ?t ekb:finalStatus ?final } ?t ekb:status ?first . BIND(COALESCE(?final, ?first) AS ?status)"
 
 
 @dataclass(frozen=True)
@@ -27,45 +27,57 @@ class Preset:
     description: str
     query: str  # with an optional {filter} placeholder
     params: tuple[str, ...] = ()
+    post: Callable[[pd.DataFrame], pd.DataFrame] | None = None  # shaping done in pandas
 
 
+def _missing_angles(df: pd.DataFrame) -> pd.DataFrame:
+    """Expected angles minus confirmed ones, in front/left/back/right order."""
+
+    def angles(text) -> set[str]:
+        return set(text.split(",")) if isinstance(text, str) else set()
+
+    df = df.copy()
+    df["missing"] = [",".join(a for a in ("front", "left", "back", "right") if a in angles(e) - angles(c))
+                     for e, c in zip(df["expected"], df["confirmed"])]
+    return df.drop(columns=["expected", "confirmed"])
+
+
+# Each preset is one aggregate over the trace's own links (no correlated subqueries), so
+# pyoxigraph answers in one pass even on runs with tens of thousands of traces.
 PRESETS: dict[str, Preset] = {p.name: p for p in [
     Preset("traces", "every object trace with its status and views", _PREFIX + """
-SELECT ?trace_id ?category ?status ?group ?views_confirmed ?views_required ?x ?z WHERE {
-  ?t a ekb:ObjectTrace ; ekb:traceId ?trace_id ; ekb:category ?category ; ekb:x ?x ; ekb:z ?z .
-  """ + _STATUS + """
+SELECT ?trace_id ?category (COALESCE(?final, ?first) AS ?status) ?group (COUNT(DISTINCT ?a) AS ?views_confirmed)
+       ?views_required ?x ?z WHERE {
+  ?t ekb:traceId ?trace_id ; ekb:category ?category ; ekb:status ?first ; ekb:x ?x ; ekb:z ?z .
+  OPTIONAL { ?t ekb:finalStatus ?final }
   OPTIONAL { ?t ekb:group ?group }
   OPTIONAL { ?t ekb:expects/ekb:required ?views_required }
-  { SELECT ?t (COUNT(DISTINCT ?a) AS ?views_confirmed) WHERE {
-      ?t a ekb:ObjectTrace . OPTIONAL { ?t ekb:hasView ?v . ?v ekb:confirmed true ; ekb:angle ?a } } GROUP BY ?t }
+  OPTIONAL { ?t ekb:hasView ?v . ?v ekb:confirmed true ; ekb:angle ?a }
   {filter}
-} ORDER BY ?trace_id""", ("category",)),
+} GROUP BY ?t ?trace_id ?category ?first ?final ?group ?views_required ?x ?z ORDER BY ?trace_id""", ("category",)),
     Preset("lost-views", "traces that miss expected views (which shelves lost views?)", _PREFIX + """
-SELECT ?trace_id ?category ?status ?views_required ?views_confirmed ?missing WHERE {
-  ?t a ekb:ObjectTrace ; ekb:traceId ?trace_id ; ekb:category ?category ; ekb:expects ?e .
-  ?e ekb:required ?views_required .
-  """ + _STATUS + """
-  { SELECT ?t (COUNT(DISTINCT ?a) AS ?views_confirmed) WHERE {
-      ?t a ekb:ObjectTrace . OPTIONAL { ?t ekb:hasView ?v . ?v ekb:confirmed true ; ekb:angle ?a } } GROUP BY ?t }
-  FILTER(?views_confirmed < ?views_required)
-  OPTIONAL { SELECT ?t (GROUP_CONCAT(?ea; separator=",") AS ?missing) WHERE {
-      ?t ekb:expects/ekb:expectedAngle ?ea .
-      FILTER NOT EXISTS { ?t ekb:hasView ?v2 . ?v2 ekb:angle ?ea ; ekb:confirmed true } } GROUP BY ?t }
+SELECT ?trace_id ?category (COALESCE(?final, ?first) AS ?status) ?views_required
+       (COUNT(DISTINCT ?a) AS ?views_confirmed) ?expected (GROUP_CONCAT(DISTINCT ?a; separator=",") AS ?confirmed)
+  WHERE {
+  ?t ekb:expects ?e ; ekb:traceId ?trace_id ; ekb:category ?category ; ekb:status ?first .
+  ?e ekb:required ?views_required ; ekb:expectedAngles ?expected .
+  OPTIONAL { ?t ekb:finalStatus ?final }
+  OPTIONAL { ?t ekb:hasView ?v . ?v ekb:confirmed true ; ekb:angle ?a }
   {filter}
-} ORDER BY ?trace_id""", ("category",)),
+} GROUP BY ?t ?trace_id ?category ?first ?final ?views_required ?expected
+  HAVING (COUNT(DISTINCT ?a) < ?views_required) ORDER BY ?trace_id""", ("category",), _missing_angles),
     Preset("failed-paths", "traces whose navigation failed or was blocked", _PREFIX + """
-SELECT ?trace_id ?category ?outcome ?failures WHERE {
-  ?t a ekb:ObjectTrace ; ekb:traceId ?trace_id ; ekb:category ?category .
+SELECT ?trace_id ?category ?outcome (GROUP_CONCAT(DISTINCT ?k; separator=",") AS ?failures) WHERE {
+  ?t ekb:traceId ?trace_id ; ekb:category ?category .
   OPTIONAL { ?t ekb:path/ekb:outcome ?outcome }
-  OPTIONAL { SELECT ?t (GROUP_CONCAT(DISTINCT ?k; separator=",") AS ?failures) WHERE {
-      ?t ekb:hasFailure/ekb:kind ?k . FILTER(?k IN ("path_failure", "blocked", "target_lost")) } GROUP BY ?t }
-  FILTER((BOUND(?outcome) && ?outcome != "reached") || BOUND(?failures))
+  OPTIONAL { ?t ekb:hasFailure/ekb:kind ?k . FILTER(?k IN ("path_failure", "blocked", "target_lost")) }
+  FILTER((BOUND(?outcome) && ?outcome != "reached") || BOUND(?k))
   {filter}
-} ORDER BY ?trace_id""", ("category",)),
+} GROUP BY ?t ?trace_id ?category ?outcome ORDER BY ?trace_id""", ("category",)),
     Preset("unconfirmed-views", "saved views the detector did not confirm", _PREFIX + """
 SELECT ?trace_id ?category ?angle ?yaw ?frame_path WHERE {
-  ?t a ekb:ObjectTrace ; ekb:traceId ?trace_id ; ekb:category ?category ; ekb:hasView ?v .
   ?v ekb:confirmed false ; ekb:angle ?angle ; ekb:yaw ?yaw .
+  ?t ekb:hasView ?v ; ekb:traceId ?trace_id ; ekb:category ?category .
   OPTIONAL { ?v ekb:framePath ?frame_path }
   {filter}
 } ORDER BY ?trace_id ?angle""", ("category",)),
@@ -75,13 +87,13 @@ SELECT ?candidate ?category ?reason ?cycle WHERE {
   {filter}
 } ORDER BY ?cycle ?candidate""", ("category",)),
     Preset("recoveries", "self-verification attempts and their outcomes", _PREFIX + """
-SELECT ?trace_id ?category ?attempted ?result ?side ?views_added ?reason WHERE {
-  ?t a ekb:ObjectTrace ; ekb:traceId ?trace_id ; ekb:category ?category ; ekb:recovery ?r .
+SELECT ?trace_id ?category ?attempted ?result ?side (GROUP_CONCAT(DISTINCT ?va; separator=",") AS ?views_added)
+       ?reason WHERE {
   ?r ekb:attempted ?attempted ; ekb:result ?result .
-  OPTIONAL { ?r ekb:side ?side } OPTIONAL { ?r ekb:reason ?reason }
-  OPTIONAL { SELECT ?r (GROUP_CONCAT(?va; separator=",") AS ?views_added) WHERE { ?r ekb:viewAdded ?va } GROUP BY ?r }
+  ?t ekb:recovery ?r ; ekb:traceId ?trace_id ; ekb:category ?category .
+  OPTIONAL { ?r ekb:side ?side } OPTIONAL { ?r ekb:reason ?reason } OPTIONAL { ?r ekb:viewAdded ?va }
   {filter}
-} ORDER BY ?trace_id""", ("category",)),
+} GROUP BY ?r ?trace_id ?category ?attempted ?result ?side ?reason ORDER BY ?trace_id""", ("category",)),
     Preset("model-calls", "model calls per decision hook: count, tokens, cost, latency", _PREFIX + """
 SELECT ?hook (COUNT(?c) AS ?calls) (SUM(?tin) AS ?tokens_in) (SUM(?tout) AS ?tokens_out) (SUM(?cost) AS ?cost_usd)
        (AVG(?lat) AS ?mean_latency_s) WHERE {
@@ -117,7 +129,8 @@ def run_preset(graph: Graph, name: str, **params) -> pd.DataFrame:
         raise QueryError(f"no preset {name!r}; presets: {', '.join(PRESETS)}")
     preset = PRESETS[name]
     query = preset.query.replace("{filter}", _filter(preset, {k: v for k, v in params.items() if v is not None}))
-    return _frame(graph.query(query))
+    df = _frame(graph.query(query))
+    return preset.post(df) if preset.post else df
 
 
 def check_read_only(sparql: str) -> None:

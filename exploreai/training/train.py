@@ -24,6 +24,7 @@ class TrainConfig:
     device: str = "cpu"
     patience: int = 100
     close_mosaic: int = 5
+    cache: bool = True  # decoded images in RAM (a few hundred MB for ~2k frames)
 
 
 @dataclass(frozen=True)
@@ -46,7 +47,7 @@ def train_detector(data: str | Path, out: str | Path, config: TrainConfig = Trai
     kwargs = dict(data=str(data_yaml), epochs=config.epochs, imgsz=config.imgsz, batch=config.batch,
                   workers=config.workers, seed=config.seed, device=config.device, project=str(out), name="run",
                   exist_ok=True, pretrained=False, amp=False, plots=False, patience=config.patience,
-                  close_mosaic=config.close_mosaic, verbose=False)
+                  close_mosaic=config.close_mosaic, cache="ram" if config.cache else False, verbose=False)
     if config.time_h is not None:
         kwargs["time"] = config.time_h
     model.train(**kwargs)

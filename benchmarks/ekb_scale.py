@@ -1,0 +1,91 @@
+"""EKB at scale: a synthetic run of 10,000 objects and 40,000 views.
+
+    python benchmarks/ekb_scale.py [--objects 10000] [--views 4] [--json]
+
+Prints build time, checkpoint (save) and load time, and each preset's latency on the
+pyoxigraph store next to rdflib's in-memory store for the same graph.
+Goal (issue 3): every preset <= 100 ms on pyoxigraph.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import statistics
+import tempfile
+import time
+from pathlib import Path
+
+import exploreai  # noqa: F401
+from exploreai.ekb import EKB, PRESETS, RunWriter, load
+from exploreai.ekb.queries import run_preset
+from exploreai.ekb.synthetic import synthetic_kb
+
+
+def timed(fn, repeats: int = 3) -> tuple[float, object]:
+    times, out = [], None
+    for _ in range(repeats):
+        t0 = time.perf_counter()
+        out = fn()
+        times.append(time.perf_counter() - t0)
+    return statistics.median(times), out
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--objects", type=int, default=10_000)
+    ap.add_argument("--views", type=int, default=4)
+    ap.add_argument("--repeats", type=int, default=3)
+    ap.add_argument("--skip-rdflib", action="store_true", help="only time pyoxigraph")
+    ap.add_argument("--json", action="store_true")
+    args = ap.parse_args()
+
+    t0 = time.perf_counter()
+    kb = synthetic_kb(args.objects, args.views)
+    build_s = time.perf_counter() - t0
+    triples = len(kb.graph)
+    views = sum(len(t.views) for t in kb.traces.values())
+    with tempfile.TemporaryDirectory() as tmp:
+        t0 = time.perf_counter()
+        RunWriter(Path(tmp) / "run").checkpoint(kb)
+        save_s = time.perf_counter() - t0
+        t0 = time.perf_counter()
+        ekb = load(Path(tmp) / "run")
+        load_s = time.perf_counter() - t0
+    rows = []
+    memory = None
+    if not args.skip_rdflib:
+        from rdflib import Graph
+
+        memory = Graph()
+        memory.addN((s, p, o, memory) for s, p, o in ekb.graph)
+    for name in PRESETS:
+        ox_s, df = timed(lambda: ekb.preset(name), args.repeats)
+        row = {"preset": name, "rows": len(df), "pyoxigraph_ms": round(ox_s * 1000, 1)}
+        if memory is not None:
+            try:
+                mem_s, mdf = timed(lambda: run_preset(memory, name), 1)
+                row["rdflib_memory_ms"] = round(mem_s * 1000, 1)
+                row["same_rows"] = len(mdf) == len(df)
+            except Exception as exc:  # rdflib's own engine fails on some aggregates over unbound values
+                row["rdflib_memory_ms"] = None
+                row["rdflib_error"] = f"{type(exc).__name__}: {str(exc).splitlines()[0]}"
+        rows.append(row)
+    report = {"objects": args.objects, "views": views, "triples": triples, "build_s": round(build_s, 2),
+              "save_s": round(save_s, 2), "load_s": round(load_s, 2), "presets": rows,
+              "goal_met": all(r["pyoxigraph_ms"] <= 100 for r in rows)}
+    if args.json:
+        print(json.dumps(report, indent=2))
+        return
+    print(f"{args.objects} objects, {views} views, {triples} triples")
+    print(f"build {build_s:.2f} s   save (checkpoint) {save_s:.2f} s   load {load_s:.2f} s")
+    print(f"{'preset':<18} {'rows':>6} {'pyoxigraph ms':>14} {'rdflib memory ms':>17}")
+    for r in rows:
+        mem = r.get("rdflib_memory_ms")
+        mem_text = f"{mem:>17.1f}" if mem is not None else f"{'error':>17}  ({r.get('rdflib_error', 'skipped')})"
+        print(f"{r['preset']:<18} {r['rows']:>6} {r['pyoxigraph_ms']:>14.1f} {mem_text}")
+    print(f"goal (every preset <= 100 ms on pyoxigraph): {'met' if report['goal_met'] else 'NOT met'}")
+
+
+if __name__ == "__main__":
+    main()

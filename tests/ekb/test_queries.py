@@ -1,0 +1,92 @@
+"""Presets return the rows a tester expects on a fixture whose answers are known."""
+
+import pytest
+
+from exploreai.ekb import EKB, PRESETS
+from exploreai.ekb.synthetic import living_room_fixture
+from exploreai.errors import QueryError, ReadOnlyQueryError
+
+
+@pytest.fixture(scope="module")
+def ekb():
+    return EKB.from_kb(living_room_fixture())
+
+
+def test_lost_views(ekb):
+    rows = ekb.preset("lost-views").set_index("trace_id")
+    assert sorted(rows.index) == ["armchair_east", "armchair_west", "unconfirmed_probe"]
+    assert rows.loc["armchair_west", "views_confirmed"] == 2
+    assert set(rows.loc["armchair_west", "missing"].split(",")) == {"back", "right"}
+    assert list(ekb.preset("lost-views", category="chair")["trace_id"]) == ["armchair_east", "armchair_west"]
+    assert ekb.preset("lost-views", category="shelf").empty  # the bookcase recovered its missing view
+
+
+def test_failed_paths_unconfirmed_views_and_skips(ekb):
+    failed = ekb.preset("failed-paths")
+    assert list(failed["trace_id"]) == ["armchair_east"] and failed["failures"][0] == "path_failure"
+    unconfirmed = ekb.preset("unconfirmed-views")
+    assert list(unconfirmed[["trace_id", "angle"]].itertuples(index=False, name=None)) == [("unconfirmed_probe", "front")]
+    skips = ekb.preset("skips")
+    assert list(skips["candidate"]) == ["cand_plant", "cand_frame"]
+    assert "hidden behind the armchair" in skips["reason"][0]
+
+
+def test_recoveries_and_statuses(ekb):
+    rec = ekb.preset("recoveries").set_index("trace_id")
+    assert rec.loc["bookcase", "result"] == "recovered" and rec.loc["bookcase", "views_added"] == "left"
+    assert rec.loc["armchair_west", "result"] == "unresolved"
+    traces = ekb.traces().set_index("trace_id")
+    assert traces.loc["bookcase", "status"] == "recovered"
+    assert traces.loc["armchair_east", "status"] == "failed"
+    assert len(traces) == 11  # 10 top-level traces + the grouped member tv
+
+
+def test_model_calls_per_hook(ekb):
+    calls = ekb.preset("model-calls").set_index("hook")
+    assert calls.loc["rank", "calls"] == 2
+    assert calls.loc["rank", "tokens_in"] == 101 + 102
+    assert calls["calls"].sum() == 4
+
+
+def test_raw_sparql_select_and_ask(ekb):
+    df = ekb.query("PREFIX ekb: <urn:exploreai:ekb:> SELECT ?id WHERE { ?t ekb:traceId ?id ; ekb:category 'sofa' }")
+    assert list(df["id"]) == ["sofa"]
+    assert ekb.query("PREFIX ekb: <urn:exploreai:ekb:> ASK { ?t ekb:category 'bed' }") is False
+
+
+@pytest.mark.parametrize("update", [
+    "INSERT DATA { <urn:a> <urn:b> <urn:c> }",
+    "PREFIX ekb: <urn:exploreai:ekb:> DELETE WHERE { ?t ekb:category ?c }",
+    "CLEAR ALL",
+])
+def test_updates_are_refused(ekb, update):
+    before = len(ekb.graph)
+    with pytest.raises(ReadOnlyQueryError, match="read-only"):
+        ekb.query(update)
+    assert len(ekb.graph) == before
+
+
+def test_bad_queries_and_params(ekb):
+    with pytest.raises(QueryError, match="syntax"):
+        ekb.query("SELEKT ?x WHERE { ?x ?y ?z }")
+    with pytest.raises(QueryError, match="no preset"):
+        ekb.preset("everything")
+    with pytest.raises(QueryError, match="plain name"):
+        ekb.preset("lost-views", category='x") } DROP ALL #')
+    with pytest.raises(QueryError, match="takes no parameter"):
+        ekb.preset("model-calls", category="chair")
+    assert set(PRESETS) >= {"lost-views", "failed-paths", "unconfirmed-views", "skips", "recoveries", "model-calls"}
+
+
+def test_networkx_view(ekb):
+    g = ekb.nx()
+    sofa = "urn:exploreai:run:fixture-living-room/trace/sofa"
+    assert g.nodes[sofa]["kind"] == "ObjectTrace" and g.nodes[sofa]["category"] == "sofa"
+    views = [v for _, v, k in g.out_edges(sofa, keys=True) if k == "hasView"]
+    assert len(views) == 4 and all(g.nodes[v]["kind"] == "View" for v in views)
+    member = "urn:exploreai:run:fixture-living-room/trace/tv"
+    assert g.has_edge("urn:exploreai:run:fixture-living-room/trace/media_set", member, key="member")
+    from exploreai.ekb.nxview import neighbourhood
+
+    around = neighbourhood(g, sofa, radius=1)
+    assert sofa in around and len(around) >= 8
