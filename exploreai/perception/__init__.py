@@ -1,0 +1,12 @@
+"""Perception: detectors, association of detections into candidate objects, signatures.
+
+Sees only :class:`~exploreai.app.Observation` records (never the oracle or the world).
+"""
+
+from .detector import Detector, DetectorError, YoloDetector, default_weights
+from .signature import SIGNATURE_SIZE, signature, signature_distance
+from .tracking import Candidate, Sighting, Tracker
+from .types import MIN_AREA_RATIO, Detection, iou
+
+__all__ = ["Candidate", "Detection", "Detector", "DetectorError", "MIN_AREA_RATIO", "SIGNATURE_SIZE", "Sighting",
+           "Tracker", "YoloDetector", "default_weights", "iou", "signature", "signature_distance"]

@@ -1,0 +1,105 @@
+"""Detectors: one protocol (observation → detections) and the YOLO implementation.
+
+``YoloDetector`` runs ultralytics offline with weights trained by our own pipeline (shipped
+under ``data/detector/``) or a user's weights with a label mapping (e.g. COCO names for a
+real app). The model loads once, on first use. The oracle detector (an upper bound for
+ablations) lives in :mod:`exploreai.evaluation.oracle_detector`, outside perception.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import os
+from pathlib import Path
+from typing import Mapping, Protocol, runtime_checkable
+
+import numpy as np
+
+from ..app.types import Observation
+from ..errors import ExploreAIError
+from .types import MIN_AREA_RATIO, Detection
+
+__all__ = ["Detector", "YoloDetector", "default_weights", "DetectorError"]
+
+
+class DetectorError(ExploreAIError):
+    """Weights missing or unreadable, or a label mapping that does not fit the model."""
+
+
+@runtime_checkable
+class Detector(Protocol):
+    name: str
+
+    def detect(self, obs: Observation) -> list[Detection]: ...
+
+
+def data_dir() -> Path:
+    env = os.environ.get("EXPLOREAI_DATA")
+    return Path(env) if env else Path(__file__).resolve().parents[2] / "data"
+
+
+def default_weights() -> Path:
+    """The detector shipped with the repository (trained on the embedded world)."""
+    return data_dir() / "detector" / "exploreai-yolo11n.pt"
+
+
+class YoloDetector:
+    """YOLO via ultralytics. ``label_map`` renames (or, mapping to ``None``, drops) model classes."""
+
+    def __init__(self, weights: str | Path | None = None, *, imgsz: int = 384, conf: float = 0.25,
+                 iou: float = 0.6, min_area_ratio: float = MIN_AREA_RATIO,
+                 label_map: Mapping[str, str | None] | None = None, device: str = "cpu") -> None:
+        self.weights = Path(weights) if weights is not None else default_weights()
+        self.imgsz, self.conf, self.iou = imgsz, conf, iou
+        self.min_area_ratio = min_area_ratio
+        self.label_map = dict(label_map or {})
+        self.device = device
+        self.name = f"yolo:{self.weights.name}"
+        self._model = None
+        self._names: dict[int, str | None] = {}
+
+    def load(self) -> "YoloDetector":
+        if self._model is not None:
+            return self
+        if not self.weights.exists():
+            raise DetectorError(f"{self.weights}: detector weights not found")
+        from ultralytics import YOLO
+
+        try:
+            self._model = YOLO(str(self.weights), task="detect")
+        except Exception as exc:  # ultralytics raises many types for a bad file
+            raise DetectorError(f"{self.weights}: cannot load weights ({type(exc).__name__}: {exc})") from None
+        names = self._model.names
+        unknown = set(self.label_map) - set(names.values())
+        if unknown:
+            raise DetectorError(f"{self.weights}: label_map names {sorted(unknown)} are not classes of this model")
+        self._names = {i: self.label_map.get(n, n) for i, n in names.items()}
+        return self
+
+    @property
+    def classes(self) -> tuple[str, ...]:
+        self.load()
+        return tuple(n for n in self._names.values() if n)
+
+    def sha256(self) -> str:
+        return hashlib.sha256(self.weights.read_bytes()).hexdigest()
+
+    def detect(self, obs: Observation) -> list[Detection]:
+        return self.detect_frame(obs.rgb)
+
+    def detect_frame(self, rgb: np.ndarray) -> list[Detection]:
+        """Detections in one RGB frame (H×W×3 uint8), small boxes dropped."""
+        self.load()
+        h, w = rgb.shape[:2]
+        result = self._model.predict(np.ascontiguousarray(rgb[..., ::-1]), imgsz=self.imgsz, conf=self.conf,
+                                     iou=self.iou, device=self.device, verbose=False)[0]
+        out = []
+        boxes = result.boxes
+        for xyxy, conf, cls in zip(boxes.xyxy.tolist(), boxes.conf.tolist(), boxes.cls.tolist()):
+            label = self._names.get(int(cls))
+            if label is None:
+                continue
+            det = Detection(label, float(conf), tuple(float(v) for v in xyxy))
+            if det.area_ratio(w, h) >= self.min_area_ratio:
+                out.append(det)
+        return out

@@ -1,0 +1,251 @@
+"""From detections to candidate objects: association across frames and position estimates.
+
+Each detection becomes a *sighting*: a bearing ray from the tracked camera pose through the
+box, and a point estimate — from the depth image where the app offers one, otherwise from
+where the box's bottom edge meets the ground plane (or, for objects that do not stand on the
+floor, a range from the box height and the category's typical height). Sightings of the same label whose
+points fall close together are one candidate with a stable run-local id. With two or more
+bearings far enough apart, an RGB-only candidate's position is re-estimated by least-squares
+triangulation of its rays, which also places objects that do not stand on the floor.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ..app.types import Observation, Pose
+from .types import Detection
+
+__all__ = ["Sighting", "Candidate", "Tracker", "pixel_ray", "HEIGHT_PRIOR_M", "SURFACE_TO_CENTRE_M", "ELEVATED"]
+
+#: Typical heights of the categories (metres), a tester's common knowledge: used to range a
+#: sighting when neither depth nor a ground contact is available.
+HEIGHT_PRIOR_M = {"chair": 0.9, "stool": 0.75, "table": 0.75, "sofa": 0.85, "shelf": 1.95, "bottle": 0.3,
+                  "glass": 0.17, "bar_counter": 1.05, "cabinet": 1.0, "bed": 0.8, "lamp": 1.0, "plant": 1.0,
+                  "tv": 0.6, "picture_frame": 0.65, "car": 1.4, "truck": 2.8, "bus": 3.0, "traffic_cone": 0.55,
+                  "traffic_light": 3.8, "bench": 0.8, "tree": 4.0, "hydrant": 0.8, "street_sign": 2.2, "building": 11.0}
+#: Typical distance from an object's visible front surface to its centre (metres): about a
+#: quarter of length + width. Depth and ground contacts hit the surface; this moves them in.
+SURFACE_TO_CENTRE_M = {"chair": 0.25, "stool": 0.18, "table": 0.4, "sofa": 0.6, "shelf": 0.35, "bottle": 0.03,
+                       "glass": 0.03, "bar_counter": 0.9, "cabinet": 0.35, "bed": 0.9, "lamp": 0.15, "plant": 0.25,
+                       "tv": 0.1, "picture_frame": 0.02, "car": 1.5, "truck": 2.5, "bus": 3.4, "traffic_cone": 0.12,
+                       "traffic_light": 0.15, "bench": 0.5, "tree": 0.8, "hydrant": 0.12, "street_sign": 0.05,
+                       "building": 3.5}
+#: Categories that usually stand on something else or hang on a wall: no ground contact.
+ELEVATED = {"bottle", "glass", "tv", "picture_frame"}
+
+
+def pixel_ray(pose: Pose, u: float, v: float, width: int, height: int, hfov_deg: float) -> np.ndarray:
+    """World direction through pixel ``(u, v)`` whose forward component is 1 (planar-depth units)."""
+    t = math.tan(math.radians(hfov_deg) / 2)
+    xc = (u / width * 2 - 1) * t
+    yc = -(v - height / 2) / (width / 2) * t
+    yaw, pitch = math.radians(pose.yaw_deg), math.radians(pose.pitch_deg)
+    f = np.array([math.sin(yaw) * math.cos(pitch), math.sin(pitch), math.cos(yaw) * math.cos(pitch)])
+    r = np.array([math.cos(yaw), 0.0, -math.sin(yaw)])
+    up = np.cross(f, r)
+    return xc * r + yc * up + f
+
+
+@dataclass(frozen=True)
+class Sighting:
+    frame: int  # index of the observation in the tracker's history
+    pose: Pose
+    detection: Detection
+    bearing_xz: tuple[float, float]  # unit ground-plane direction from the camera to the box centre
+    point: tuple[float, float, float] | None  # point estimate (depth or ground contact)
+    width_m: float  # rough object width from the box and the range
+    method: str  # depth | ground | size | none
+    frame_size: tuple[int, int]  # (width, height) pixels
+
+
+@dataclass
+class Candidate:
+    """A candidate object: one label, its sightings, a position estimate and score inputs."""
+
+    id: str
+    label: str
+    sightings: list[Sighting] = field(default_factory=list)
+    position: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    method: str = "none"  # depth | triangulated | ground | size | none
+
+    @property
+    def frames(self) -> set[int]:
+        return {s.frame for s in self.sightings}
+
+    @property
+    def prominence(self) -> float:
+        """Largest box area ratio among its sightings (prom(o) before normalisation)."""
+        return max((s.detection.area_ratio(*s.frame_size) for s in self.sightings), default=0.0)
+
+    @property
+    def confidence(self) -> float:
+        return max((s.detection.confidence for s in self.sightings), default=0.0)
+
+    @property
+    def width_m(self) -> float:
+        return float(np.median([s.width_m for s in self.sightings])) if self.sightings else 0.0
+
+
+class Tracker:
+    """Associates detections over a sequence of observations into candidates."""
+
+    def __init__(self, merge_radius_m: float = 0.6, min_parallax_deg: float = 8.0) -> None:
+        self.merge_radius_m = merge_radius_m
+        self.min_parallax_deg = min_parallax_deg
+        self.candidates: list[Candidate] = []
+        self.frames = 0
+        self._next = 0
+
+    def sighting(self, obs: Observation, det: Detection) -> Sighting:
+        w, h = obs.size
+        pose = obs.pose
+        x0, y0, x1, y1 = det.box
+        ray = pixel_ray(pose, (x0 + x1) / 2, (y0 + y1) / 2, w, h, obs.hfov_deg)
+        bx, bz = ray[0], ray[2]
+        norm = math.hypot(bx, bz) or 1.0
+        point, depth, method = None, None, "none"
+        if obs.depth_m is not None:
+            ix0, ix1 = int(x0 + 0.3 * (x1 - x0)), int(math.ceil(x1 - 0.3 * (x1 - x0)))
+            iy0, iy1 = int(y0 + 0.3 * (y1 - y0)), int(math.ceil(y1 - 0.3 * (y1 - y0)))
+            patch = obs.depth_m[max(iy0, 0):max(iy1, iy0 + 1), max(ix0, 0):max(ix1, ix0 + 1)]
+            finite = patch[np.isfinite(patch)]
+            if finite.size:
+                depth = float(np.percentile(finite, 25))  # the object, not the background through its gaps
+                p = np.array([pose.x_m, pose.y_m, pose.z_m]) + depth * ray
+                point = (float(p[0]), float(p[1]), float(p[2]))
+                method = "depth"
+        if point is None and det.label not in ELEVATED:
+            foot = pixel_ray(pose, (x0 + x1) / 2, y1, w, h, obs.hfov_deg)
+            if foot[1] < -1e-3:
+                s = pose.y_m / -foot[1]
+                if s < 200:
+                    depth = s
+                    point = (pose.x_m + s * foot[0], 0.0, pose.z_m + s * foot[2])
+                    method = "ground"
+        t = math.tan(math.radians(obs.hfov_deg) / 2)
+        if point is None and det.label in HEIGHT_PRIOR_M and y1 - y0 > 1 and y1 < h - 1 and y0 > 1:
+            # range from the box height and the category's typical height (box not cut by the frame)
+            depth = HEIGHT_PRIOR_M[det.label] / ((y1 - y0) / (w / 2) * t)
+            p = np.array([pose.x_m, pose.y_m, pose.z_m]) + depth * ray
+            point, method = (float(p[0]), float(p[1]), float(p[2])), "size"
+        width = (x1 - x0) / w * 2 * t * depth if depth else 0.0
+        if point is not None and method in ("depth", "ground"):
+            push = SURFACE_TO_CENTRE_M.get(det.label, 0.0)
+            point = (point[0] + push * bx / norm, point[1], point[2] + push * bz / norm)
+        return Sighting(self.frames, pose, det, (bx / norm, bz / norm), point, width, method, (w, h))
+
+    def update(self, obs: Observation, detections: list[Detection]) -> list[Candidate]:
+        """Add one observation's detections; returns the candidates they were assigned to."""
+        sightings = [self.sighting(obs, d) for d in detections]
+        taken: set[str] = set()
+        assigned = []
+        order = sorted(range(len(sightings)), key=lambda i: -sightings[i].detection.confidence)
+        for i in order:
+            s = sightings[i]
+            best, best_d = None, math.inf
+            for c in self.candidates:
+                if c.label != s.detection.label or c.id in taken:
+                    continue
+                d = self._distance(c, s)
+                radius = max(self.merge_radius_m, 0.5 * max(c.width_m, s.width_m))
+                if self._truncated(s) or all(self._truncated(x) for x in c.sightings):
+                    radius *= 2.5  # cut by the frame edge: the point is off-centre, be lenient
+                if d < radius or self._projects_into(c, s, obs):
+                    if d < best_d:
+                        best, best_d = c, d
+            if best is None:
+                best = Candidate(f"c{self._next:03d}", s.detection.label)
+                self._next += 1
+                self.candidates.append(best)
+            best.sightings.append(s)
+            taken.add(best.id)
+            self._estimate(best)
+            assigned.append(best)
+        self.frames += 1
+        return assigned
+
+    @staticmethod
+    def _truncated(s: Sighting) -> bool:
+        x0, y0, x1, y1 = s.detection.box
+        w, h = s.frame_size
+        return x0 <= 2 or y0 <= 2 or x1 >= w - 2 or y1 >= h - 2
+
+    def _projects_into(self, c: Candidate, s: Sighting, obs: Observation) -> bool:
+        """The candidate's centre falls inside the box, at a consistent range (large objects seen in part)."""
+        pose = s.pose
+        rel = np.array([c.position[0] - pose.x_m, c.position[1] - pose.y_m, c.position[2] - pose.z_m])
+        yaw, pitch = math.radians(pose.yaw_deg), math.radians(pose.pitch_deg)
+        f = np.array([math.sin(yaw) * math.cos(pitch), math.sin(pitch), math.cos(yaw) * math.cos(pitch)])
+        r = np.array([math.cos(yaw), 0.0, -math.sin(yaw)])
+        up = np.cross(f, r)
+        depth = float(rel @ f)
+        if depth <= 0.1:
+            return False
+        w, h = obs.size
+        t = math.tan(math.radians(obs.hfov_deg) / 2)
+        u = (float(rel @ r) / depth / t + 1) * w / 2
+        v = h / 2 - float(rel @ up) / depth / t * (w / 2)
+        x0, y0, x1, y1 = s.detection.box
+        mx, my = 0.1 * (x1 - x0), 0.1 * (y1 - y0)
+        if not (x0 - mx <= u <= x1 + mx and y0 - my <= v <= y1 + my):
+            return False
+        if s.point is None:
+            return True
+        srange = math.hypot(s.point[0] - pose.x_m, s.point[2] - pose.z_m)
+        crange = math.hypot(rel[0], rel[2])
+        return abs(srange - crange) < max(1.0, 0.35 * srange)
+
+    def _distance(self, c: Candidate, s: Sighting) -> float:
+        if s.point is not None:
+            return math.hypot(c.position[0] - s.point[0], c.position[2] - s.point[2])
+        # no point: distance of the candidate from the sighting's bearing ray
+        px, pz = c.position[0] - s.pose.x_m, c.position[2] - s.pose.z_m
+        along = px * s.bearing_xz[0] + pz * s.bearing_xz[1]
+        if along <= 0:
+            return math.inf
+        return abs(px * s.bearing_xz[1] - pz * s.bearing_xz[0])
+
+    def _estimate(self, c: Candidate) -> None:
+        """Depth points if any; else triangulated bearings when they spread; else ground contacts.
+
+        Sightings cut by the frame edge are used only while no whole one exists."""
+        whole = [s for s in c.sightings if not self._truncated(s)]
+        sightings = whole or c.sightings
+        depth = [s.point for s in sightings if s.method == "depth"]
+        if depth:
+            c.position, c.method = tuple(float(v) for v in np.median(np.array(depth), axis=0)), "depth"
+            return
+        tri = self._triangulate(c, sightings)
+        if tri is not None:
+            c.position, c.method = (tri[0], 0.0, tri[1]), "triangulated"
+            return
+        for method in ("ground", "size"):
+            pts = [s.point for s in sightings if s.method == method]
+            if pts:
+                c.position, c.method = tuple(float(v) for v in np.median(np.array(pts), axis=0)), method
+                return
+
+    def _triangulate(self, c: Candidate, sightings: list[Sighting] | None = None) -> tuple[float, float] | None:
+        """Least-squares intersection of the sightings' ground-plane bearing rays."""
+        rays = [(s.pose.x_m, s.pose.z_m, *s.bearing_xz) for s in (sightings or c.sightings)]
+        if len(rays) < 2:
+            return None
+        angles = [math.atan2(r[2], r[3]) for r in rays]
+        spread = max(abs(math.remainder(a - b, 2 * math.pi)) for a in angles for b in angles)
+        if math.degrees(spread) < self.min_parallax_deg:
+            return None
+        a = np.zeros((2, 2))
+        b = np.zeros(2)
+        for ox, oz, dx, dz in rays:
+            n = np.array([[1 - dx * dx, -dx * dz], [-dx * dz, 1 - dz * dz]])  # projector orthogonal to the ray
+            a += n
+            b += n @ np.array([ox, oz])
+        try:
+            x, z = np.linalg.solve(a, b)
+        except np.linalg.LinAlgError:
+            return None
+        return float(x), float(z)

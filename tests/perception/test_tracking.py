@@ -1,0 +1,85 @@
+"""Association and position estimates, fed with perfect (oracle) boxes so geometry is isolated."""
+
+import math
+import statistics
+
+import pytest
+
+from exploreai.app import Action, make
+from exploreai.evaluation.oracle_detector import OracleDetector
+from exploreai.oracle import oracle_for
+from exploreai.perception import Detection, Tracker
+from exploreai.app.types import Observation, Pose
+import numpy as np
+
+
+def sweep(scene, depth):
+    app = make(f"world:{scene}", depth=depth)
+    oracle = oracle_for(app)
+    detector = OracleDetector(oracle)
+    tracker = Tracker()
+    obs = app.reset()
+    for move in [None] * 12 + [Action.forward(1.0)] + [None] * 12:
+        if move is not None:
+            obs = app.act(move)
+            continue
+        tracker.update(obs, detector.detect(obs))
+        obs = app.act(Action.turn(30))
+    return tracker, {o.id: o for o in oracle.objects()}
+
+
+def errors(tracker, objects):
+    """Per detected object: distance to the nearest candidate of its label (the benchmark's measure)."""
+    out = []
+    for o in objects.values():
+        same = [c for c in tracker.candidates if c.label == o.category]
+        if same:
+            out.append(min(math.hypot(c.position[0] - o.position[0], c.position[2] - o.position[2]) for c in same))
+    return out
+
+
+@pytest.mark.parametrize("depth, limit", [(True, 0.3), (False, 0.6)])
+def test_positions_in_the_living_room(depth, limit):
+    tracker, objects = sweep("living-room", depth)
+    errs = errors(tracker, objects)
+    assert len({c.label for c in tracker.candidates}) >= 7
+    assert statistics.median(errs) < limit
+    assert len(tracker.candidates) <= len(objects) + 4  # few duplicates
+    if depth:
+        assert {c.method for c in tracker.candidates} == {"depth"}
+
+
+def test_ids_are_stable_across_frames():
+    tracker, objects = sweep("living-room", True)
+    for label in ("tv", "lamp", "shelf"):
+        found = [c for c in tracker.candidates if c.label == label]
+        assert len(found) == 1, label  # seen whole in several frames of both sweeps: one candidate
+        assert len(found[0].frames) >= 2
+    tv = next(c for c in tracker.candidates if c.label == "tv")
+    assert tv.prominence > 0.005 and tv.confidence == 1.0
+
+
+def test_triangulation_places_an_elevated_object():
+    """Bearings from two places meet at the object, whatever its height."""
+    from exploreai.perception.tracking import Candidate, Sighting
+
+    target = (2.0, 5.0)
+    sightings = []
+    for i, x in enumerate((0.0, 4.0)):
+        dx, dz = target[0] - x, target[1]
+        n = math.hypot(dx, dz)
+        pose = Pose(x, 1.6, 0.0, math.degrees(math.atan2(dx, dz)), 0.0)
+        sightings.append(Sighting(i, pose, Detection("bottle", 0.9, (150.0, 80.0, 170.0, 100.0)), (dx / n, dz / n),
+                                  None, 0.1, "none", (320, 180)))
+    c = Candidate("c0", "bottle", sightings)
+    Tracker()._estimate(c)
+    assert c.method == "triangulated"
+    assert (c.position[0], c.position[2]) == pytest.approx(target, abs=1e-6)
+
+
+def test_two_objects_in_one_frame_stay_apart():
+    tracker = Tracker()
+    obs = Observation(rgb=np.zeros((180, 320, 3), np.uint8), pose=Pose(0, 1.6, 0, 0), hfov_deg=90.0)
+    dets = [Detection("chair", 0.9, (100.0, 90.0, 120.0, 140.0)), Detection("chair", 0.8, (102.0, 92.0, 121.0, 141.0))]
+    tracker.update(obs, dets)
+    assert len(tracker.candidates) == 2
