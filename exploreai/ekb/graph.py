@@ -129,7 +129,9 @@ class KnowledgeBase:
                 (vi, EKB.yaw, float(v.yaw_deg)), (vi, EKB.tSeconds, float(v.t_s)), (vi, EKB.confirmed, v.confirmed),
                 (vi, EKB.confidence, float(v.confidence)), (vi, EKB.cropPath, v.crop_path),
                 (vi, EKB.framePath, v.frame_path), (vi, EKB.recovered, v.recovered),
-                (vi, EKB.signature, " ".join(f"{x:.5g}" for x in v.signature))]
+                (vi, EKB.signature, " ".join(f"{x:.5g}" for x in v.signature)),
+                # one hop from the trace, for fast queries (views never change, so this stays true)
+                (trace_iri, EKB.confirmedAngle, v.angle if v.confirmed else None)]
 
     def add_trace(self, trace: ObjectTrace, parent: URIRef | None = None) -> URIRef:
         """Append an object trace with everything hanging off it (members become traces too)."""

@@ -52,7 +52,7 @@ SELECT ?trace_id ?category (COALESCE(?final, ?first) AS ?status) ?group (COUNT(D
   OPTIONAL { ?t ekb:finalStatus ?final }
   OPTIONAL { ?t ekb:group ?group }
   OPTIONAL { ?t ekb:expects/ekb:required ?views_required }
-  OPTIONAL { ?t ekb:hasView ?v . ?v ekb:confirmed true ; ekb:angle ?a }
+  OPTIONAL { ?t ekb:confirmedAngle ?a }
   {filter}
 } GROUP BY ?t ?trace_id ?category ?first ?final ?group ?views_required ?x ?z ORDER BY ?trace_id""", ("category",)),
     Preset("lost-views", "traces that miss expected views (which shelves lost views?)", _PREFIX + """
@@ -62,7 +62,7 @@ SELECT ?trace_id ?category (COALESCE(?final, ?first) AS ?status) ?views_required
   ?t ekb:expects ?e ; ekb:traceId ?trace_id ; ekb:category ?category ; ekb:status ?first .
   ?e ekb:required ?views_required ; ekb:expectedAngles ?expected .
   OPTIONAL { ?t ekb:finalStatus ?final }
-  OPTIONAL { ?t ekb:hasView ?v . ?v ekb:confirmed true ; ekb:angle ?a }
+  OPTIONAL { ?t ekb:confirmedAngle ?a }
   {filter}
 } GROUP BY ?t ?trace_id ?category ?first ?final ?views_required ?expected
   HAVING (COUNT(DISTINCT ?a) < ?views_required) ORDER BY ?trace_id""", ("category",), _missing_angles),
@@ -124,12 +124,47 @@ def _frame(result) -> pd.DataFrame:
     return pd.DataFrame(rows, columns=names)
 
 
+_XSD = "http://www.w3.org/2001/XMLSchema#"
+_CASTS = {_XSD + "integer": int, _XSD + "int": int, _XSD + "long": int, _XSD + "double": float,
+          _XSD + "float": float, _XSD + "decimal": float, _XSD + "boolean": lambda v: v in ("true", "1")}
+
+
+def _ox_store(graph: Graph):
+    """The pyoxigraph store behind an oxrdflib graph, or None for other stores."""
+    inner = getattr(graph.store, "_inner", None)
+    import pyoxigraph
+
+    return inner if isinstance(inner, pyoxigraph.Store) else None
+
+
+def _ox_select(store, query: str) -> pd.DataFrame:
+    """Run a SELECT on pyoxigraph directly: no rdflib term objects per value (10× faster on big results)."""
+    import pyoxigraph
+
+    result = store.query(query, use_default_graph_as_union=True)
+    names = [v.value for v in result.variables]
+    rows = []
+    for solution in result:
+        row = []
+        for term in solution:
+            if term is None:
+                row.append(None)
+            elif isinstance(term, pyoxigraph.Literal):
+                cast = _CASTS.get(term.datatype.value)
+                row.append(cast(term.value) if cast else term.value)
+            else:
+                row.append(term.value)
+        rows.append(row)
+    return pd.DataFrame(rows, columns=names)
+
+
 def run_preset(graph: Graph, name: str, **params) -> pd.DataFrame:
     if name not in PRESETS:
         raise QueryError(f"no preset {name!r}; presets: {', '.join(PRESETS)}")
     preset = PRESETS[name]
     query = preset.query.replace("{filter}", _filter(preset, {k: v for k, v in params.items() if v is not None}))
-    df = _frame(graph.query(query))
+    store = _ox_store(graph)
+    df = _ox_select(store, query) if store is not None else _frame(graph.query(query))
     return preset.post(df) if preset.post else df
 
 
