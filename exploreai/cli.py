@@ -133,12 +133,14 @@ def detector_train(
     epochs: int = typer.Option(30), imgsz: int = typer.Option(512), batch: int = typer.Option(16),
     time_h: Optional[float] = typer.Option(None, help="wall-clock budget in hours (overrides epochs)"),
     seed: int = typer.Option(0),
+    optimizer: str = typer.Option("auto", help="auto, SGD, AdamW, ..."),
+    lr0: Optional[float] = typer.Option(None, help="initial learning rate"),
 ) -> None:
     """Train the YOLO detector with ultralytics on the CPU (offline, no pretrained weights)."""
     from .training.train import TrainConfig, train_detector
 
     result = train_detector(data, out, TrainConfig(model=model, epochs=epochs, imgsz=imgsz, batch=batch,
-                                                   time_h=time_h, seed=seed))
+                                                   time_h=time_h, seed=seed, optimizer=optimizer, lr0=lr0))
     keys = ("metrics/mAP50(B)", "metrics/mAP50-95(B)", "metrics/recall(B)")
     summary = ", ".join(f"{k.split('/')[1]} {result.metrics[k]:.3f}" for k in keys if k in result.metrics)
     typer.echo(f"{result.epochs_run} epochs: {summary} -> {result.weights}")

@@ -25,6 +25,8 @@ class TrainConfig:
     patience: int = 100
     close_mosaic: int = 5
     cache: bool = True  # decoded images in RAM (a few hundred MB for ~2k frames)
+    optimizer: str = "auto"  # ultralytics' choice, or SGD / AdamW / ...
+    lr0: float | None = None  # initial learning rate (ultralytics' default when None)
 
 
 @dataclass(frozen=True)
@@ -50,6 +52,10 @@ def train_detector(data: str | Path, out: str | Path, config: TrainConfig = Trai
                   close_mosaic=config.close_mosaic, cache="ram" if config.cache else False, verbose=False)
     if config.time_h is not None:
         kwargs["time"] = config.time_h
+    if config.optimizer != "auto":
+        kwargs["optimizer"] = config.optimizer
+    if config.lr0 is not None:
+        kwargs["lr0"] = config.lr0
     model.train(**kwargs)
     run = out / "run"
     best = run / "weights" / "best.pt"

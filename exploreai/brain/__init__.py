@@ -1,0 +1,18 @@
+"""Decisions: the hooks the paper gives the LLM, the rules brain, ablations. No I/O here."""
+
+from .ablation import Ablated, ablate
+from .protocol import HOOKS, Brain
+from .rules import RulesBrain
+from .types import (CandidateInfo, CapturePolicy, RankContext, Ranked, ScoreWeights, Task, TraceReview,
+                    VerifyDecision)
+
+__all__ = ["Ablated", "Brain", "CandidateInfo", "CapturePolicy", "HOOKS", "RankContext", "Ranked", "RulesBrain",
+           "ScoreWeights", "Task", "TraceReview", "VerifyDecision", "ablate", "BRAINS", "make_brain"]
+
+BRAINS = {"rules": RulesBrain}
+
+
+def make_brain(name: str = "rules", **kwargs) -> Brain:
+    if name not in BRAINS:
+        raise ValueError(f"unknown brain {name!r}; brains: {', '.join(BRAINS)}")
+    return BRAINS[name](**kwargs)

@@ -1,0 +1,36 @@
+"""The decisions the paper gives the LLM, one method each. Brains do no I/O."""
+
+from __future__ import annotations
+
+from typing import Protocol, runtime_checkable
+
+from .types import CandidateInfo, CapturePolicy, RankContext, Ranked, Task, TraceReview, VerifyDecision
+
+__all__ = ["Brain", "HOOKS"]
+
+HOOKS = ("planning", "multiview", "recording", "verification")  # the ablatable hooks (plus task interpretation)
+
+
+@runtime_checkable
+class Brain(Protocol):
+    name: str
+
+    def interpret(self, query: str, known: tuple[str, ...]) -> Task:
+        """Task interpretation: mode, categories in scope, grouping policy, risk notes."""
+        ...
+
+    def rank(self, candidates: list[CandidateInfo], ctx: RankContext) -> list[Ranked]:
+        """Target selection: candidates best first, the chosen one ``selected``, skips with reasons."""
+        ...
+
+    def capture_policy(self, label: str, reachable: dict[str, bool]) -> CapturePolicy:
+        """Which views count as sufficient evidence, given which orbit sides could be reached."""
+        ...
+
+    def record(self, label: str, evidence: dict) -> str:
+        """The evidence rationale written into the EKB for a trace."""
+        ...
+
+    def verify(self, review: TraceReview) -> VerifyDecision:
+        """Self-verification: retry an incomplete trace (from which side) or give up."""
+        ...

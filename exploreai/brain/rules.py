@@ -1,0 +1,168 @@
+"""The deterministic rules brain: offline, free, and meant to be good, not a strawman."""
+
+from __future__ import annotations
+
+import re
+
+from .types import (CandidateInfo, CapturePolicy, RankContext, Ranked, ScoreWeights, Task, TraceReview,
+                    VerifyDecision)
+
+__all__ = ["RulesBrain", "SYNONYMS", "GROUPS", "score_terms"]
+
+ANGLES = ("front", "left", "back", "right")
+OPPOSITE = {"front": "back", "back": "front", "left": "right", "right": "left"}
+
+#: words a tester uses -> detectable categories
+SYNONYMS: dict[str, tuple[str, ...]] = {
+    "car": ("car",), "cars": ("car",), "vehicle": ("car", "truck", "bus"), "vehicles": ("car", "truck", "bus"),
+    "truck": ("truck",), "trucks": ("truck",), "bus": ("bus",), "buses": ("bus",), "chair": ("chair",),
+    "chairs": ("chair",), "seat": ("chair", "stool", "sofa", "bench"), "seats": ("chair", "stool", "sofa", "bench"),
+    "seating": ("chair", "stool", "sofa", "bench"), "stool": ("stool",), "stools": ("stool",),
+    "table": ("table",), "tables": ("table",), "sofa": ("sofa",), "sofas": ("sofa",), "couch": ("sofa",),
+    "shelf": ("shelf",), "shelves": ("shelf",), "bookcase": ("shelf",), "bottle": ("bottle",),
+    "bottles": ("bottle",), "glass": ("glass",), "glasses": ("glass",), "counter": ("bar_counter",),
+    "bar": ("bar_counter",), "cabinet": ("cabinet",), "cabinets": ("cabinet",), "bed": ("bed",), "beds": ("bed",),
+    "lamp": ("lamp",), "lamps": ("lamp",), "plant": ("plant",), "plants": ("plant",), "tv": ("tv",),
+    "tvs": ("tv",), "television": ("tv",), "picture": ("picture_frame",), "pictures": ("picture_frame",),
+    "painting": ("picture_frame",), "paintings": ("picture_frame",), "frame": ("picture_frame",),
+    "frames": ("picture_frame",), "cone": ("traffic_cone",), "cones": ("traffic_cone",),
+    "light": ("traffic_light", "lamp"), "lights": ("traffic_light", "lamp"), "bench": ("bench",),
+    "benches": ("bench",), "tree": ("tree",), "trees": ("tree",), "hydrant": ("hydrant",), "hydrants": ("hydrant",),
+    "sign": ("street_sign",), "signs": ("street_sign",), "building": ("building",), "buildings": ("building",),
+    "furniture": ("chair", "stool", "table", "sofa", "shelf", "cabinet", "bed"),
+}
+#: functional groups: phrase -> (group name, anchor category, member categories)
+GROUPS: dict[str, tuple[str, str, tuple[str, ...]]] = {
+    "table set": ("table set", "table", ("chair",)), "table sets": ("table set", "table", ("chair",)),
+    "shelf bottles": ("shelf set", "shelf", ("bottle",)), "bottles on the shelves": ("shelf set", "shelf", ("bottle",)),
+    "shelf set": ("shelf set", "shelf", ("bottle",)), "counter": ("counter set", "bar_counter", ("stool", "glass")),
+}
+_COMPLETE = re.compile(r"^\s*(complete|explore|everything|all|document everything)\b", re.I)
+_SMALL = {"bottle", "glass", "traffic_cone", "hydrant"}
+
+
+def score_terms(c: CandidateInfo, ctx: RankContext, maxima: dict[str, float]) -> dict[str, float]:
+    """The paper's normalised terms sem, vis, prom, dist, repeat (and diversity in complete mode)."""
+    task = ctx.task
+    in_scope = c.label in task.categories
+    sem = 1.0 if in_scope else 0.0
+    vis = c.support / maxima["support"] if maxima["support"] else 0.0
+    prom = c.prominence / maxima["prom"] if maxima["prom"] else 0.0
+    dist = c.distance_m / maxima["dist"] if maxima["dist"] else 0.0
+    repeat = 1.0 if c.done else min(1.0, 0.5 * c.attempts + 0.5 * c.failures)
+    terms = {"sem": sem, "vis": vis, "prom": prom, "dist": dist, "repeat": repeat}
+    if task.mode == "complete":
+        recent = ctx.completed_labels[-5:]
+        terms["diversity"] = recent.count(c.label) / len(recent) if recent else 0.0
+    return terms
+
+
+class RulesBrain:
+    """Rules for every hook; the default brain."""
+
+    name = "rules"
+
+    def __init__(self, weights: ScoreWeights | None = None, max_retries: int = 2) -> None:
+        self.weights = weights or ScoreWeights()
+        self.max_retries = max_retries
+
+    # task interpretation -------------------------------------------------------------------
+    def interpret(self, query: str, known: tuple[str, ...]) -> Task:
+        text = (query or "").strip()
+        if not text or _COMPLETE.match(text):
+            small = sorted(set(known) & _SMALL)
+            notes = "dense scenes hide small objects; approach them closely" if small else ""
+            return Task("complete", text, tuple(known), True, tuple(
+                (name, (anchor, *members)) for name, anchor, members in dict.fromkeys(GROUPS.values())), notes)
+        lower = text.lower()
+        groups, cats = [], []
+        for phrase, (name, anchor, members) in GROUPS.items():
+            if phrase in lower and name not in [g[0] for g in groups]:
+                groups.append((name, (anchor, *members)))
+                cats += [anchor, *members]
+        for word in re.findall(r"[a-z]+", lower):
+            cats += SYNONYMS.get(word, ())
+        cats = [c for c in dict.fromkeys(cats) if c in known]
+        if not cats:
+            return Task("target", text, (), False, (), f"no detectable category matches {text!r}")
+        notes = "; ".join(f"{c} is small: needs close views" for c in cats if c in _SMALL)
+        return Task("target", text, tuple(cats), bool(groups), tuple(groups), notes)
+
+    # target selection ----------------------------------------------------------------------
+    def rank(self, candidates: list[CandidateInfo], ctx: RankContext) -> list[Ranked]:
+        if not candidates:
+            return []
+        maxima = {"support": max(c.support for c in candidates), "prom": max(c.prominence for c in candidates),
+                  "dist": max(c.distance_m for c in candidates)}
+        w = ctx.weights
+        scored = []
+        for c in candidates:
+            terms = score_terms(c, ctx, maxima)
+            score = (w.sem * terms["sem"] + w.vis * terms["vis"] + w.prom * terms["prom"] - w.dist * terms["dist"]
+                     - w.repeat * terms["repeat"] - w.diversity * terms.get("diversity", 0.0))
+            scored.append((score, c, terms))
+        scored.sort(key=lambda s: (-s[0], s[1].id))
+        out, chosen = [], False
+        for score, c, terms in scored:
+            skip = self._skip_reason(c, ctx)
+            if skip is None and not chosen:
+                chosen = True
+                reason = (f"{c.label}: in scope, seen in {c.support} frames, {c.distance_m:.1f} m away"
+                          + (", not yet documented" if not c.attempts else f", retry {c.attempts}"))
+                out.append(Ranked(c.id, round(score, 4), tuple((k, round(v, 4)) for k, v in terms.items()), True,
+                                  reason))
+            else:
+                out.append(Ranked(c.id, round(score, 4), tuple((k, round(v, 4)) for k, v in terms.items()), False,
+                                  skip or "ranked lower"))
+        return out
+
+    def _skip_reason(self, c: CandidateInfo, ctx: RankContext) -> str | None:
+        if c.done:
+            return "already documented by a completed trace"
+        if c.label not in ctx.task.categories:
+            return "outside the task scope"
+        if c.failures >= self.max_retries:
+            return f"failed {c.failures} times; left to self-verification"
+        if c.support <= 1 and c.confidence < 0.35:
+            return "weak evidence: a single low-confidence detection"
+        return None
+
+    # capture policy ------------------------------------------------------------------------
+    def capture_policy(self, label: str, reachable: dict[str, bool]) -> CapturePolicy:
+        sides = tuple(a for a in ANGLES if reachable.get(a))
+        if len(sides) == 4:
+            return CapturePolicy(ANGLES, 4, "free-standing: all four sides reachable")
+        blocked = [a for a in ANGLES if not reachable.get(a)]
+        if not sides:
+            return CapturePolicy((), 0, "no side reachable")
+        return CapturePolicy(sides, min(2, len(sides)),
+                             f"wall-adjacent: {', '.join(blocked)} not reachable, {min(2, len(sides))} views suffice")
+
+    # evidence recording --------------------------------------------------------------------
+    def record(self, label: str, evidence: dict) -> str:
+        parts = [f"{label} documented for observable-regression checks"]
+        if evidence.get("support"):
+            parts.append(f"detected in {evidence['support']} frames (best confidence {evidence.get('confidence', 0):.2f})")
+        if evidence.get("group"):
+            parts.append(f"part of the {evidence['group']}")
+        if evidence.get("views"):
+            parts.append(f"views {', '.join(evidence['views'])} captured")
+        if evidence.get("missing"):
+            parts.append(f"missing {', '.join(evidence['missing'])}")
+        return "; ".join(parts)
+
+    # self-verification ---------------------------------------------------------------------
+    def verify(self, review: TraceReview) -> VerifyDecision:
+        if review.failure == "budget_exhausted" or review.budget_left <= 0:
+            return VerifyDecision(False, "", "budget exhausted")
+        if review.attempts >= self.max_retries:
+            return VerifyDecision(False, "", f"gave up after {review.attempts} attempts")
+        if not review.missing_angles and review.failure not in ("target_lost", "path_failure", "no_confirmation"):
+            return VerifyDecision(False, "", "nothing missing")
+        open_sides = [a for a in review.missing_angles if a not in review.blocked_angles]
+        if open_sides:
+            return VerifyDecision(True, open_sides[0], f"{open_sides[0]} view missing and not known to be blocked")
+        if review.missing_angles:
+            side = review.missing_angles[0]
+            return VerifyDecision(True, side, f"{side} blocked on the first orbit: try the other way round")
+        return VerifyDecision(True, "front", f"{review.failure.replace('_', ' ')}: rescan and approach again")

@@ -1,0 +1,95 @@
+"""Inputs and outputs of the decision hooks. Frozen, typed, unit-bearing."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+__all__ = ["Task", "CandidateInfo", "RankContext", "Ranked", "CapturePolicy", "TraceReview", "VerifyDecision",
+           "ScoreWeights"]
+
+
+@dataclass(frozen=True)
+class ScoreWeights:
+    """The paper's ranking weights (Table: 0.40, 0.25, 0.15, 0.10, 0.10) plus a diversity weight."""
+
+    sem: float = 0.40
+    vis: float = 0.25
+    prom: float = 0.15
+    dist: float = 0.10
+    repeat: float = 0.10
+    diversity: float = 0.10  # complete mode only: discourages picking the same category again and again
+
+    def as_tuple(self) -> tuple[float, float, float, float, float]:
+        return (self.sem, self.vis, self.prom, self.dist, self.repeat)
+
+
+@dataclass(frozen=True)
+class Task:
+    """What the tester was asked to do, as the task-interpretation hook understood it."""
+
+    mode: str  # complete | target
+    query: str
+    categories: tuple[str, ...]  # detectable categories in scope (all of them in complete mode)
+    grouped: bool = True
+    groups: tuple[tuple[str, tuple[str, ...]], ...] = ()  # functional groups: (name, (anchor, members...))
+    risk_notes: str = ""
+
+
+@dataclass(frozen=True)
+class CandidateInfo:
+    """What the planner knows about a candidate object (from perception, never from ground truth)."""
+
+    id: str
+    label: str
+    distance_m: float
+    support: int  # frames in which it was detected
+    prominence: float  # largest box area ratio
+    confidence: float
+    attempts: int = 0  # how often it was selected before
+    failures: int = 0  # how often that failed
+    done: bool = False  # a completed trace already documents it
+
+
+@dataclass(frozen=True)
+class RankContext:
+    task: Task
+    scan_frames: int  # frames in the scans the candidates were seen in (vis = support / scan_frames)
+    completed_labels: tuple[str, ...] = ()  # categories of completed traces so far, in order
+    weights: ScoreWeights = field(default_factory=ScoreWeights)
+
+
+@dataclass(frozen=True)
+class Ranked:
+    candidate: str
+    score: float
+    terms: tuple[tuple[str, float], ...]  # normalised terms, e.g. (("sem", 1.0), ("vis", 0.5), ...)
+    selected: bool
+    reason: str  # why it was chosen, or why it is skipped
+
+
+@dataclass(frozen=True)
+class CapturePolicy:
+    angles: tuple[str, ...]  # the views to capture
+    required: int  # 4 free-standing, 2 wall-adjacent
+    reason: str
+
+
+@dataclass(frozen=True)
+class TraceReview:
+    """What self-verification looks at for one trace."""
+
+    trace: str
+    label: str
+    status: str
+    missing_angles: tuple[str, ...]
+    blocked_angles: tuple[str, ...]
+    failure: str  # the failure kind, or ""
+    attempts: int
+    budget_left: int  # steps
+
+
+@dataclass(frozen=True)
+class VerifyDecision:
+    retry: bool
+    side: str  # front | left | back | right, or "" when not retrying
+    reason: str
