@@ -1,0 +1,194 @@
+"""What the tester has learned about where it can walk: a local occupancy map and a planner.
+
+The map starts empty (unknown = walkable) and learns only from what the tester experiences:
+cells it walked through are free, a refused move marks the cells just ahead as blocked, and a
+depth image (when the app offers one) marks the obstacles it shows and the free space in front
+of them. :meth:`LocalMap.plan` runs A* over it, keeping a clearance from known obstacles.
+"""
+
+from __future__ import annotations
+
+import heapq
+import math
+
+import numpy as np
+
+from ..app.types import Observation, Pose
+
+__all__ = ["LocalMap"]
+
+FREE, UNKNOWN, BLOCKED, WALKED = 0, 1, 2, 3  # FREE: seen free in depth; WALKED: the body has been there
+
+
+class LocalMap:
+    """A square occupancy grid centred on the start, ``size_m`` wide at ``res_m`` per cell."""
+
+    def __init__(self, origin: tuple[float, float], size_m: float = 120.0, res_m: float = 0.1,
+                 body_radius_m: float = 0.25, body_band_m: tuple[float, float] = (0.1, 1.7)) -> None:
+        self.res_m = res_m
+        self.n = int(size_m / res_m)
+        self.x0 = origin[0] - size_m / 2
+        self.z0 = origin[1] - size_m / 2
+        self.grid = np.full((self.n, self.n), UNKNOWN, np.uint8)
+        self.body_radius_m = body_radius_m
+        self.body_band_m = body_band_m
+
+    # coordinates ----------------------------------------------------------------------------
+    def cell(self, x: float, z: float) -> tuple[int, int]:
+        return int((z - self.z0) / self.res_m), int((x - self.x0) / self.res_m)
+
+    def centre(self, r: int, c: int) -> tuple[float, float]:
+        return self.x0 + (c + 0.5) * self.res_m, self.z0 + (r + 0.5) * self.res_m
+
+    def _inside(self, r: int, c: int) -> bool:
+        return 0 <= r < self.n and 0 <= c < self.n
+
+    def state(self, x: float, z: float) -> int:
+        r, c = self.cell(x, z)
+        return int(self.grid[r, c]) if self._inside(r, c) else BLOCKED
+
+    # learning -------------------------------------------------------------------------------
+    def mark_free(self, a: tuple[float, float], b: tuple[float, float]) -> None:
+        """The body moved from ``a`` to ``b``: that strip is walkable."""
+        for x, z in _samples(a, b, self.res_m / 2):
+            r, c = self.cell(x, z)
+            if self._inside(r, c):
+                self.grid[r, c] = WALKED
+
+    def mark_blocked(self, pose: Pose, heading_xz: tuple[float, float], move_m: float) -> None:
+        """A move of ``move_m`` along ``heading_xz`` was refused: something stands just ahead."""
+        dx, dz = heading_xz
+        reach = move_m + self.body_radius_m
+        start = self.body_radius_m + 0.05
+        for x, z in _samples((pose.x_m + dx * start, pose.z_m + dz * start),
+                             (pose.x_m + dx * reach, pose.z_m + dz * reach), self.res_m / 2):
+            r, c = self.cell(x, z)
+            if self._inside(r, c) and self.grid[r, c] != WALKED:  # a bump outranks what depth suggested
+                self.grid[r, c] = BLOCKED
+
+    def integrate_depth(self, obs: Observation, rows: int = 9, cols: int = 64, max_m: float = 8.0) -> None:
+        """Mark obstacles seen in the depth image within the body's height band, and the free
+        floor in front of them (image rows from a little above the centre to the bottom)."""
+        if obs.depth_m is None:
+            return
+        from ..perception.tracking import pixel_ray
+
+        w, h = obs.size
+        pose = obs.pose
+        vs = np.linspace(h * 0.35, h * 0.95, rows).astype(int)
+        us = np.linspace(0, w - 1, cols).astype(int)
+        corners = [pixel_ray(pose, u, v, w, h, obs.hfov_deg) for v, u in ((vs[0], us[0]), (vs[0], us[-1]),
+                                                                           (vs[-1], us[0]))]
+        # rays are affine in (u, v): interpolate instead of one call per pixel
+        fu = (us - us[0]) / max(us[-1] - us[0], 1)
+        fv = (vs - vs[0]) / max(vs[-1] - vs[0], 1)
+        rays = (corners[0][None, None, :] + fu[None, :, None] * (corners[1] - corners[0])[None, None, :]
+                + fv[:, None, None] * (corners[2] - corners[0])[None, None, :])
+        d = obs.depth_m[vs[:, None], us[None, :]].astype(np.float64)
+        end = np.where(np.isfinite(d), np.minimum(d, max_m), max_m)
+        origin = np.array([pose.x_m, pose.y_m, pose.z_m])
+        t = np.linspace(0.0, 0.95, 24)[None, None, :, None]
+        free = origin + rays[:, :, None, :] * (end[:, :, None, None] * t)
+        r = ((free[..., 2] - self.z0) / self.res_m).astype(int).ravel()
+        c = ((free[..., 0] - self.x0) / self.res_m).astype(int).ravel()
+        ok = (r >= 0) & (r < self.n) & (c >= 0) & (c < self.n)
+        cells = self.grid[r[ok], c[ok]]
+        self.grid[r[ok], c[ok]] = np.where(cells == UNKNOWN, FREE, cells)
+        hit = origin + rays * end[..., None]
+        lo, hi = self.body_band_m
+        solid = np.isfinite(d) & (d <= max_m) & (hit[..., 1] >= lo) & (hit[..., 1] <= hi)
+        r = ((hit[..., 2][solid] - self.z0) / self.res_m).astype(int)
+        c = ((hit[..., 0][solid] - self.x0) / self.res_m).astype(int)
+        ok = (r >= 0) & (r < self.n) & (c >= 0) & (c < self.n)
+        cells = self.grid[r[ok], c[ok]]
+        self.grid[r[ok], c[ok]] = np.where(cells == WALKED, WALKED, BLOCKED)
+
+    # planning -------------------------------------------------------------------------------
+    def clearance_cost(self) -> np.ndarray:
+        """Per-cell traversal cost: impassable within the body radius of a known obstacle."""
+        import cv2
+
+        blocked = (self.grid == BLOCKED).astype(np.uint8)
+        k = max(1, int(math.ceil(self.body_radius_m / self.res_m)))
+        kernel = cv2.getStructuringElement(cv2.MORPH_ELLIPSE, (2 * k + 1, 2 * k + 1))
+        hard = cv2.dilate(blocked, kernel).astype(bool)
+        soft = cv2.dilate(blocked, cv2.getStructuringElement(cv2.MORPH_ELLIPSE, (4 * k + 1, 4 * k + 1))).astype(bool)
+        cost = np.where(self.grid == UNKNOWN, 1.5, 1.0).astype(np.float32)
+        cost[soft] += 2.0
+        cost[hard] = np.inf
+        return cost
+
+    def plan(self, start: tuple[float, float], goal: tuple[float, float], goal_radius_m: float = 0.0,
+             max_expansions: int = 200_000) -> list[tuple[float, float]] | None:
+        """A* from ``start`` to within ``goal_radius_m`` of ``goal``; waypoints every few cells."""
+        cost = self.clearance_cost()
+        sr, sc = self.cell(*start)
+        gr, gc = self.cell(*goal)
+        # the body is where it is: let it leave a zone it is already inside (at a price)
+        k = int(math.ceil((self.body_radius_m + 0.1) / self.res_m))
+        near = cost[max(sr - k, 0):sr + k + 1, max(sc - k, 0):sc + k + 1]
+        near[~np.isfinite(near) & (self.grid[max(sr - k, 0):sr + k + 1, max(sc - k, 0):sc + k + 1] != BLOCKED)] = 8.0
+        cost[sr, sc] = min(cost[sr, sc], 1.0)
+        radius = goal_radius_m / self.res_m
+        steps = [(-1, 0, 1.0), (1, 0, 1.0), (0, -1, 1.0), (0, 1, 1.0),
+                 (-1, -1, 1.414), (-1, 1, 1.414), (1, -1, 1.414), (1, 1, 1.414)]
+        openq = [(0.0, 0.0, sr, sc)]
+        came: dict[tuple[int, int], tuple[int, int]] = {}
+        best = {(sr, sc): 0.0}
+        end = None
+        expansions = 0
+        while openq and expansions < max_expansions:
+            _, g, r, c = heapq.heappop(openq)
+            if g > best.get((r, c), math.inf):
+                continue
+            expansions += 1
+            if math.hypot(r - gr, c - gc) <= max(radius, 0.5):
+                end = (r, c)
+                break
+            for dr, dc, step in steps:
+                nr, nc = r + dr, c + dc
+                if not self._inside(nr, nc) or not math.isfinite(cost[nr, nc]):
+                    continue
+                ng = g + step * cost[nr, nc]
+                if ng < best.get((nr, nc), math.inf):
+                    best[(nr, nc)] = ng
+                    came[(nr, nc)] = (r, c)
+                    heapq.heappush(openq, (ng + math.hypot(nr - gr, nc - gc), ng, nr, nc))
+        if end is None:
+            return None
+        cells = [end]
+        while cells[-1] != (sr, sc):
+            cells.append(came[cells[-1]])
+        cells.reverse()
+        return _simplify([self.centre(r, c) for r, c in cells], self)
+
+
+def _samples(a: tuple[float, float], b: tuple[float, float], step: float):
+    n = max(1, int(math.ceil(math.dist(a, b) / step)))
+    for i in range(n + 1):
+        yield a[0] + (b[0] - a[0]) * i / n, a[1] + (b[1] - a[1]) * i / n
+
+
+def _simplify(points: list[tuple[float, float]], grid: LocalMap) -> list[tuple[float, float]]:
+    """Drop waypoints while the straight line between the kept ones stays on passable cells."""
+    if len(points) <= 2:
+        return points[1:] if len(points) == 2 else points
+    cost = grid.clearance_cost()
+
+    def clear(a, b) -> bool:
+        for x, z in _samples(a, b, grid.res_m / 2):
+            r, c = grid.cell(x, z)
+            if not grid._inside(r, c) or not math.isfinite(cost[r, c]):
+                return False
+        return True
+
+    out, anchor = [], points[0]
+    i = 1
+    while i < len(points):
+        j = i
+        while j + 1 < len(points) and clear(anchor, points[j + 1]):
+            j += 1
+        out.append(points[j])
+        anchor = points[j]
+        i = j + 1
+    return out

@@ -1,0 +1,124 @@
+"""Deterministic motion through an :class:`~exploreai.app.App`: turning, walking, path following.
+
+The :class:`Driver` owns the current observation, counts steps against a budget, records every
+pose as a waypoint tagged with its phase (far / near / orbit / return), and keeps the tester's
+:class:`~exploreai.explore.mapping.LocalMap` up to date from what each move did.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+from ..app import Action, App, Observation
+from ..ekb.records import Waypoint
+from ..errors import ExploreAIError
+from .mapping import LocalMap
+
+__all__ = ["BudgetExhausted", "Driver", "heading_to", "angle_diff"]
+
+
+class BudgetExhausted(ExploreAIError):
+    """The run's step budget is spent."""
+
+
+def heading_to(x0: float, z0: float, x1: float, z1: float) -> float:
+    """Compass heading (degrees) from one ground point to another."""
+    return math.degrees(math.atan2(x1 - x0, z1 - z0)) % 360
+
+
+def angle_diff(a: float, b: float) -> float:
+    """Signed smallest rotation from heading ``a`` to heading ``b`` (degrees, + turns right)."""
+    return (b - a + 180.0) % 360.0 - 180.0
+
+
+@dataclass
+class Driver:
+    app: App
+    obs: Observation
+    map: LocalMap
+    max_steps: int = 10_000
+    step_m: float = 0.3
+    steps: int = 0
+    waypoints: list[Waypoint] = field(default_factory=list)
+
+    @classmethod
+    def start(cls, app: App, seed: int | None = None, **kw) -> "Driver":
+        obs = app.reset(seed=seed)
+        driver = cls(app, obs, LocalMap(obs.pose.xz), **kw)
+        driver.map.integrate_depth(obs)
+        return driver
+
+    @property
+    def pose(self):
+        return self.obs.pose
+
+    @property
+    def budget_left(self) -> int:
+        return self.max_steps - self.steps
+
+    def act(self, action: Action, phase: str) -> Observation:
+        """One input; the map learns from it; raises :class:`BudgetExhausted` when none are left."""
+        if self.steps >= self.max_steps:
+            raise BudgetExhausted(f"step budget of {self.max_steps} inputs is spent")
+        before = self.obs.pose
+        obs = self.app.act(action)
+        self.steps += 1
+        moving = action.control.value.startswith(("move", "strafe"))
+        if moving:
+            heading = _motion_heading(before.yaw_deg, action)
+            if obs.blocked:
+                self.map.mark_blocked(before, heading, action.amount)
+            else:
+                self.map.mark_free(before.xz, obs.pose.xz)
+        self.map.integrate_depth(obs)
+        self.obs = obs
+        self.waypoints.append(Waypoint(obs.pose.x_m, obs.pose.z_m, obs.pose.yaw_deg, phase, self.steps))
+        return obs
+
+    def face(self, yaw_deg: float, phase: str) -> Observation:
+        turn = angle_diff(self.pose.yaw_deg, yaw_deg)
+        return self.act(Action.turn(turn), phase) if abs(turn) > 0.5 else self.obs
+
+    def face_point(self, x: float, z: float, phase: str) -> Observation:
+        return self.face(heading_to(self.pose.x_m, self.pose.z_m, x, z), phase)
+
+    def pitch_to(self, pitch_deg: float, phase: str) -> Observation:
+        delta = pitch_deg - self.pose.pitch_deg
+        return self.act(Action.look(delta), phase) if abs(delta) > 0.5 else self.obs
+
+    def go_to(self, x: float, z: float, within_m: float, phase: str, max_replans: int = 12) -> str:
+        """Walk until within ``within_m`` of ``(x, z)``, replanning around what blocks the way.
+
+        Returns ``reached``, ``blocked`` (no known way) or ``failed`` (kept bumping).
+        """
+        for _ in range(max_replans):
+            if math.dist(self.pose.xz, (x, z)) <= within_m:
+                return "reached"
+            path = self.map.plan(self.pose.xz, (x, z), goal_radius_m=within_m)
+            if path is None:
+                return "blocked"
+            if self._follow(path, (x, z), within_m, phase):
+                return "reached"
+        return "reached" if math.dist(self.pose.xz, (x, z)) <= within_m else "failed"
+
+    def _follow(self, path: list[tuple[float, float]], goal: tuple[float, float], within_m: float, phase: str) -> bool:
+        """Follow waypoints; False as soon as a move is refused (the caller replans)."""
+        for wx, wz in path:
+            while math.dist(self.pose.xz, (wx, wz)) > 0.05:
+                if math.dist(self.pose.xz, goal) <= within_m:
+                    return True
+                self.face_point(wx, wz, phase)
+                dist = min(self.step_m, math.dist(self.pose.xz, (wx, wz)))
+                obs = self.act(Action.forward(dist), phase)
+                if obs.blocked:
+                    if dist > 0.1:  # find out how far is free before replanning
+                        self.act(Action.forward(dist / 2), phase)
+                    return False
+        return math.dist(self.pose.xz, goal) <= within_m
+
+
+def _motion_heading(yaw_deg: float, action: Action) -> tuple[float, float]:
+    offset = {"move_forward": 0.0, "move_back": 180.0, "strafe_right": 90.0, "strafe_left": -90.0}[action.control.value]
+    a = math.radians(yaw_deg + offset)
+    return (math.sin(a), math.cos(a))

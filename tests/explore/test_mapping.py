@@ -1,0 +1,51 @@
+"""The tester's own walkability map: learned from blocked moves and depth, planned over with A*."""
+
+import math
+
+import pytest
+
+from exploreai.app import Action, Pose, make
+from exploreai.explore.mapping import BLOCKED, FREE, WALKED, LocalMap
+
+
+def test_planning_around_a_wall_learned_from_bumps():
+    m = LocalMap((0.0, 0.0), size_m=20)
+    # a wall along x = 2 from z = -3 to z = 3, learned by bumping into it heading east
+    for z in [i * 0.2 for i in range(-15, 16)]:
+        m.mark_blocked(Pose(1.5, 1.6, z, 90.0), (1.0, 0.0), 0.3)
+    path = m.plan((0.0, 0.0), (4.0, 0.0))
+    assert path is not None and math.dist(path[-1], (4.0, 0.0)) < 0.2
+    # it goes round the end of the wall, never through it
+    assert max(abs(z) for _, z in path) > 3.0
+    for (ax, az), (bx, bz) in zip([(0.0, 0.0)] + path, path):
+        if (ax - 2) * (bx - 2) < 0:  # crosses x = 2
+            assert abs(az + (bz - az) * (2 - ax) / (bx - ax)) > 3.0
+
+
+def test_no_path_when_enclosed():
+    m = LocalMap((0.0, 0.0), size_m=10)
+    for a in range(0, 360, 5):
+        h = (math.sin(math.radians(a)), math.cos(math.radians(a)))
+        m.mark_blocked(Pose(0.0, 1.6, 0.0, a), h, 0.5)
+    assert m.plan((0.0, 0.0), (3.0, 3.0)) is None
+
+
+def test_walked_cells_stay_walkable_and_a_bump_outranks_depth():
+    m = LocalMap((0.0, 0.0), size_m=10)
+    m.mark_free((0.0, 0.0), (1.0, 0.0))
+    assert m.state(0.5, 0.0) == WALKED
+    m.mark_blocked(Pose(0.0, 1.6, 0.0, 90.0), (1.0, 0.0), 0.3)
+    assert m.state(0.45, 0.0) == WALKED  # it walked there: a later bump does not undo that
+    m.grid[m.cell(1.45, 0.0)] = FREE  # depth thought it free
+    m.mark_blocked(Pose(1.0, 1.6, 0.0, 90.0), (1.0, 0.0), 0.3)
+    assert m.state(1.45, 0.0) == BLOCKED
+
+
+def test_depth_marks_walls_and_floor():
+    with make("world:living-room", depth=True, width=160, height=90) as app:
+        obs = app.reset()
+        obs = app.act(Action.turn(180))  # the south wall is 0.8 m behind the spawn (3.5, 0.8)
+        m = LocalMap(obs.pose.xz, size_m=20)
+        m.integrate_depth(obs)
+    assert m.state(3.5, 0.05) == BLOCKED or m.state(3.5, 0.1) == BLOCKED
+    assert m.state(3.5, 0.5) == FREE

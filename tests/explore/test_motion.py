@@ -1,0 +1,33 @@
+"""Walking through the black box: reaching a point behind furniture by learning from bumps."""
+
+import math
+
+import pytest
+
+from exploreai.app import make
+from exploreai.explore.motion import BudgetExhausted, Driver, angle_diff, heading_to
+
+
+def test_angles():
+    assert heading_to(0, 0, 1, 0) == pytest.approx(90)
+    assert angle_diff(350, 10) == pytest.approx(20) and angle_diff(10, 350) == pytest.approx(-20)
+
+
+@pytest.mark.parametrize("depth", [False, True])
+def test_go_round_the_sofa(depth):
+    # living-room: spawn (3.5, 0.8) facing the back of the sofa (2.5..4.5 x 1.77..2.63); the coffee table is beyond
+    with make("world:living-room", width=96, height=54, depth=depth) as app:
+        driver = Driver.start(app)
+        outcome = driver.go_to(3.5, 3.05, within_m=0.3, phase="far")
+        assert outcome == "reached", driver.pose
+        assert math.dist(driver.pose.xz, (3.5, 3.05)) <= 0.3
+        assert {w.phase for w in driver.waypoints} == {"far"}
+        assert driver.steps < 120
+
+
+def test_budget_is_enforced():
+    with make("world:living-room", width=32, height=18) as app:
+        driver = Driver.start(app, max_steps=3)
+        with pytest.raises(BudgetExhausted):
+            driver.go_to(3.5, 3.05, within_m=0.3, phase="far")
+        assert driver.steps == 3
