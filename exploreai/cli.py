@@ -231,8 +231,11 @@ def _print_table(rows: list[dict], columns: list[str] | None = None) -> None:
 
     columns = columns or (list(rows[0]) if rows else [])
     table = Table(*columns)
+    import pandas as pd
+
     for row in rows:
-        table.add_row(*("" if row[c] is None else str(row[c]) for c in columns))
+        table.add_row(*("" if row[c] is None or row[c] is pd.NA or (isinstance(row[c], float) and row[c] != row[c])
+                        else str(row[c]) for c in columns))
     Console(width=200).print(table)
     typer.echo(f"{len(rows)} rows")
 

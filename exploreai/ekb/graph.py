@@ -96,7 +96,7 @@ class KnowledgeBase:
                              (s, EKB.tSeconds, float(scan.t_s))]
         for f in scan.frames:
             fi = self._iri("frame", f.id)
-            out += [(s, EKB.hasFrame, fi), (fi, RDF.type, EKB.Frame), (fi, EKB.path, f.path), (fi, EKB.x, f.x_m),
+            out += [(s, EKB.hasFrame, fi), (fi, RDF.type, EKB.Frame), (fi, EKB.imagePath, f.path), (fi, EKB.x, f.x_m),
                     (fi, EKB.y, f.y_m), (fi, EKB.z, f.z_m), (fi, EKB.yaw, f.yaw_deg), (fi, EKB.pitch, f.pitch_deg),
                     (fi, EKB.step, f.step), (fi, EKB.tSeconds, float(f.t_s))]
         for d in scan.detections:

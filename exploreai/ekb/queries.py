@@ -62,7 +62,7 @@ SELECT ?trace_id ?category (COALESCE(?final, ?first) AS ?status) ?views_required
   ?t ekb:expects ?e ; ekb:traceId ?trace_id ; ekb:category ?category ; ekb:status ?first .
   ?e ekb:required ?views_required ; ekb:expectedAngles ?expected .
   OPTIONAL { ?t ekb:finalStatus ?final }
-  OPTIONAL { ?t ekb:confirmedAngle ?a }
+  OPTIONAL { ?t ekb:confirmedAngle ?a . ?e ekb:expectedAngle ?a }
   {filter}
 } GROUP BY ?t ?trace_id ?category ?first ?final ?views_required ?expected
   HAVING (COUNT(DISTINCT ?a) < ?views_required) ORDER BY ?trace_id""", ("category",), _missing_angles),
@@ -121,7 +121,7 @@ def _filter(preset: Preset, params: dict) -> str:
 def _frame(result) -> pd.DataFrame:
     names = [str(v) for v in result.vars]
     rows = [[None if v is None else v.toPython() for v in row] for row in result]
-    return pd.DataFrame(rows, columns=names)
+    return _typed(pd.DataFrame(rows, columns=names))
 
 
 _XSD = "http://www.w3.org/2001/XMLSchema#"
@@ -155,7 +155,12 @@ def _ox_select(store, query: str) -> pd.DataFrame:
             else:
                 row.append(term.value)
         rows.append(row)
-    return pd.DataFrame(rows, columns=names)
+    return _typed(pd.DataFrame(rows, columns=names))
+
+
+def _typed(df: pd.DataFrame) -> pd.DataFrame:
+    """Nullable dtypes: integer columns stay integers and missing values are <NA>, not NaN."""
+    return df.convert_dtypes() if len(df) else df
 
 
 def run_preset(graph: Graph, name: str, **params) -> pd.DataFrame:

@@ -123,17 +123,7 @@ def load_manifest(path: str | Path, verify: bool = True) -> Manifest:
         raise ManifestError(src, "format", f"must be {MANIFEST_FORMAT!r} (got {data.get('format')!r})")
     targets = []
     for i, t in enumerate(data.get("targets") or []):
-        try:
-            targets.append(ManifestTarget(
-                id=str(t["id"]), category=str(t["category"]), asset=str(t.get("asset", "")),
-                position=tuple(float(v) for v in t["position"]), size=tuple(float(v) for v in t.get("size", (0, 0, 0))),
-                views=tuple(t["views"]), required=int(t["required"]), reason=str(t.get("reason", "")),
-                group=t.get("group")))
-        except (KeyError, TypeError, ValueError) as exc:
-            raise ManifestError(src, f"targets[{i}]", f"malformed target ({type(exc).__name__}: {exc})") from None
-        if targets[-1].required > len(targets[-1].views) or targets[-1].required < 1:
-            raise ManifestError(src, f"targets[{i}].required", f"must be 1..{len(targets[-1].views)} "
-                                                               f"(got {targets[-1].required})")
+        targets.append(_target(src, f"targets[{i}]", t))
     manifest = Manifest(scene=str(data.get("scene", "")), version=str(data.get("version", "base")),
                         targets=tuple(targets), excluded=tuple(data.get("excluded") or ()),
                         status=str(data.get("status", "draft")), scene_sha256=str(data.get("scene_sha256", "")),
@@ -145,6 +135,34 @@ def load_manifest(path: str | Path, verify: bool = True) -> Manifest:
             raise ManifestError(src, "checksum", f"does not match the content ({manifest.checksum or 'none'} != "
                                                  f"{expected}): edited after freezing? re-review and re-freeze")
     return manifest
+
+
+def _target(src: str, path: str, t) -> ManifestTarget:
+    """One target, every field checked."""
+    if not isinstance(t, dict):
+        raise ManifestError(src, path, f"must be a mapping (got {t!r})")
+    for key in ("id", "category", "position", "views", "required"):
+        if key not in t:
+            raise ManifestError(src, f"{path}.{key}", "is required")
+
+    def vec(key: str, default=None) -> tuple[float, float, float]:
+        v = t.get(key, default)
+        if not isinstance(v, (list, tuple)) or len(v) != 3 or not all(
+                isinstance(x, (int, float)) and not isinstance(x, bool) for x in v):
+            raise ManifestError(src, f"{path}.{key}", f"must be 3 numbers (got {v!r})")
+        return tuple(float(x) for x in v)
+
+    views = t["views"]
+    if not isinstance(views, list) or not views or len(set(views)) != len(views) or \
+            not all(v in SIDE_OFFSETS_DEG for v in views):
+        raise ManifestError(src, f"{path}.views", f"must be a list of distinct angles from "
+                                                  f"{', '.join(SIDE_OFFSETS_DEG)} (got {views!r})")
+    required = t["required"]
+    if isinstance(required, bool) or not isinstance(required, int) or not 1 <= required <= len(views):
+        raise ManifestError(src, f"{path}.required", f"must be an integer 1..{len(views)} (got {required!r})")
+    return ManifestTarget(id=str(t["id"]), category=str(t["category"]), asset=str(t.get("asset", "")),
+                          position=vec("position"), size=vec("size", [0, 0, 0]), views=tuple(views),
+                          required=required, reason=str(t.get("reason", "")), group=t.get("group"))
 
 
 def manifests_dir() -> Path:

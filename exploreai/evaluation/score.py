@@ -20,7 +20,7 @@ import numpy as np
 from ..ekb.artifact import EKB
 from .manifest import Manifest
 
-__all__ = ["Observation", "TargetScore", "Score", "observations", "match", "score"]
+__all__ = ["Observation", "TargetScore", "Score", "observations", "match", "score", "check_manifest_fits"]
 
 _TRACES = """PREFIX ekb: <urn:exploreai:ekb:>
 SELECT ?t ?trace_id ?category ?x ?z ?status ?parent ?outcome ?returned ?phases ?angles
@@ -146,8 +146,24 @@ def match(manifest: Manifest, obs: list[Observation]) -> dict[str, tuple[Observa
     return {targets[i].id: (obs[j], float(cost[i, j])) for i, j in zip(rows, cols) if cost[i, j] < big}
 
 
-def score(ekb: EKB, manifest: Manifest) -> Score:
+def check_manifest_fits(ekb: EKB, manifest: Manifest) -> None:
+    """Refuse drafts and manifests of another scene or version than the run explored."""
+    from ..errors import ManifestError
+
+    run = ekb.run
+    if manifest.status != "frozen":
+        raise ManifestError(manifest.source, "status", f"is {manifest.status!r}: only frozen manifests score runs "
+                                                       "(review the draft, then `exploreai manifest freeze`)")
+    scene, version = run.get("scene"), run.get("sceneVersion", "base")
+    if (manifest.scene, manifest.version) != (scene, version):
+        ref = scene if version == "base" else f"{scene}@{version}"
+        raise ManifestError(manifest.source, "scene", f"describes {manifest.ref!r} but the run explored {ref!r}")
+
+
+def score(ekb: EKB, manifest: Manifest, check: bool = True) -> Score:
     """Score a run. Target-exploration runs count only the query-relevant targets."""
+    if check:
+        check_manifest_fits(ekb, manifest)
     run = ekb.run
     mode = run.get("taskMode", "complete")
     targets = manifest.targets

@@ -248,6 +248,8 @@ def validate_layout(spec: SceneSpec) -> OccupancyGrid:
     for i, a in enumerate(blocking):
         for b in blocking[i + 1:]:
             if _overlap(rects[a.id], rects[b.id]):
+                if objs[a.id].field_path.startswith("changes") and not objs[b.id].field_path.startswith("changes"):
+                    a, b = b, a  # blame the object a change just placed
                 raise fail(b.id, "position", f"{b.id} overlaps {a.id}", [round(b.x_m, 3), round(b.z_m, 3)])
     pieces = [(p, _piece_rect(p)) for p in wall_pieces(spec) if p.y0_m < 1.0]
     for pl in blocking:
@@ -288,18 +290,23 @@ def push_to_wall(base: SceneSpec, objects: list[ObjectSpec], obj: ObjectSpec, si
     segments = [((x0, z0), (x1, z0), 0.0), ((x1, z0), (x1, z1), 0.0), ((x1, z1), (x0, z1), 0.0),
                 ((x0, z1), (x0, z0), 0.0)]
     segments += [(p.a, p.b, p.thickness_m) for p in wall_pieces(base) if p.y0_m < 1.0]
-    best = math.inf
     ox, oz = obj.position
-    for (ax, az), (bx, bz), thick in segments:
-        # ray (ox, oz) + t (dx, dz) against segment a + u (b - a)
-        ex, ez = bx - ax, bz - az
-        den = dx * ez - dz * ex
-        if abs(den) < 1e-9:
-            continue
-        t = ((ax - ox) * ez - (az - oz) * ex) / den
-        u = ((ax - ox) * dz - (az - oz) * dx) / den
-        if t > 0 and -1e-9 <= u <= 1 + 1e-9:
-            best = min(best, t - thick / 2)
+    # rays from points across the object's width (its back edge), so a door gap does not let it through
+    px, pz = -dz, dx
+    across = float(((fp - np.float64([pl.x_m, pl.z_m])) @ np.float64([px, pz])).max())
+    best = math.inf
+    for k in np.linspace(-1.0, 1.0, 9):
+        sx, sz = ox + px * across * k, oz + pz * across * k
+        for (ax, az), (bx, bz), thick in segments:
+            # ray (sx, sz) + t (dx, dz) against segment a + u (b - a)
+            ex, ez = bx - ax, bz - az
+            den = dx * ez - dz * ex
+            if abs(den) < 1e-9:
+                continue
+            t = ((ax - sx) * ez - (az - sz) * ex) / den
+            u = ((ax - sx) * dz - (az - sz) * dx) / den
+            if t > 0 and -1e-9 <= u <= 1 + 1e-9:
+                best = min(best, t - thick / 2)
     if not math.isfinite(best):
         raise SceneSpecError(source, f"{path}.side", f"no wall to the {side} of {obj.id}", side)
     shift = best - half - 0.02

@@ -142,7 +142,7 @@ def scene_ref_path(ref: str) -> Path:
         return Path(ref)
     name, _, version = ref.partition("@")
     folder = _scenes_root() / name
-    path = folder / f"{version or name}.yaml"
+    path = folder / f"{name if version in ('', 'base') else version}.yaml"
     if not folder.is_dir() or not path.exists():
         known = ", ".join(builtin_scenes())
         what = f"scene {name!r}" if not folder.is_dir() else f"version {version!r} of scene {name!r}"
@@ -351,13 +351,13 @@ class _Parser:
         base_path = base_ref
         if base_ref.endswith((".yaml", ".yml")) and not Path(base_ref).is_absolute():
             base_path = str(Path(self.source).parent / base_ref)
-        key = str(Path(scene_ref_path(base_path)).resolve()) if base_path else base_ref
-        if key in seen or key == str(Path(self.source).resolve()):
-            raise self.fail("base", "derived specs form a cycle", base_ref)
         try:
+            key = str(Path(scene_ref_path(base_path)).resolve())
+            if key in seen or key == str(Path(self.source).resolve()):
+                raise self.fail("base", "derived specs form a cycle", base_ref)
             base = load_spec_seen(base_path, seen + (str(Path(self.source).resolve()),))
         except SceneSpecError as exc:
-            if exc.file == base_path or exc.file == base_ref:
+            if exc.file in (base_path, base_ref, str(Path(base_path))):
                 raise self.fail("base", exc.problem, base_ref) from None
             raise
         version = self.word(data.get("version"), "version") if "version" in data else Path(self.source).stem
@@ -395,14 +395,17 @@ class _Parser:
                         changed = True
             return [o for o in objects if o.id not in gone]
         if kind == "add":
-            obj = self.obj(arg, cpath)
+            obj = self.obj(arg, cpath)  # field_path = the change, so layout errors point at it
             if obj.id in by_id:
                 raise self.fail(f"{cpath}.id", "an object with this id already exists", obj.id)
             return objects + [obj]
         if kind == "block":
             arg = self.mapping(arg, cpath)
             self.known(arg, {"id", "at", "yaw", "variant"}, cpath)
-            oid = arg.get("id", f"block_{len([o for o in objects if o.category == 'barrier']) + 1}")
+            n = 1
+            while f"block_{n}" in by_id:
+                n += 1
+            oid = arg.get("id", f"block_{n}")
             obj = self.obj({"id": oid, "category": "barrier", "variant": arg.get("variant", "crates"),
                             "position": arg.get("at"), "yaw": arg.get("yaw", 0)}, cpath)
             return objects + [obj]
@@ -412,8 +415,12 @@ class _Parser:
         if kind == "swap":
             self.known(arg, {"object", "variant", "category"}, cpath)
             category = arg.get("category", obj.category)
-            new = self.obj({"id": obj.id, "category": category, "variant": arg.get("variant"),
-                            "position": list(obj.position), "yaw": obj.yaw_deg}, cpath)
+            if "variant" not in arg and "category" not in arg:
+                raise self.fail(cpath, "give a 'variant' (and optionally a 'category')", arg)
+            fields = {"id": obj.id, "category": category, "position": list(obj.position), "yaw": obj.yaw_deg}
+            if "variant" in arg:
+                fields["variant"] = arg["variant"]
+            new = self.obj(fields, cpath)
             obj = dataclasses.replace(obj, category=new.category, variant=new.variant)
         elif kind == "move":
             self.known(arg, {"object", "to", "by"}, cpath)
@@ -438,11 +445,13 @@ class _Parser:
             side = arg.get("side")
             if side not in SIDES:
                 raise self.fail(f"{cpath}.side", f"must be one of: {', '.join(SIDES)}", side)
+            if obj.on is not None:
+                raise self.fail(f"{cpath}.object", "stands on another object; push its support instead", obj.id)
             from .layout import push_to_wall  # geometry lives in layout
 
             obj = push_to_wall(base, objects, obj, side, self.source, cpath)
         out = list(objects)
-        out[idx] = obj
+        out[idx] = dataclasses.replace(obj, field_path=cpath)
         return out
 
 

@@ -90,3 +90,15 @@ def test_networkx_view(ekb):
 
     around = neighbourhood(g, sofa, radius=1)
     assert sofa in around and len(around) >= 8
+
+
+def test_lost_views_counts_only_expected_angles():
+    from exploreai.ekb import KnowledgeBase
+    from exploreai.ekb.records import ExpectedViews, ObjectTrace, RunInfo, View
+
+    kb = KnowledgeBase(RunInfo("r", "world:x", "x"))
+    views = (View("front", 0.0, 1.0, True), View("back", 180.0, 2.0, True))
+    kb.add_trace(ObjectTrace("t", "shelf", (0.0, 0.0, 0.0), "partial", views=views,
+                             expected=ExpectedViews(("back", "left"), 2, "wall")))
+    rows = EKB.from_kb(kb).preset("lost-views")
+    assert list(rows["trace_id"]) == ["t"] and rows["views_confirmed"][0] == 1 and rows["missing"][0] == "left"

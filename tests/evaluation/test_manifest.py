@@ -49,7 +49,7 @@ def test_freeze_round_trip(tmp_path):
 @pytest.mark.parametrize("content, field", [
     ("format: nope\n", "format"),
     ("format: [unclosed\n", "yaml (line 2)"),
-    ("format: exploreai-manifest/1\ntargets:\n  - {id: a}\n", "targets[0]"),
+    ("format: exploreai-manifest/1\ntargets:\n  - {id: a}\n", "targets[0].category"),
 ])
 def test_malformed_manifests_name_file_and_field(tmp_path, content, field):
     path = tmp_path / "bad.yaml"
@@ -62,3 +62,22 @@ def test_malformed_manifests_name_file_and_field(tmp_path, content, field):
 def test_missing_manifest(tmp_path):
     with pytest.raises(ManifestError, match="does not exist"):
         load_manifest(tmp_path / "none.yaml")
+
+
+@pytest.mark.parametrize("edit, field", [
+    (lambda t: t.update(position=[3.5, 2.2]), "targets[0].position"),
+    (lambda t: t.update(views="front,right"), "targets[0].views"),
+    (lambda t: t.update(views=["front", "up"]), "targets[0].views"),
+    (lambda t: t.update(required=5), "targets[0].required"),
+])
+def test_targets_are_checked_field_by_field(tmp_path, edit, field):
+    import yaml
+
+    data = yaml.safe_load(manifest_path("parking").read_text())
+    edit(data["targets"][0])
+    data["status"] = "draft"
+    path = tmp_path / "m.yaml"
+    path.write_text(yaml.safe_dump(data))
+    with pytest.raises(ManifestError) as err:
+        load_manifest(path)
+    assert err.value.field == field

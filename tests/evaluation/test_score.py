@@ -67,3 +67,14 @@ def test_score_cli_json_and_detail(tmp_path):
     out = subprocess.run([sys.executable, "-m", "exploreai", "score", str(folder), "--detail"], capture_output=True,
                          text=True)
     assert out.returncode == 0 and "armchair_east" in out.stdout and "object 0.600" in out.stdout
+
+
+def test_scoring_refuses_drafts_and_other_scenes(tmp_path):
+    from exploreai.errors import ManifestError
+    from exploreai.evaluation import draft_manifest
+
+    ekb = EKB.from_kb(living_room_fixture())
+    with pytest.raises(ManifestError, match="describes 'bar' but the run explored 'living-room'"):
+        score(ekb, load_manifest(manifest_path("bar")))
+    with pytest.raises(ManifestError, match="only frozen manifests"):
+        score(ekb, draft_manifest("living-room"))

@@ -169,3 +169,65 @@ def test_missing_file_and_builtin():
 def test_parse_spec_from_text():
     spec = parse_spec(ROOM)
     assert spec.source == "<memory>" and len(spec.objects) == 3
+
+
+TWO_ROOMS = """\
+name: two-rooms
+bounds: [0, 0, 6, 6]
+walls:
+  - {path: [[0, 0], [6, 0], [6, 6], [0, 6], [0, 0]]}
+  - {path: [[0, 3], [6, 3]], doors: [{at: 3.0, width: 1.2}]}
+spawn: {position: [1, 1]}
+objects:
+  - {id: sofa, category: sofa, variant: classic, position: [3, 4.5]}
+  - {id: table, category: table, variant: square, position: [1.5, 5]}
+  - {id: bottle, category: bottle, on: {object: table}}
+"""
+
+
+def test_push_to_wall_stops_at_the_first_wall_even_across_a_door(tmp_path):
+    write(tmp_path, TWO_ROOMS, "base.yaml")
+    spec = load_spec(write(tmp_path, "base: base.yaml\nchanges:\n  - push_to_wall: {object: sofa, side: south}\n",
+                           "v.yaml"))
+    # the inner wall's north face is at z = 3.075; the sofa (yaw 0 -> turned to face north) keeps 2 cm
+    z = spec.object("sofa").position[1]
+    assert 3.3 < z < 3.8
+
+
+def test_change_errors_point_at_the_change(tmp_path):
+    write(tmp_path, TWO_ROOMS, "base.yaml")
+    cases = [
+        ("  - move: {object: sofa, to: [1.5, 5]}\n", "changes[0].move.position", "overlaps"),
+        ("  - push_to_wall: {object: bottle, side: north}\n", "changes[0].push_to_wall.object", "support"),
+        ("  - swap: {object: sofa}\n", "changes[0].swap", "variant"),
+    ]
+    for i, (change, field, word) in enumerate(cases):
+        path = write(tmp_path, "base: base.yaml\nchanges:\n" + change, f"c{i}.yaml")
+        with pytest.raises(SceneSpecError) as err:
+            load_world(str(path))
+        assert err.value.field == field and word in str(err.value) and err.value.file == str(path)
+
+
+def test_swap_to_another_category_takes_its_first_variant(tmp_path):
+    write(tmp_path, TWO_ROOMS, "base.yaml")
+    spec = load_spec(write(tmp_path, "base: base.yaml\nchanges:\n  - swap: {object: sofa, category: bench}\n", "s.yaml"))
+    assert (spec.object("sofa").category, spec.object("sofa").variant) == ("bench", "park")
+
+
+def test_block_ids_do_not_collide(tmp_path):
+    write(tmp_path, TWO_ROOMS, "base.yaml")
+    text = ("base: base.yaml\nchanges:\n  - block: {at: [4.5, 1]}\n  - block: {at: [1.5, 2]}\n  - remove: block_1\n"
+            "  - block: {at: [4.5, 1]}\n")
+    ids = [o.id for o in load_spec(write(tmp_path, text, "b.yaml")).objects if o.category == "barrier"]
+    assert sorted(ids) == ["block_1", "block_2"]
+
+
+def test_unknown_base_names_the_file_and_base(tmp_path):
+    path = write(tmp_path, "base: nosuchscene\n", "d.yaml")
+    with pytest.raises(SceneSpecError) as err:
+        load_spec(path)
+    assert err.value.file == str(path) and err.value.field == "base"
+
+
+def test_base_version_alias():
+    assert load_spec("bar@base").ref == "bar"
