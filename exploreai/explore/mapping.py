@@ -129,7 +129,7 @@ class LocalMap:
         near = cost[max(sr - k, 0):sr + k + 1, max(sc - k, 0):sc + k + 1]
         near[~np.isfinite(near) & (self.grid[max(sr - k, 0):sr + k + 1, max(sc - k, 0):sc + k + 1] != BLOCKED)] = 8.0
         cost[sr, sc] = min(cost[sr, sc], 1.0)
-        radius = goal_radius_m / self.res_m
+        reach_m = max(goal_radius_m - 0.75 * self.res_m, 0.75 * self.res_m)  # a cell centre safely inside
         steps = [(-1, 0, 1.0), (1, 0, 1.0), (0, -1, 1.0), (0, 1, 1.0),
                  (-1, -1, 1.414), (-1, 1, 1.414), (1, -1, 1.414), (1, 1, 1.414)]
         openq = [(0.0, 0.0, sr, sc)]
@@ -142,7 +142,7 @@ class LocalMap:
             if g > best.get((r, c), math.inf):
                 continue
             expansions += 1
-            if math.hypot(r - gr, c - gc) <= max(radius, 0.5):
+            if math.dist(self.centre(r, c), goal) <= reach_m:
                 end = (r, c)
                 break
             for dr, dc, step in steps:

@@ -14,15 +14,16 @@ def test_angles():
 
 
 @pytest.mark.parametrize("depth", [False, True])
-def test_go_round_the_sofa(depth):
-    # living-room: spawn (3.5, 0.8) facing the back of the sofa (2.5..4.5 x 1.77..2.63); the coffee table is beyond
+@pytest.mark.parametrize("goal", [(2.2, 4.9), (3.5, 4.9), (6.3, 3.0)])
+def test_go_round_the_furniture(depth, goal):
+    # living-room: spawn (3.5, 0.8) facing the back of the sofa (2.5..4.5 x 1.77..2.63); every goal is behind it
     with make("world:living-room", width=96, height=54, depth=depth) as app:
         driver = Driver.start(app)
-        outcome = driver.go_to(3.5, 3.05, within_m=0.3, phase="far")
+        outcome = driver.go_to(*goal, within_m=0.3, phase="far")
         assert outcome == "reached", driver.pose
-        assert math.dist(driver.pose.xz, (3.5, 3.05)) <= 0.3
+        assert math.dist(driver.pose.xz, goal) <= 0.3
         assert {w.phase for w in driver.waypoints} == {"far"}
-        assert driver.steps < 120
+        assert driver.steps < 150
 
 
 def test_budget_is_enforced():

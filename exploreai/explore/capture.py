@@ -1,0 +1,158 @@
+"""Near-view control and multi-view capture: centre the target, orbit it, save the views.
+
+Angles are relative to the side the target was approached from: ``front`` is where the
+tester stood when capture began, ``right`` a quarter turn clockwise around the target seen from
+above (compass bearing + 90° from the target), then ``back`` and ``left``. The orbit has 36 steps
+(10° each) at an adaptive radius; when a step is blocked it tries a tighter and a wider circle,
+and if the way stays blocked it goes back and tries the other way round for the sides it missed.
+Afterwards the orbit path is reversed back to where capture began.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Callable
+
+from ..app import Action, Observation
+from ..ekb.records import View, Waypoint
+from ..perception import Detection, Detector
+from .motion import Driver, angle_diff, heading_to
+
+__all__ = ["Target", "CaptureResult", "centre_on", "orbit_capture", "SIDES"]
+
+SIDES = {"front": 0.0, "right": 90.0, "back": 180.0, "left": 270.0}
+ViewSink = Callable[[str, Observation, Detection | None], tuple[str, str, tuple[float, ...]]]
+
+
+@dataclass(frozen=True)
+class Target:
+    label: str
+    x_m: float
+    z_m: float
+    width_m: float = 0.5
+    height_m: float = 0.8  # centre height used to aim the camera
+
+
+@dataclass
+class CaptureResult:
+    views: list[View] = field(default_factory=list)
+    reached: dict[str, bool] = field(default_factory=dict)  # side -> an orbit position there was reached
+    waypoints: list[Waypoint] = field(default_factory=list)
+    blocked_steps: int = 0
+
+
+def _match(dets: list[Detection], label: str, obs: Observation) -> Detection | None:
+    """The detection of ``label`` nearest the image centre (the target once it is centred)."""
+    w, h = obs.size
+    same = [d for d in dets if d.label == label]
+    if not same:
+        return None
+    return min(same, key=lambda d: math.hypot(d.centre[0] - w / 2, d.centre[1] - h / 2))
+
+
+def centre_on(driver: Driver, detector: Detector, target: Target, phase: str = "near", tolerance_px: float = 0.06,
+              max_steps: int = 6) -> Detection | None:
+    """Turn and tilt until the target's box centre is within ``tolerance_px`` × width of the image centre."""
+    driver.face_point(target.x_m, target.z_m, phase)
+    _aim_pitch(driver, target, phase)
+    det = None
+    for _ in range(max_steps):
+        obs = driver.obs
+        det = _match(detector.detect(obs), target.label, obs)
+        if det is None:
+            return None
+        w, h = obs.size
+        err_u = det.centre[0] - w / 2
+        err_v = det.centre[1] - h / 2
+        if abs(err_u) <= tolerance_px * w and abs(err_v) <= tolerance_px * w:
+            return det
+        t = math.tan(math.radians(obs.hfov_deg) / 2)
+        yaw = math.degrees(math.atan(err_u / (w / 2) * t))
+        pitch = -math.degrees(math.atan(err_v / (w / 2) * t))
+        if abs(yaw) > 0.5:
+            driver.act(Action.turn(yaw), phase)
+        if abs(pitch) > 0.5:
+            driver.act(Action.look(pitch), phase)
+    return det
+
+
+def _aim_pitch(driver: Driver, target: Target, phase: str) -> None:
+    dist = max(0.3, math.dist(driver.pose.xz, (target.x_m, target.z_m)))
+    pitch = math.degrees(math.atan2(target.height_m - driver.pose.y_m, dist))
+    driver.pitch_to(max(-45.0, min(30.0, pitch)), phase)
+
+
+def _side_of(bearing0: float, bearing: float) -> str | None:
+    """The side (within ±20°) that a bearing from the target lies on, relative to the front bearing."""
+    for side, offset in SIDES.items():
+        if abs(angle_diff((bearing0 + offset) % 360, bearing)) <= 20.0:
+            return side
+    return None
+
+
+def orbit_capture(driver: Driver, detector: Detector, target: Target, sink: ViewSink,
+                  wanted: tuple[str, ...] = tuple(SIDES), steps: int = 36, radius_m: float | None = None) -> CaptureResult:
+    """Orbit the target and capture the ``wanted`` sides; see the module docstring."""
+    result = CaptureResult()
+    start = driver.pose.xz
+    bearing0 = heading_to(target.x_m, target.z_m, *start)
+    dist = math.dist(start, (target.x_m, target.z_m))
+    base_r = radius_m or min(max(dist, 0.75 + target.width_m / 2), 2.5 + target.width_m / 2)
+    done: set[str] = set()
+    first_wp = len(driver.waypoints)
+
+    def capture_here(side: str) -> None:
+        det = centre_on(driver, detector, target, phase="orbit")
+        obs = driver.obs
+        crop_path, frame_path, signature = sink(side, obs, det)
+        result.views.append(View(side, obs.pose.yaw_deg, float(driver.steps), det is not None,
+                                 det.confidence if det else 0.0, crop_path, frame_path, signature))
+        done.add(side)
+
+    if "front" in wanted:
+        result.reached["front"] = True
+        capture_here("front")
+    for direction in (1.0, -1.0):  # clockwise first, then the other way round for what was missed
+        missing = [s for s in wanted if s not in done]
+        if not missing:
+            break
+        if direction < 0:  # back to the start of the orbit before trying the other way
+            driver.go_to(*start, within_m=0.2, phase="orbit")
+        r = base_r
+        for k in range(1, steps):
+            theta = (bearing0 + direction * 10.0 * k) % 360
+            side = _side_of(bearing0, theta)
+            if not _step_to(driver, target, theta, r, result):
+                # adaptive radius: a tighter circle, then a wider one
+                for factor in (0.8, 1.3):
+                    if _step_to(driver, target, theta, r * factor, result):
+                        r = r * factor
+                        break
+                else:
+                    break  # this way round is blocked
+            if side is not None and side not in done and abs(angle_diff(theta, (bearing0 + SIDES[side]) % 360)) < 5:
+                result.reached[side] = True
+                if side in wanted:
+                    capture_here(side)
+            if all(s in done for s in wanted):
+                break
+    for side in SIDES:
+        result.reached.setdefault(side, False)
+    result.waypoints = driver.waypoints[first_wp:]
+    return result
+
+
+def _step_to(driver: Driver, target: Target, theta: float, r: float, result: CaptureResult) -> bool:
+    """Move to the orbit point at bearing ``theta`` and radius ``r`` from the target, facing it."""
+    a = math.radians(theta)
+    px, pz = target.x_m + r * math.sin(a), target.z_m + r * math.cos(a)
+    chord = math.dist(driver.pose.xz, (px, pz))
+    if chord > 1e-3:
+        driver.face_point(px, pz, "orbit")
+        obs = driver.act(Action.forward(min(chord, 2.0)), "orbit")
+        if obs.blocked:
+            result.blocked_steps += 1
+            return False
+    driver.face_point(target.x_m, target.z_m, "orbit")
+    return True

@@ -1,0 +1,45 @@
+"""Orbit capture through the black box (perfect boxes from the oracle isolate the motion logic)."""
+
+import math
+
+from exploreai.app import make
+from exploreai.evaluation.oracle_detector import OracleDetector
+from exploreai.explore.capture import Target, centre_on, orbit_capture
+from exploreai.explore.motion import Driver
+from exploreai.oracle import oracle_for
+from exploreai.perception import signature
+from exploreai.perception.signature import crop
+
+
+def sink(side, obs, det):
+    sig = tuple(float(v) for v in signature(crop(obs.rgb, det.box))) if det else ()
+    return f"views/{side}.jpg", f"frames/{side}.jpg", sig
+
+
+def test_four_views_of_a_free_standing_table():
+    with make("world:living-room", width=320, height=180) as app:
+        detector = OracleDetector(oracle_for(app))
+        driver = Driver.start(app)
+        assert driver.go_to(3.5, 4.9, within_m=0.25, phase="far") == "reached"
+        table = Target("table", 3.5, 3.8, width_m=1.0, height_m=0.75)
+        det = centre_on(driver, detector, table)
+        assert det is not None and det.label == "table"
+        result = orbit_capture(driver, detector, table, sink)
+    confirmed = {v.angle for v in result.views if v.confirmed}
+    assert confirmed == {"front", "right", "back", "left"}
+    assert all(len(v.signature) == 56 for v in result.views)
+    assert {w.phase for w in result.waypoints} == {"orbit", "near"} or {w.phase for w in result.waypoints} == {"orbit"}
+
+
+def test_a_shelf_against_the_wall_gives_its_reachable_sides():
+    with make("world:living-room", width=320, height=180) as app:
+        detector = OracleDetector(oracle_for(app))
+        driver = Driver.start(app)
+        # the bookcase stands against the west wall at (0.3, 1.6), facing east
+        assert driver.go_to(1.6, 1.3, within_m=0.25, phase="far") == "reached"
+        shelf = Target("shelf", 0.3, 1.6, width_m=1.0, height_m=1.0)
+        centre_on(driver, detector, shelf)
+        result = orbit_capture(driver, detector, shelf, sink)
+    assert result.reached["front"] and not result.reached["back"]  # the wall is behind it
+    assert sum(v.confirmed for v in result.views) >= 2
+    assert result.blocked_steps > 0
