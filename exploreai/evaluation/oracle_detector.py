@@ -8,7 +8,7 @@ from __future__ import annotations
 from ..app.types import Observation
 from ..oracle.world import WorldOracle
 from ..perception.types import Detection
-from ..training.dataset import frame_boxes
+from ..training.dataset import DETECTOR_CLASSES, frame_boxes
 
 __all__ = ["OracleDetector"]
 
@@ -17,6 +17,7 @@ class OracleDetector:
     """Boxes of the visible pixels of every detectable object, confidence 1 (ablation only)."""
 
     name = "oracle (upper bound)"
+    classes = DETECTOR_CLASSES
 
     def __init__(self, oracle: WorldOracle) -> None:
         self.oracle = oracle

@@ -1,0 +1,263 @@
+"""ConstructEKB and RecoverMissingTrace (the paper's Algorithms 1 and 2) — a first, ungrouped version.
+
+``Explorer(app, detector, brain, config).steps()`` yields an :class:`Event` after every decision
+so a notebook can pause and look; ``run()`` drives it to the end. Status: the loop, ranking,
+approach, orbit capture, reverse return, rescans and the recovery pass work end to end on the
+embedded world; grouped mode, the 5 FPS video and the CLI are the next steps (issue 5).
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass, field, replace
+from pathlib import Path
+from typing import Iterator
+
+from ..app import Action, App
+from ..brain import Brain, CandidateInfo, RankContext, ScoreWeights, TraceReview, ablate
+from ..ekb import (CoveragePoint, DetectionRec, ExpectedViews, Failure, FrameRec, KnowledgeBase, NavigationPath,
+                   ObjectTrace, Recovery, RunInfo, RunWriter, Scan, SelectedTarget, Skip)
+from ..ekb.records import View, Waypoint
+from ..perception import Detector, Tracker, signature
+from ..perception.signature import crop
+from ..perception.tracking import HEIGHT_PRIOR_M, Candidate
+from .capture import SIDES, Target, centre_on, orbit_capture
+from .motion import BudgetExhausted, Driver
+
+__all__ = ["ExploreConfig", "Event", "Explorer"]
+
+
+@dataclass(frozen=True)
+class ExploreConfig:
+    query: str = ""  # "" = complete exploration; otherwise the target query ("inspect cars")
+    max_scan_cycles: int = 30
+    step_budget: int = 6000
+    sweep_steps: int = 12
+    orbit_steps: int = 36
+    approach_margin_m: float = 0.9  # approach radius beyond the target's half width
+    seed: int = 0
+    weights: ScoreWeights = field(default_factory=ScoreWeights)
+    ablate: str | None = None
+    run_id: str = "run"
+
+
+@dataclass(frozen=True)
+class Event:
+    kind: str  # sweep | select | skip | approach | capture | trace | return | recover | done
+    detail: dict
+
+
+class Explorer:
+    """One exploration run; writes an EKB run folder when ``out`` is given."""
+
+    def __init__(self, app: App, detector: Detector, brain: Brain, config: ExploreConfig = ExploreConfig(),
+                 out: str | Path | None = None) -> None:
+        self.app, self.detector, self.config = app, detector, config
+        self.brain = ablate(brain, config.ablate)
+        self.out = Path(out) if out is not None else None
+        self.kb: KnowledgeBase | None = None
+
+    # ---------------------------------------------------------------- helpers
+    def _sink(self, trace_id: str):
+        def save(side, obs, det):
+            sig = tuple(float(v) for v in signature(crop(obs.rgb, det.box))) if det else ()
+            crop_path, frame_path = f"views/{trace_id}_{side}.jpg", f"views/{trace_id}_{side}_frame.jpg"
+            if self.out is not None:
+                from ..media import write_png
+
+                if det is not None:
+                    write_png(self.out / crop_path.replace(".jpg", ".png"), crop(obs.rgb, det.box))
+                write_png(self.out / frame_path.replace(".jpg", ".png"), obs.rgb)
+                crop_path, frame_path = crop_path.replace(".jpg", ".png"), frame_path.replace(".jpg", ".png")
+            return (crop_path if det else ""), frame_path, sig
+        return save
+
+    def _sweep(self, driver: Driver, tracker: Tracker, cycle: int) -> Scan:
+        frames, dets = [], []
+        for k in range(self.config.sweep_steps):
+            obs = driver.obs
+            found = self.detector.detect(obs)
+            fid = f"s{cycle}f{k}"
+            for i, d in enumerate(found):
+                self._det_ids[(tracker.frames, d.label, d.box)] = (f"{fid}d{i}", f"s{cycle}")
+            tracker.update(obs, found)
+            path = f"scans/{fid}.png"
+            if self.out is not None:
+                from ..media import write_png
+
+                write_png(self.out / path, obs.rgb)
+            p = obs.pose
+            frames.append(FrameRec(fid, path, p.x_m, p.y_m, p.z_m, p.yaw_deg, p.pitch_deg, driver.steps,
+                                   time.perf_counter() - self._t0))
+            dets += [DetectionRec(f"{fid}d{i}", fid, d.label, d.confidence, d.box) for i, d in enumerate(found)]
+            driver.act(Action.turn(360.0 / self.config.sweep_steps), "scan")
+        return Scan(f"s{cycle}", cycle, tuple(frames), tuple(dets), time.perf_counter() - self._t0)
+
+    # ---------------------------------------------------------------- the loop
+    def steps(self) -> Iterator[Event]:
+        cfg = self.config
+        self._t0 = time.perf_counter()
+        self._det_ids: dict[tuple, tuple[str, str]] = {}
+        known = tuple(getattr(self.detector, "classes", ()))
+        task = self.brain.interpret(cfg.query, known)
+        info = getattr(self.app, "info", None)
+        kb = self.kb = KnowledgeBase(RunInfo(
+            cfg.run_id, info.app_id if info else "app", (info.app_id.split(":", 1)[-1].split("@")[0] if info else ""),
+            (info.app_id.split("@", 1)[1] if info and "@" in info.app_id else "base"), task.mode, task.query,
+            task.categories, False, self.brain.name, detector=getattr(self.detector, "name", ""),
+            score_weights=cfg.weights.as_tuple(), max_scan_cycles=cfg.max_scan_cycles, step_budget=cfg.step_budget,
+            seed=cfg.seed, started_at=time.strftime("%Y-%m-%dT%H:%M:%S"), risk_notes=task.risk_notes))
+        writer = RunWriter(self.out) if self.out is not None else None
+        driver = Driver.start(self.app, seed=cfg.seed, max_steps=cfg.step_budget)
+        tracker = Tracker()
+        home = driver.pose
+        attempts: dict[str, int] = {}
+        failures: dict[str, int] = {}
+        skipped: set[tuple[str, str]] = set()
+        documented: list[tuple[str, float, float]] = []
+        completed_labels: list[str] = []
+        scans = [self._sweep(driver, tracker, 0)]
+        kb.add_scan(scans[-1])
+        yield Event("sweep", {"cycle": 0, "candidates": len(tracker.candidates)})
+        cycle = 0
+        try:
+            while cycle < cfg.max_scan_cycles:
+                infos = [self._info(c, driver, attempts, failures, documented) for c in tracker.candidates]
+                ranked = self.brain.rank(infos, RankContext(task, cfg.sweep_steps * len(scans),
+                                                            tuple(completed_labels), cfg.weights))
+                for r in ranked:
+                    label = next(i.label for i in infos if i.id == r.candidate)
+                    if not r.selected and r.reason != "ranked lower" and (r.candidate, r.reason) not in skipped:
+                        skipped.add((r.candidate, r.reason))
+                        kb.add_skip(Skip(f"k{len(skipped)}", r.candidate, label, r.reason, cycle))
+                chosen = next((r for r in ranked if r.selected), None)
+                if chosen is None:
+                    break
+                cand = next(c for c in tracker.candidates if c.id == chosen.candidate)
+                yield Event("select", {"candidate": cand.id, "label": cand.label, "score": chosen.score,
+                                       "reason": chosen.reason, "terms": dict(chosen.terms)})
+                attempts[cand.id] = attempts.get(cand.id, 0) + 1
+                trace = self._document(driver, cand, chosen, scans, cycle)
+                kb.add_trace(trace)
+                if trace.status == "completed":
+                    documented.append((cand.label, cand.position[0], cand.position[2]))
+                    completed_labels.append(cand.label)
+                else:
+                    failures[cand.id] = failures.get(cand.id, 0) + 1
+                yield Event("trace", {"trace": trace.id, "status": trace.status,
+                                      "views": [v.angle for v in trace.views if v.confirmed]})
+                driver.go_to(*home.xz, within_m=0.3, phase="return")
+                yield Event("return", {"pose": driver.pose})
+                cycle += 1
+                scans.append(self._sweep(driver, tracker, cycle))
+                kb.add_scan(scans[-1])
+                kb.add_coverage(CoveragePoint(driver.steps, time.perf_counter() - self._t0, len(kb.traces),
+                                              sum(t.status == "completed" for t in kb.traces.values()),
+                                              sum(len(t.views) for t in kb.traces.values()), driver.steps))
+                if writer is not None:
+                    writer.checkpoint(kb)
+                yield Event("sweep", {"cycle": cycle, "candidates": len(tracker.candidates)})
+            yield from self._recover(driver)
+        except BudgetExhausted:
+            yield Event("budget", {"steps": driver.steps})
+        kb.finish(time.strftime("%Y-%m-%dT%H:%M:%S"), time.perf_counter() - self._t0)
+        if writer is not None:
+            writer.checkpoint(kb)
+        yield Event("done", {"traces": len(kb.traces), "steps": driver.steps})
+
+    def run(self) -> KnowledgeBase:
+        for _ in self.steps():
+            pass
+        return self.kb
+
+    # ---------------------------------------------------------------- one target
+    def _info(self, c: Candidate, driver: Driver, attempts, failures, documented) -> CandidateInfo:
+        done = any(label == c.label and math.hypot(x - c.position[0], z - c.position[2]) < 0.8
+                   for label, x, z in documented)
+        return CandidateInfo(c.id, c.label, math.dist(driver.pose.xz, (c.position[0], c.position[2])),
+                             len(c.frames), c.prominence, c.confidence, attempts.get(c.id, 0),
+                             failures.get(c.id, 0), done)
+
+    def _document(self, driver: Driver, cand: Candidate, chosen, scans: list[Scan], cycle: int) -> ObjectTrace:
+        cfg = self.config
+        width = max(cand.width_m, 0.3)
+        target = Target(cand.label, cand.position[0], cand.position[2], width,
+                        HEIGHT_PRIOR_M.get(cand.label, 0.8) / 2 + (cand.position[1] if cand.method == "depth" else 0))
+        first_wp = len(driver.waypoints)
+        radius = width / 2 + cfg.approach_margin_m
+        # approach point: on the line from the target towards where we stand
+        dx, dz = driver.pose.x_m - target.x_m, driver.pose.z_m - target.z_m
+        n = math.hypot(dx, dz) or 1.0
+        goal = (target.x_m + dx / n * radius, target.z_m + dz / n * radius)
+        outcome = driver.go_to(*goal, within_m=0.4, phase="far")
+        failures: list[Failure] = []
+        views: list[View] = []
+        reached = {s: False for s in SIDES}
+        if outcome == "reached":
+            det = centre_on(driver, self.detector, target, phase="near")
+            if det is None:
+                failures.append(Failure("target_lost", "no detection of the target after the approach", driver.steps))
+            else:
+                result = orbit_capture(driver, self.detector, target, self._sink(cand.id), steps=cfg.orbit_steps)
+                views, reached = result.views, result.reached
+                back = [w for w in reversed(result.waypoints)]
+                for w in back[1:]:  # reverse the orbit path before returning
+                    driver.go_to(w.x_m, w.z_m, within_m=0.2, phase="return", max_replans=2)
+        else:
+            failures.append(Failure("path_failure" if outcome == "failed" else "blocked",
+                                    f"could not reach {goal[0]:.1f},{goal[1]:.1f}", driver.steps))
+        policy = self.brain.capture_policy(cand.label, reached)
+        confirmed = {v.angle for v in views if v.confirmed} & set(policy.angles)
+        complete = policy.required > 0 and len(confirmed) >= policy.required
+        status = "completed" if complete else ("partial" if views else "failed")
+        if views and not complete:
+            missing = [a for a in policy.angles if a not in confirmed]
+            failures.append(Failure("missing_view", f"missing {', '.join(missing)}", driver.steps))
+        rationale = self.brain.record(cand.label, {"support": len(cand.frames), "confidence": cand.confidence,
+                                                   "views": sorted(confirmed)})
+        wps = tuple(driver.waypoints[first_wp:])
+        support = [self._det_ids[k] for k in ((s.frame, s.detection.label, s.detection.box) for s in cand.sightings)
+                   if k in self._det_ids]
+        return ObjectTrace(
+            f"t{len(self.kb.traces):03d}-{cand.id}", cand.label, cand.position, status, (width, 0.0, width),
+            detections=tuple(dict.fromkeys(ids[0] for ids in support)), scans=tuple(dict.fromkeys(ids[1] for ids in support)),
+            selected=SelectedTarget(chosen.reason, chosen.score, cycle,
+                                                                                     chosen.terms),
+            path=NavigationPath(wps, outcome if outcome != "reached" or views else "failed",
+                                returned=outcome == "reached"),
+            views=tuple(views), expected=ExpectedViews(policy.angles, policy.required, policy.reason),
+            failures=tuple(failures), rationale=rationale)
+
+    # ---------------------------------------------------------------- RecoverMissingTrace
+    def _recover(self, driver: Driver) -> Iterator[Event]:
+        kb = self.kb
+        for tid, trace in list(kb.traces.items()):
+            if trace.status == "completed":
+                continue
+            exp = trace.expected
+            confirmed = {v.angle for v in trace.views if v.confirmed}
+            missing = tuple(a for a in (exp.angles if exp else ()) if a not in confirmed)
+            review = TraceReview(tid, trace.category, trace.status, missing, (), trace.failures[0].kind
+                                 if trace.failures else "", 1, driver.budget_left)
+            decision = self.brain.verify(review)
+            if not decision.retry:
+                kb.add_recovery(tid, Recovery(False, "not_attempted", "", (), decision.reason))
+                yield Event("recover", {"trace": tid, "retry": False, "reason": decision.reason})
+                continue
+            target = Target(trace.category, trace.position[0], trace.position[2], max(trace.extent_m[0], 0.3))
+            # the alternate side: the missing side's bearing, measured from the first view's side
+            front_yaw = trace.views[0].yaw_deg if trace.views else 0.0
+            bearing = (front_yaw + 180.0 + SIDES.get(decision.side, 0.0)) % 360
+            r = target.width_m / 2 + self.config.approach_margin_m
+            goal = (target.x_m + r * math.sin(math.radians(bearing)), target.z_m + r * math.cos(math.radians(bearing)))
+            outcome = driver.go_to(*goal, within_m=0.4, phase="far")
+            added: list[View] = []
+            if outcome == "reached" and centre_on(driver, self.detector, target, phase="near") is not None:
+                result = orbit_capture(driver, self.detector, target, self._sink(tid + "_r"), wanted=("front",),
+                                       steps=self.config.orbit_steps)
+                added = [replace(v, angle=decision.side, recovered=True) for v in result.views if v.confirmed]
+            ok = bool(added) and len(confirmed | {decision.side}) >= (exp.required if exp else 1)
+            kb.add_recovery(tid, Recovery(True, "recovered" if ok else "unresolved", decision.side,
+                                          tuple(v.angle for v in added), decision.reason), tuple(added))
+            yield Event("recover", {"trace": tid, "retry": True, "side": decision.side, "recovered": ok})
