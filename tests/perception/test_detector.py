@@ -1,0 +1,41 @@
+"""The committed detector finds shelves, bottles, chairs and cars in fixed frames (IoU >= 0.5 with the oracle)."""
+
+import pytest
+
+from exploreai.app import Pose
+from exploreai.oracle import WorldOracle
+from exploreai.perception import YoloDetector, default_weights, iou
+from exploreai.training.dataset import frame_boxes
+from exploreai.world.app import load_world
+
+# (scene, pose, categories that must be found)
+FRAMES = [
+    ("bar", Pose(5.0, 1.6, 8.3, 0.0, -10.0), {"shelf", "bottle"}),
+    ("bar", Pose(4.75, 1.6, 0.6, 20.0, -8.0), {"chair"}),
+    ("parking", Pose(4.0, 1.6, 15.0, 90.0, 0.0), {"car"}),
+]
+
+
+@pytest.fixture(scope="module")
+def detector():
+    return YoloDetector(default_weights()).load()
+
+
+def test_weights_are_committed_with_a_model_card():
+    assert default_weights().exists()
+    card = (default_weights().parent / "MODEL_CARD.md").read_text()
+    assert "mAP50" in card and "seed" in card
+
+
+@pytest.mark.parametrize("scene, pose, wanted", FRAMES, ids=[f"{s}-{'-'.join(sorted(w))}" for s, _, w in FRAMES])
+def test_detector_finds_the_objects_in_view(detector, scene, pose, wanted):
+    oracle = WorldOracle(load_world(scene))
+    res = oracle.frame(pose)
+    truth = [b for b in frame_boxes(res.instance_ids, oracle) if b.area_ratio(640, 360) >= 0.002]
+    dets = detector.detect_frame(res.rgb)
+    for category in wanted:
+        boxes = [b for b in truth if b.category == category]
+        assert boxes, f"the fixed frame shows no {category} (fix the pose)"
+        hits = [b for b in boxes
+                if any(d.label == category and iou(d.box, (b.x0, b.y0, b.x1, b.y1)) >= 0.5 for d in dets)]
+        assert hits, f"no {category} found: {[(d.label, round(d.confidence, 2)) for d in dets]}"
