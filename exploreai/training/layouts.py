@@ -95,16 +95,17 @@ class _Placer:
         return None
 
 
+def _id_maker():
+    """Object ids ``<prefix>_<n>`` with one counter per layout."""
+    counter = iter(range(1, 1_000_000))
+    return lambda prefix: f"{prefix}_{next(counter)}"
+
+
 def _indoor(rng: random.Random, seed: int) -> SceneSpec:
     w, d = rng.uniform(6, 13), rng.uniform(5, 10)
     bounds = (0.0, 0.0, round(w, 2), round(d, 2))
     p = _Placer(rng, bounds, margin=0.1)
-    n = 0
-
-    def nid(prefix: str) -> str:
-        nonlocal n
-        n += 1
-        return f"{prefix}_{n}"
+    nid = _id_maker()
 
     for _ in range(rng.randint(0, 3)):  # shelves with bottles / books
         shelf = p.against_wall(nid("shelf"), "shelf")
@@ -168,12 +169,7 @@ def _outdoor(rng: random.Random, seed: int) -> SceneSpec:
     w, d = rng.uniform(30, 50), rng.uniform(25, 40)
     bounds = (0.0, 0.0, round(w, 2), round(d, 2))
     p = _Placer(rng, bounds, margin=1.0)
-    n = 0
-
-    def nid(prefix: str) -> str:
-        nonlocal n
-        n += 1
-        return f"{prefix}_{n}"
+    nid = _id_maker()
 
     areas = []
     if rng.random() < 0.7:
