@@ -17,7 +17,7 @@ import time
 from pathlib import Path
 
 import exploreai  # noqa: F401
-from exploreai.ekb import EKB, PRESETS, RunWriter, load
+from exploreai.ekb import PRESETS, RunWriter, load
 from exploreai.ekb.queries import run_preset
 from exploreai.ekb.synthetic import synthetic_kb
 

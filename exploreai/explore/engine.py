@@ -18,7 +18,7 @@ from ..app import Action, App
 from ..brain import Brain, CandidateInfo, RankContext, ScoreWeights, TraceReview, ablate
 from ..ekb import (CoveragePoint, DetectionRec, ExpectedViews, Failure, FrameRec, KnowledgeBase, NavigationPath,
                    ObjectTrace, Recovery, RunInfo, RunWriter, Scan, SelectedTarget, Skip)
-from ..ekb.records import View, Waypoint
+from ..ekb.records import View
 from ..perception import Detector, Tracker, signature
 from ..perception.signature import crop
 from ..perception.tracking import HEIGHT_PRIOR_M, Candidate

@@ -121,7 +121,8 @@ class LocalMap:
     def plan(self, start: tuple[float, float], goal: tuple[float, float], goal_radius_m: float = 0.0,
              max_expansions: int = 200_000) -> list[tuple[float, float]] | None:
         """A* from ``start`` to within ``goal_radius_m`` of ``goal``; waypoints every few cells."""
-        cost = self.clearance_cost()
+        base = self.clearance_cost()
+        cost = base.copy()  # A* gets an escape zone around the start; simplifying does not
         sr, sc = self.cell(*start)
         gr, gc = self.cell(*goal)
         # the body is where it is: let it leave a zone it is already inside (at a price)
@@ -160,7 +161,7 @@ class LocalMap:
         while cells[-1] != (sr, sc):
             cells.append(came[cells[-1]])
         cells.reverse()
-        return _simplify([self.centre(r, c) for r, c in cells], self)
+        return _simplify([self.centre(r, c) for r, c in cells], self, base)
 
 
 def _samples(a: tuple[float, float], b: tuple[float, float], step: float):
@@ -169,11 +170,10 @@ def _samples(a: tuple[float, float], b: tuple[float, float], step: float):
         yield a[0] + (b[0] - a[0]) * i / n, a[1] + (b[1] - a[1]) * i / n
 
 
-def _simplify(points: list[tuple[float, float]], grid: LocalMap) -> list[tuple[float, float]]:
-    """Drop waypoints while the straight line between the kept ones stays on passable cells."""
+def _simplify(points: list[tuple[float, float]], grid: LocalMap, cost: np.ndarray) -> list[tuple[float, float]]:
+    """Drop waypoints while the straight line between the kept ones stays on passable cells (of ``cost``)."""
     if len(points) <= 2:
         return points[1:] if len(points) == 2 else points
-    cost = grid.clearance_cost()
 
     def clear(a, b) -> bool:
         for x, z in _samples(a, b, grid.res_m / 2):

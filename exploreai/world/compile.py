@@ -7,7 +7,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .geometry import Part, box
+from .geometry import Part, box, transform
 from .layout import placements, wall_pieces, world_parts
 from .materials import MATERIALS, TEXTURES
 from .spec import SceneSpec
@@ -42,8 +42,6 @@ def _wall_part(piece) -> Part:
     length = math.dist(piece.a, piece.b)
     part = box((length + piece.thickness_m, piece.y1_m - piece.y0_m, piece.thickness_m), piece.material)
     yaw = math.degrees(math.atan2(bx - ax, bz - az)) - 90.0  # local +x runs along the wall
-    from .geometry import transform
-
     return transform(part, yaw, ((ax + bx) / 2, piece.y0_m, (az + bz) / 2))
 
 
