@@ -2,8 +2,9 @@
 
     python benchmarks/ekb_scale.py [--objects 10000] [--views 4] [--json]
 
-Prints build time, checkpoint (save) and load time, and each preset's latency on the
-pyoxigraph store next to rdflib's in-memory store for the same graph.
+Prints build time, checkpoint (save) and load time, each preset's latency on the
+pyoxigraph store next to rdflib's in-memory store for the same graph, and the time of the
+full per-trace listing (``EKB.traces()``, read from the run's DuckDB file).
 Goal (issue 3): every preset <= 100 ms on pyoxigraph.
 """
 
@@ -52,6 +53,8 @@ def main() -> None:
         t0 = time.perf_counter()
         ekb = load(Path(tmp) / "run")
         load_s = time.perf_counter() - t0
+        # the full per-trace listing is a DuckDB table read, not a SPARQL preset
+        listing_s, listing = timed(ekb.traces, args.repeats)
     rows = []
     memory = None
     if not args.skip_rdflib:
@@ -73,6 +76,7 @@ def main() -> None:
         rows.append(row)
     report = {"objects": args.objects, "views": views, "triples": triples, "build_s": round(build_s, 2),
               "save_s": round(save_s, 2), "load_s": round(load_s, 2), "presets": rows,
+              "traces_listing": {"rows": len(listing), "duckdb_ms": round(listing_s * 1000, 1)},
               "goal_met": all(r["pyoxigraph_ms"] <= 100 for r in rows)}
     if args.json:
         print(json.dumps(report, indent=2))
@@ -84,6 +88,7 @@ def main() -> None:
         mem = r.get("rdflib_memory_ms")
         mem_text = f"{mem:>17.1f}" if mem is not None else f"{'error':>17}  ({r.get('rdflib_error', 'skipped')})"
         print(f"{r['preset']:<18} {r['rows']:>6} {r['pyoxigraph_ms']:>14.1f} {mem_text}")
+    print(f"traces listing (DuckDB targets table): {len(listing)} rows in {listing_s * 1000:.1f} ms")
     print(f"goal (every preset <= 100 ms on pyoxigraph): {'met' if report['goal_met'] else 'NOT met'}")
 
 

@@ -77,7 +77,7 @@ def tour(
 ) -> None:
     """Walk a scripted tour (360° sweep, then an obstacle-avoiding walk) and encode it."""
     from .app import make
-    from .explore.tour import TourConfig, run_tour
+    from .exploration.tour import TourConfig, run_tour
 
     with make(_app_id(scene)) as world_app:
         result = run_tour(world_app, frames_dir, out, TourConfig(walk_steps=steps))
@@ -85,19 +85,91 @@ def tour(
 
 
 @app.command()
-def demo(out: Path = typer.Option(Path("out/demo"), help="folder for frames and video"),
-         scene: str = typer.Option("bar")) -> None:
-    """The main job on the embedded world (for now: a scripted tour with frames and video)."""
-    from .app import make
-    from .explore.tour import TourConfig, run_tour
+def explore(
+    scene: str = typer.Argument(..., help="a built-in scene (bar, cabin@blocked-door, ...), an app id or a spec path"),
+    out: Path = typer.Option(..., help="the run folder to write (must be new or empty)"),
+    task: str = typer.Option("complete", help='"complete" or "target:QUERY" (e.g. "target:check the shelf bottles")'),
+    brain: str = typer.Option("rules", help="decision brain"),
+    detector: str = typer.Option("yolo", help="yolo (the shipped weights) or oracle (upper-bound ablation only)"),
+    grouped: bool = typer.Option(True, "--grouped/--ungrouped", help="functional groups as one trace"),
+    budget: int = typer.Option(6000, help="step budget (inputs sent to the app)"),
+    cycles: int = typer.Option(30, help="maximum scan cycles"),
+    seed: int = typer.Option(0),
+    ablate: Optional[str] = typer.Option(None, help="switch one hook off: planning, multiview, recording, verification"),
+    width: int = typer.Option(640), height: int = typer.Option(360),
+    video: bool = typer.Option(True, "--video/--no-video", help="a 5 FPS video of the run (run.mp4)"),
+    as_json: bool = typer.Option(False, "--json", help="print the summary as JSON"),
+) -> None:
+    """Explore an app: sweep, select, approach, orbit, verify; writes the EKB run folder and scores it."""
+    import json
 
-    frames = out / "frames"
-    video = out / "tour.mp4"
-    with make(_app_id(scene)) as world_app:
-        result = run_tour(world_app, frames, video, TourConfig())
-    typer.echo(f"scene {scene}: {result.frames} frames, {result.blocked} blocked moves")
-    typer.echo(f"frames: {frames.resolve()}")
-    typer.echo(f"video:  {video.resolve()}")
+    from .runner import explore as run_explore
+
+    summary = _explore_with_progress(run_explore, scene, dict(
+        out=out, task=task, brain=brain, detector=detector, grouped=grouped, step_budget=budget,
+        max_scan_cycles=cycles, seed=seed, ablate=ablate, width=width, height=height, video=video),
+        quiet=as_json)
+    if as_json:
+        typer.echo(json.dumps(summary, indent=2))
+
+
+def _explore_with_progress(run_explore, scene: str, kwargs: dict, quiet: bool = False) -> dict:
+    """Run with a live line: scan cycle, targets done / traces, views, failures."""
+    import contextlib
+
+    from rich.console import Console
+    from rich.live import Live
+
+    console = Console(stderr=True)
+    state = {"cycle": 0, "traces": 0, "completed": 0, "views": 0, "failed": 0, "last": "sweep"}
+
+    def line() -> str:
+        return (f"cycle {state['cycle']}/{kwargs['max_scan_cycles']}  traces {state['completed']} completed / "
+                f"{state['traces']}  views {state['views']}  failures {state['failed']}  [{state['last']}]")
+
+    live = Live(line(), console=console, refresh_per_second=4, transient=True)
+    with (contextlib.nullcontext() if quiet else live):
+        def on_event(event, explorer) -> None:
+            d = event.detail
+            if event.kind == "sweep":
+                state["cycle"] = d.get("cycle", state["cycle"])
+            elif event.kind == "trace":
+                state["traces"] += 1
+                state["completed"] += d.get("status") == "completed"
+                state["failed"] += d.get("status") == "failed"
+                state["views"] += len(d.get("views", ()))
+            state["last"] = f"{event.kind} {d.get('label') or d.get('trace') or ''}".strip()
+            live.update(line())
+
+        result = run_explore(scene, on_event=on_event, **kwargs)
+    summary = result.summary()
+    if not quiet:
+        typer.echo(f"run {summary['run']}: {summary['traces']} traces, {summary['steps']} steps, "
+                   f"{summary['wall_s']:.0f} s -> {result.folder}")
+        if result.video is not None:
+            typer.echo(f"video: {result.video}")
+        if result.score is not None:
+            typer.echo(f"completeness vs the frozen manifest ({summary['targets']} targets, {summary['mode']}): "
+                       f"object {summary['object']:.3f}  view {summary['view']:.3f}  path {summary['path']:.3f}  "
+                       f"log {summary['log']:.3f}")
+    return summary
+
+
+@app.command()
+def demo(out: Path = typer.Option(Path("out/demo"), help="the run folder (replaced if it exists)"),
+         scene: str = typer.Option("living-room"),
+         detector: str = typer.Option("yolo", help="yolo (the shipped weights) or oracle"),
+         cycles: int = typer.Option(30, help="maximum scan cycles"),
+         width: int = typer.Option(640), height: int = typer.Option(360)) -> None:
+    """The main job on the embedded world: a complete exploration, scored against the frozen manifest."""
+    import shutil
+
+    from .runner import explore as run_explore
+
+    if out.exists():
+        shutil.rmtree(out)
+    _explore_with_progress(run_explore, scene, dict(out=out, detector=detector, max_scan_cycles=cycles,
+                                                    step_budget=6000, width=width, height=height))
 
 
 detector = typer.Typer(no_args_is_help=True, help="Build the detector's dataset and train it.")
@@ -135,12 +207,14 @@ def detector_train(
     seed: int = typer.Option(0),
     optimizer: str = typer.Option("auto", help="auto, SGD, AdamW, ..."),
     lr0: Optional[float] = typer.Option(None, help="initial learning rate"),
+    warmup_epochs: float = typer.Option(3.0, help="learning-rate warm-up; 0 when fine-tuning a .pt"),
 ) -> None:
     """Train the YOLO detector with ultralytics on the CPU (offline, no pretrained weights)."""
     from .training.train import TrainConfig, train_detector
 
     result = train_detector(data, out, TrainConfig(model=model, epochs=epochs, imgsz=imgsz, batch=batch,
-                                                   time_h=time_h, seed=seed, optimizer=optimizer, lr0=lr0))
+                                                   time_h=time_h, seed=seed, optimizer=optimizer, lr0=lr0,
+                                                   warmup_epochs=warmup_epochs))
     keys = ("metrics/mAP50(B)", "metrics/mAP50-95(B)", "metrics/recall(B)")
     summary = ", ".join(f"{k.split('/')[1]} {result.metrics[k]:.3f}" for k in keys if k in result.metrics)
     typer.echo(f"{result.epochs_run} epochs: {summary} -> {result.weights}")
@@ -205,16 +279,20 @@ def score(run_dir: Path = typer.Argument(..., help="a run folder"),
 @app.command()
 def query(run_dir: Path = typer.Argument(..., help="a run folder"),
           sparql: Optional[str] = typer.Argument(None, help="a read-only SPARQL query"),
-          preset: Optional[str] = typer.Option(None, help="a preset: traces, lost-views, failed-paths, ..."),
-          category: Optional[str] = typer.Option(None, help="preset filter: only this category"),
+          preset: Optional[str] = typer.Option(None, help="a preset: lost-views, failed-paths, skips, ..."),
+          category: Optional[str] = typer.Option(None, help="preset or --traces filter: only this category"),
+          traces: bool = typer.Option(False, "--traces", help="list every trace (the DuckDB targets table)"),
           as_json: bool = typer.Option(False, "--json"), as_csv: bool = typer.Option(False, "--csv")) -> None:
-    """Query an EKB with SPARQL or a preset; prints a table (or JSON / CSV)."""
+    """Query an EKB with SPARQL or a preset, or list its traces; prints a table (or JSON / CSV)."""
     from .ekb import PRESETS, load
 
-    if (sparql is None) == (preset is None):
-        _fail("give a SPARQL query or --preset NAME (presets: " + ", ".join(PRESETS) + ")")
+    if (sparql is not None) + (preset is not None) + traces != 1:
+        _fail("give one of: a SPARQL query, --preset NAME (presets: " + ", ".join(PRESETS) + "), --traces")
     ekb = load(run_dir)
-    result = ekb.preset(preset, category=category) if preset else ekb.query(sparql)
+    if traces:
+        result = ekb.traces(category=category)
+    else:
+        result = ekb.preset(preset, category=category) if preset else ekb.query(sparql)
     if isinstance(result, bool):
         typer.echo("true" if result else "false")
     elif as_json:
@@ -241,7 +319,9 @@ def _print_table(rows: list[dict], columns: list[str] | None = None) -> None:
 
 
 def _app_id(scene: str) -> str:
-    return scene if ":" in scene and not Path(scene).exists() else f"world:{scene}"
+    from .runner import _app_id as app_id
+
+    return app_id(scene)
 
 
 def main() -> None:

@@ -33,7 +33,7 @@ def test_contract_covers_every_exploration_package_and_the_oracle():
     c = contract()
     assert c["type"] == "forbidden"
     assert {"exploreai.oracle", "exploreai.world"} <= set(c["forbidden_modules"])
-    for package in ("app", "explore", "ekb", "perception", "brain", "decisions"):
+    for package in ("app", "exploration", "ekb", "perception", "brain", "decisions"):
         if (ROOT / "exploreai" / package).is_dir():
             assert f"exploreai.{package}" in c["source_modules"], package
 
@@ -47,8 +47,8 @@ def test_package_keeps_the_contract():
 def test_a_forbidden_import_breaks_the_contract(tmp_path):
     shutil.copytree(ROOT / "exploreai", tmp_path / "exploreai", ignore=shutil.ignore_patterns("__pycache__"))
     shutil.copy(ROOT / "pyproject.toml", tmp_path / "pyproject.toml")
-    (tmp_path / "exploreai" / "explore" / "cheat.py").write_text(
+    (tmp_path / "exploreai" / "exploration" / "cheat.py").write_text(
         "from exploreai.oracle import WorldOracle  # peeks at ground truth\n")
     result = lint(tmp_path)
     assert result.returncode != 0
-    assert "BROKEN" in result.stdout and "exploreai.explore.cheat" in result.stdout
+    assert "BROKEN" in result.stdout and "exploreai.exploration.cheat" in result.stdout

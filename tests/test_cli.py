@@ -68,8 +68,11 @@ def test_tour_encodes_a_video(tmp_path):
     assert list((tmp_path / "frames").glob("frame_*.png"))
 
 
-def test_demo_prints_where_its_outputs_are(tmp_path):
-    out = run("demo", "--out", str(tmp_path / "demo"), "--scene", "living-room")
+def test_demo_explores_and_prints_its_completeness(tmp_path):
+    # the real demo runs 30 cycles with the shipped detector; one cycle with the oracle keeps this quick
+    out = run("demo", "--out", str(tmp_path / "demo"), "--detector", "oracle", "--cycles", "1",
+              "--width", "192", "--height", "108")
     assert out.returncode == 0, out.stderr
-    assert f"video:  {tmp_path / 'demo' / 'tour.mp4'}" in out.stdout
-    assert (tmp_path / "demo" / "tour.mp4").stat().st_size > 10_000
+    assert f"video: {tmp_path / 'demo' / 'run.mp4'}" in out.stdout
+    assert "completeness vs the frozen manifest (10 targets, complete): object " in out.stdout
+    assert (tmp_path / "demo" / "run.mp4").stat().st_size > 10_000

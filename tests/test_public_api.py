@@ -4,7 +4,7 @@ import pytest
 
 
 @pytest.mark.parametrize("module", ["exploreai", "exploreai.app", "exploreai.world", "exploreai.oracle",
-                                    "exploreai.explore", "exploreai.errors"])
+                                    "exploreai.exploration", "exploreai.errors"])
 def test_all_names_exist(module):
     mod = importlib.import_module(module)
     assert mod.__all__

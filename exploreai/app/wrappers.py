@@ -6,7 +6,7 @@ from .protocol import App, AppBase
 from .types import Action, AppInfo, Observation
 from ..errors import AppError
 
-__all__ = ["Wrapper", "RecordFrames", "StepLimit", "StepLimitReached"]
+__all__ = ["Wrapper", "RecordFrames", "StreamFrames", "StepLimit", "StepLimitReached"]
 
 
 class Wrapper(AppBase):
@@ -52,6 +52,24 @@ class RecordFrames(Wrapper):
     def act(self, action: Action) -> Observation:
         obs = self.app.act(action)
         self.frames.append(obs.rgb)
+        return obs
+
+
+class StreamFrames(Wrapper):
+    """Hands every observation's RGB frame to ``sink`` as it arrives (e.g. a video writer)."""
+
+    def __init__(self, app: App, sink) -> None:
+        super().__init__(app)
+        self.sink = sink
+
+    def reset(self, *, seed: int | None = None) -> Observation:
+        obs = self.app.reset(seed=seed)
+        self.sink(obs.rgb)
+        return obs
+
+    def act(self, action: Action) -> Observation:
+        obs = self.app.act(action)
+        self.sink(obs.rgb)
         return obs
 
 

@@ -14,5 +14,7 @@ BRAINS = {"rules": RulesBrain}
 
 def make_brain(name: str = "rules", **kwargs) -> Brain:
     if name not in BRAINS:
-        raise ValueError(f"unknown brain {name!r}; brains: {', '.join(BRAINS)}")
+        from ..errors import ExploreAIError
+
+        raise ExploreAIError(f"unknown brain {name!r}; brains: {', '.join(BRAINS)}")
     return BRAINS[name](**kwargs)

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from ..errors import ExploreAIError
 from .protocol import HOOKS, Brain
 from .types import CandidateInfo, CapturePolicy, RankContext, Ranked, Task, TraceReview, VerifyDecision
 
@@ -15,7 +16,7 @@ class Ablated:
 
     def __init__(self, brain: Brain, hook: str) -> None:
         if hook not in HOOKS:
-            raise ValueError(f"unknown hook {hook!r}; hooks: {', '.join(HOOKS)}")
+            raise ExploreAIError(f"unknown hook {hook!r}; hooks: {', '.join(HOOKS)}")
         self.brain, self.hook = brain, hook
         self.name = f"{brain.name}-without-{hook}"
 

@@ -16,7 +16,7 @@ OPPOSITE = {"front": "back", "back": "front", "left": "right", "right": "left"}
 SYNONYMS: dict[str, tuple[str, ...]] = {
     "car": ("car",), "cars": ("car",), "vehicle": ("car", "truck", "bus"), "vehicles": ("car", "truck", "bus"),
     "truck": ("truck",), "trucks": ("truck",), "bus": ("bus",), "buses": ("bus",), "chair": ("chair",),
-    "chairs": ("chair",), "seat": ("chair", "stool", "sofa", "bench"), "seats": ("chair", "stool", "sofa", "bench"),
+    "chairs": ("chair",), "armchair": ("chair",), "armchairs": ("chair",), "seat": ("chair", "stool", "sofa", "bench"), "seats": ("chair", "stool", "sofa", "bench"),
     "seating": ("chair", "stool", "sofa", "bench"), "stool": ("stool",), "stools": ("stool",),
     "table": ("table",), "tables": ("table",), "sofa": ("sofa",), "sofas": ("sofa",), "couch": ("sofa",),
     "shelf": ("shelf",), "shelves": ("shelf",), "bookcase": ("shelf",), "bottle": ("bottle",),
@@ -82,6 +82,9 @@ class RulesBrain:
                 cats += [anchor, *members]
         for word in re.findall(r"[a-z]+", lower):
             cats += SYNONYMS.get(word, ())
+            for stem in (word, word[:-1], word[:-2]):  # a category named directly: "trucks", "buses"
+                if stem in known:
+                    cats.append(stem)
         cats = [c for c in dict.fromkeys(cats) if c in known]
         if not cats:
             return Task("target", text, (), False, (), f"no detectable category matches {text!r}")

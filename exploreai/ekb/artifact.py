@@ -12,7 +12,7 @@ from rdflib import Graph, Literal
 
 from ..errors import RunFolderError
 from .graph import KnowledgeBase
-from .metrics import read_metrics
+from .metrics import read_metrics, target_rows
 from .nxview import to_networkx
 from .queries import PRESETS, run_preset, run_query
 from .store import FORMAT, _atomic_write, _README, copy_media, read_graph, read_run_json, write_graph_chunk
@@ -25,16 +25,18 @@ __all__ = ["EKB", "load"]
 class EKB:
     """One run's knowledge base, read-only. Create with :func:`load` or :meth:`from_kb`."""
 
-    def __init__(self, graph: Graph, folder: Path | None = None, meta: dict | None = None) -> None:
+    def __init__(self, graph: Graph, folder: Path | None = None, meta: dict | None = None,
+                 targets: pd.DataFrame | None = None) -> None:
         self.graph = graph
         self.folder = folder
         self.meta = meta or {}
+        self._targets = targets  # per-trace table; read from metrics.duckdb when None
         self._nx: nx.MultiDiGraph | None = None
 
     @classmethod
     def from_kb(cls, kb: KnowledgeBase) -> "EKB":
         """A read-only view of a knowledge base still in memory (e.g. mid-run in a notebook)."""
-        return cls(kb.graph, None, {"format": FORMAT, "run_id": kb.run.run_id})
+        return cls(kb.graph, None, {"format": FORMAT, "run_id": kb.run.run_id}, target_rows(kb))
 
     def __repr__(self) -> str:
         where = f" at {self.folder}" if self.folder else ""
@@ -69,10 +71,17 @@ class EKB:
     presets = PRESETS
 
     def traces(self, category: str | None = None) -> pd.DataFrame:
-        return self.preset("traces", category=category)
+        """Every object trace, one row each (the ``targets`` table): ``status`` is the final status
+        (after recovery), ``first_status`` the first pass's; views, path outcome, position, counts."""
+        df = self.metrics("targets").rename(columns={"status": "first_status", "final_status": "status"})
+        if category is not None:
+            df = df[df["category"] == category]
+        return df.sort_values("trace_id").reset_index(drop=True)
 
     def metrics(self, table: str = "targets") -> pd.DataFrame:
         """DuckDB metrics: ``targets`` (per trace) or ``coverage`` (over time)."""
+        if table == "targets" and self._targets is not None:
+            return self._targets.copy()
         if self.folder is None:
             raise RunFolderError("<memory>", "metrics live in the run folder; checkpoint the run first")
         return read_metrics(self.folder / "metrics.duckdb", table)

@@ -42,6 +42,20 @@ def _lit(value) -> Literal:
     return Literal(str(value))
 
 
+def _shortfall(trace: ObjectTrace) -> tuple[str, ...]:
+    """Expected angles without a confirmed view, when the first pass is short of ``required``.
+
+    Views are only ever added (recovery appends), so a trace that is not short now never becomes
+    short; ``lost-views`` starts from these few traces instead of scanning every trace.
+    """
+    if trace.expected is None:
+        return ()
+    confirmed = {v.angle for v in trace.views if v.confirmed}
+    if len(confirmed & set(trace.expected.angles)) >= trace.expected.required:
+        return ()
+    return tuple(a for a in trace.expected.angles if a not in confirmed)
+
+
 class KnowledgeBase:
     """The EKB being built during a run (or by a fixture builder)."""
 
@@ -181,6 +195,7 @@ class KnowledgeBase:
                     (ei, EKB.reason, trace.expected.reason)]
             out += [(ei, EKB.expectedAngle, a) for a in trace.expected.angles]
             out.append((ei, EKB.expectedAngles, ",".join(trace.expected.angles)))  # the same, as one value
+            out += [(t, EKB.missingAngle, a) for a in _shortfall(trace)]
         if trace.recovery is not None:
             out += self._recovery_triples(t, trace.id, trace.recovery)
         for i, f in enumerate(trace.failures):

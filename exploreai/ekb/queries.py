@@ -7,6 +7,7 @@ DELETE, LOAD, CLEAR, ...) is refused with :class:`~exploreai.errors.ReadOnlyQuer
 
 from __future__ import annotations
 
+import gc
 import re
 from dataclasses import dataclass
 from typing import Callable
@@ -42,23 +43,19 @@ def _missing_angles(df: pd.DataFrame) -> pd.DataFrame:
     return df.drop(columns=["expected", "confirmed"])
 
 
-# Each preset is one aggregate over the trace's own links (no correlated subqueries), so
-# pyoxigraph answers in one pass even on runs with tens of thousands of traces.
+# Each preset starts from the few nodes that can answer it (failures, missing angles, skips,
+# unconfirmed views) and aggregates over the trace's own links, with no correlated subqueries,
+# so pyoxigraph answers within 100 ms on runs of ten thousand traces (benchmarks/ekb_scale.py).
+# In failed-paths the trace's own values after the sub-select are OPTIONAL on purpose: pyoxigraph
+# then looks them up per row (a for-loop left join) instead of hash-joining every trace (7x slower
+# for its ~5% of rows); lost-views keeps about a third of the rows, where the hash join is faster.
+# The full per-trace listing is a table, not a question: it lives in DuckDB (`EKB.traces()`).
 PRESETS: dict[str, Preset] = {p.name: p for p in [
-    Preset("traces", "every object trace with its status and views", _PREFIX + """
-SELECT ?trace_id ?category (COALESCE(?final, ?first) AS ?status) ?group (COUNT(DISTINCT ?a) AS ?views_confirmed)
-       ?views_required ?x ?z WHERE {
-  ?t ekb:traceId ?trace_id ; ekb:category ?category ; ekb:status ?first ; ekb:x ?x ; ekb:z ?z .
-  OPTIONAL { ?t ekb:finalStatus ?final }
-  OPTIONAL { ?t ekb:group ?group }
-  OPTIONAL { ?t ekb:expects/ekb:required ?views_required }
-  OPTIONAL { ?t ekb:confirmedAngle ?a }
-  {filter}
-} GROUP BY ?t ?trace_id ?category ?first ?final ?group ?views_required ?x ?z ORDER BY ?trace_id""", ("category",)),
     Preset("lost-views", "traces that miss expected views (which shelves lost views?)", _PREFIX + """
 SELECT ?trace_id ?category (COALESCE(?final, ?first) AS ?status) ?views_required
        (COUNT(DISTINCT ?a) AS ?views_confirmed) ?expected (GROUP_CONCAT(DISTINCT ?a; separator=",") AS ?confirmed)
   WHERE {
+  { SELECT DISTINCT ?t WHERE { ?t ekb:missingAngle ?m } }
   ?t ekb:expects ?e ; ekb:traceId ?trace_id ; ekb:category ?category ; ekb:status ?first .
   ?e ekb:required ?views_required ; ekb:expectedAngles ?expected .
   OPTIONAL { ?t ekb:finalStatus ?final }
@@ -68,10 +65,12 @@ SELECT ?trace_id ?category (COALESCE(?final, ?first) AS ?status) ?views_required
   HAVING (COUNT(DISTINCT ?a) < ?views_required) ORDER BY ?trace_id""", ("category",), _missing_angles),
     Preset("failed-paths", "traces whose navigation failed or was blocked", _PREFIX + """
 SELECT ?trace_id ?category ?outcome (GROUP_CONCAT(DISTINCT ?k; separator=",") AS ?failures) WHERE {
-  ?t ekb:traceId ?trace_id ; ekb:category ?category .
+  { SELECT DISTINCT ?t WHERE {
+      { ?t ekb:path ?p . ?p ekb:outcome ?o . FILTER(?o != "reached") }
+      UNION { ?t ekb:hasFailure ?f . ?f ekb:kind ?fk . FILTER(?fk IN ("path_failure", "blocked", "target_lost")) } } }
+  OPTIONAL { ?t ekb:traceId ?trace_id } OPTIONAL { ?t ekb:category ?category }
   OPTIONAL { ?t ekb:path/ekb:outcome ?outcome }
   OPTIONAL { ?t ekb:hasFailure/ekb:kind ?k . FILTER(?k IN ("path_failure", "blocked", "target_lost")) }
-  FILTER((BOUND(?outcome) && ?outcome != "reached") || BOUND(?k))
   {filter}
 } GROUP BY ?t ?trace_id ?category ?outcome ORDER BY ?trace_id""", ("category",)),
     Preset("unconfirmed-views", "saved views the detector did not confirm", _PREFIX + """
@@ -139,6 +138,19 @@ def _ox_store(graph: Graph):
 
 def _ox_select(store, query: str) -> pd.DataFrame:
     """Run a SELECT on pyoxigraph directly: no rdflib term objects per value (10× faster on big results)."""
+
+    # No cyclic garbage is made here, and a full collection over a big heap (a notebook holding
+    # other graphs) can cost more than the query: keep the collector out of the loop.
+    was_enabled = gc.isenabled()
+    gc.disable()
+    try:
+        return _ox_rows(store, query)
+    finally:
+        if was_enabled:
+            gc.enable()
+
+
+def _ox_rows(store, query: str) -> pd.DataFrame:
     import pyoxigraph
 
     result = store.query(query, use_default_graph_as_union=True)

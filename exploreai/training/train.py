@@ -27,6 +27,7 @@ class TrainConfig:
     cache: bool = True  # decoded images in RAM (a few hundred MB for ~2k frames)
     optimizer: str = "auto"  # ultralytics' choice, or SGD / AdamW / ...
     lr0: float | None = None  # initial learning rate (ultralytics' default when None)
+    warmup_epochs: float = 3.0  # 0 for fine-tuning: warm-up's bias lr (0.1) would wreck trained weights
 
 
 @dataclass(frozen=True)
@@ -46,9 +47,12 @@ def train_detector(data: str | Path, out: str | Path, config: TrainConfig = Trai
 
     out = Path(out).resolve()
     model = YOLO(config.model)
+    # From a yaml there is nothing to load; from a .pt the weights must be kept (ultralytics'
+    # ``pretrained=False`` would silently rebuild the model from scratch).
+    fine_tune = str(config.model).endswith(".pt")
     kwargs = dict(data=str(data_yaml), epochs=config.epochs, imgsz=config.imgsz, batch=config.batch,
                   workers=config.workers, seed=config.seed, device=config.device, project=str(out), name="run",
-                  exist_ok=True, pretrained=False, amp=False, plots=False, patience=config.patience,
+                  exist_ok=True, pretrained=fine_tune, amp=False, warmup_epochs=config.warmup_epochs, plots=False, patience=config.patience,
                   close_mosaic=config.close_mosaic, cache="ram" if config.cache else False, verbose=False)
     if config.time_h is not None:
         kwargs["time"] = config.time_h

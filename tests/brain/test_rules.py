@@ -2,6 +2,8 @@
 
 import pytest
 
+from exploreai.errors import ExploreAIError
+
 from exploreai.brain import (HOOKS, CandidateInfo, RankContext, RulesBrain, ScoreWeights, TraceReview, ablate,
                              make_brain)
 
@@ -109,6 +111,6 @@ def test_ablations_switch_off_one_hook_each(brain):
     assert not ablate(brain, "verification").verify(review()).retry
     assert ablate(brain, None) is brain
     assert set(HOOKS) == {"planning", "multiview", "recording", "verification"}
-    with pytest.raises(ValueError):
+    with pytest.raises(ExploreAIError, match="unknown hook 'perception'"):
         ablate(brain, "perception")
     assert make_brain("rules").name == "rules"

@@ -41,5 +41,5 @@ def test_update_is_refused_in_one_line(run_dir):
 
 
 def test_missing_run_folder_is_one_line(tmp_path):
-    out = cli(tmp_path / "nothing", "--preset", "traces")
+    out = cli(tmp_path / "nothing", "--preset", "skips")
     assert out.returncode == 2 and "no such directory" in out.stderr

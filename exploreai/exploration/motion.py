@@ -2,7 +2,7 @@
 
 The :class:`Driver` owns the current observation, counts steps against a budget, records every
 pose as a waypoint tagged with its phase (far / near / orbit / return), and keeps the tester's
-:class:`~exploreai.explore.mapping.LocalMap` up to date from what each move did.
+:class:`~exploreai.exploration.mapping.LocalMap` up to date from what each move did.
 """
 
 from __future__ import annotations

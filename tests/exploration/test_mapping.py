@@ -5,7 +5,7 @@ import math
 import pytest
 
 from exploreai.app import Action, Pose, make
-from exploreai.explore.mapping import BLOCKED, FREE, WALKED, LocalMap
+from exploreai.exploration.mapping import BLOCKED, FREE, WALKED, LocalMap
 
 
 def test_planning_around_a_wall_learned_from_bumps():

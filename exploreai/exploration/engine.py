@@ -1,9 +1,12 @@
-"""ConstructEKB and RecoverMissingTrace (the paper's Algorithms 1 and 2) — a first, ungrouped version.
+"""ConstructEKB and RecoverMissingTrace (the paper's Algorithms 1 and 2).
 
 ``Explorer(app, detector, brain, config).steps()`` yields an :class:`Event` after every decision
-so a notebook can pause and look; ``run()`` drives it to the end. Status: the loop, ranking,
-approach, orbit capture, reverse return, rescans and the recovery pass work end to end on the
-embedded world; grouped mode, the 5 FPS video and the CLI are the next steps (issue 5).
+so a notebook can pause and look; ``run()`` drives it to the end. The loop: a seed sweep, then
+rank → select or skip → approach (far view) → centre (near view) → 36-step orbit → reverse the
+orbit → return to the scan state → rescan, until the scan cycles or the step budget are spent;
+then the RecoverMissingTrace pass. In grouped mode a functional group's anchor (a table, a shelf,
+the bar counter) is documented with one orbit and the members seen around it in those views (its
+chairs, bottles, stools) become member traces of the group trace, their ids preserved.
 """
 
 from __future__ import annotations
@@ -23,6 +26,7 @@ from ..perception import Detector, Tracker, signature
 from ..perception.signature import crop
 from ..perception.tracking import HEIGHT_PRIOR_M, Candidate
 from .capture import SIDES, Target, centre_on, orbit_capture
+from .mapping import approach_goals
 from .motion import BudgetExhausted, Driver
 
 __all__ = ["ExploreConfig", "Event", "Explorer"]
@@ -39,7 +43,12 @@ class ExploreConfig:
     seed: int = 0
     weights: ScoreWeights = field(default_factory=ScoreWeights)
     ablate: str | None = None
+    grouped: bool = True  # group members (chairs of a table, bottles of a shelf) into one group trace
     run_id: str = "run"
+
+
+#: how far beyond the anchor's half width a group member may stand (metres)
+GROUP_REACH_M = {"table": 1.0, "shelf": 0.45, "bar_counter": 1.1}
 
 
 @dataclass(frozen=True)
@@ -57,10 +66,16 @@ class Explorer:
         self.brain = ablate(brain, config.ablate)
         self.out = Path(out) if out is not None else None
         self.kb: KnowledgeBase | None = None
+        # live state for notebooks (set when the run starts): the driver (pose, map, waypoints),
+        # the tracker (candidates) and the last ranking (score terms of every candidate)
+        self.driver: Driver | None = None
+        self.tracker: Tracker | None = None
+        self.ranked: list = []
 
     # ---------------------------------------------------------------- helpers
     def _sink(self, trace_id: str):
         def save(side, obs, det):
+            self._orbit_frames.append((side, obs))
             sig = tuple(float(v) for v in signature(crop(obs.rgb, det.box))) if det else ()
             crop_path, frame_path = f"views/{trace_id}_{side}.jpg", f"views/{trace_id}_{side}_frame.jpg"
             if self.out is not None:
@@ -99,18 +114,20 @@ class Explorer:
         cfg = self.config
         self._t0 = time.perf_counter()
         self._det_ids: dict[tuple, tuple[str, str]] = {}
+        self._orbit_frames: list = []
+        self._failed_spots: list[tuple[str, float, float]] = []
         known = tuple(getattr(self.detector, "classes", ()))
         task = self.brain.interpret(cfg.query, known)
         info = getattr(self.app, "info", None)
         kb = self.kb = KnowledgeBase(RunInfo(
             cfg.run_id, info.app_id if info else "app", (info.app_id.split(":", 1)[-1].split("@")[0] if info else ""),
             (info.app_id.split("@", 1)[1] if info and "@" in info.app_id else "base"), task.mode, task.query,
-            task.categories, False, self.brain.name, detector=getattr(self.detector, "name", ""),
+            task.categories, cfg.grouped and task.grouped, self.brain.name, detector=getattr(self.detector, "name", ""),
             score_weights=cfg.weights.as_tuple(), max_scan_cycles=cfg.max_scan_cycles, step_budget=cfg.step_budget,
             seed=cfg.seed, started_at=time.strftime("%Y-%m-%dT%H:%M:%S"), risk_notes=task.risk_notes))
         writer = RunWriter(self.out) if self.out is not None else None
-        driver = Driver.start(self.app, seed=cfg.seed, max_steps=cfg.step_budget)
-        tracker = Tracker()
+        driver = self.driver = Driver.start(self.app, seed=cfg.seed, max_steps=cfg.step_budget)
+        tracker = self.tracker = Tracker()
         home = driver.pose
         attempts: dict[str, int] = {}
         failures: dict[str, int] = {}
@@ -124,8 +141,8 @@ class Explorer:
         try:
             while cycle < cfg.max_scan_cycles:
                 infos = [self._info(c, driver, attempts, failures, documented) for c in tracker.candidates]
-                ranked = self.brain.rank(infos, RankContext(task, cfg.sweep_steps * len(scans),
-                                                            tuple(completed_labels), cfg.weights))
+                ranked = self.ranked = self.brain.rank(infos, RankContext(task, cfg.sweep_steps * len(scans),
+                                                                          tuple(completed_labels), cfg.weights))
                 for r in ranked:
                     label = next(i.label for i in infos if i.id == r.candidate)
                     if not r.selected and r.reason != "ranked lower" and (r.candidate, r.reason) not in skipped:
@@ -138,13 +155,19 @@ class Explorer:
                 yield Event("select", {"candidate": cand.id, "label": cand.label, "score": chosen.score,
                                        "reason": chosen.reason, "terms": dict(chosen.terms)})
                 attempts[cand.id] = attempts.get(cand.id, 0) + 1
+                self._orbit_frames = []
                 trace = self._document(driver, cand, chosen, scans, cycle)
+                if cfg.grouped and task.grouped:
+                    trace = self._group(trace, cand, task, tracker, documented)
+                    for m in trace.members:
+                        documented.append((m.category, m.position[0], m.position[2]))
                 kb.add_trace(trace)
                 if trace.status == "completed":
                     documented.append((cand.label, cand.position[0], cand.position[2]))
                     completed_labels.append(cand.label)
                 else:
                     failures[cand.id] = failures.get(cand.id, 0) + 1
+                    self._failed_spots.append((cand.label, cand.position[0], cand.position[2]))
                 yield Event("trace", {"trace": trace.id, "status": trace.status,
                                       "views": [v.angle for v in trace.views if v.confirmed]})
                 driver.go_to(*home.xz, within_m=0.3, phase="return")
@@ -173,11 +196,16 @@ class Explorer:
 
     # ---------------------------------------------------------------- one target
     def _info(self, c: Candidate, driver: Driver, attempts, failures, documented) -> CandidateInfo:
-        done = any(label == c.label and math.hypot(x - c.position[0], z - c.position[2]) < 0.8
-                   for label, x, z in documented)
+        def near(spots) -> int:
+            return sum(label == c.label and math.hypot(x - c.position[0], z - c.position[2]) < 0.8
+                       for label, x, z in spots)
+
+        # failures are remembered by place, not by candidate id: a rescan that re-creates the
+        # same object under a new id must not make the planner walk into the same dead end
+        failed_here = max(failures.get(c.id, 0), near(self._failed_spots))
         return CandidateInfo(c.id, c.label, math.dist(driver.pose.xz, (c.position[0], c.position[2])),
                              len(c.frames), c.prominence, c.confidence, attempts.get(c.id, 0),
-                             failures.get(c.id, 0), done)
+                             failed_here, near(documented) > 0)
 
     def _document(self, driver: Driver, cand: Candidate, chosen, scans: list[Scan], cycle: int) -> ObjectTrace:
         cfg = self.config
@@ -186,11 +214,7 @@ class Explorer:
                         HEIGHT_PRIOR_M.get(cand.label, 0.8) / 2 + (cand.position[1] if cand.method == "depth" else 0))
         first_wp = len(driver.waypoints)
         radius = width / 2 + cfg.approach_margin_m
-        # approach point: on the line from the target towards where we stand
-        dx, dz = driver.pose.x_m - target.x_m, driver.pose.z_m - target.z_m
-        n = math.hypot(dx, dz) or 1.0
-        goal = (target.x_m + dx / n * radius, target.z_m + dz / n * radius)
-        outcome = driver.go_to(*goal, within_m=0.4, phase="far")
+        outcome, goal = self._approach(driver, target, radius)
         failures: list[Failure] = []
         views: list[View] = []
         reached = {s: False for s in SIDES}
@@ -229,6 +253,57 @@ class Explorer:
             views=tuple(views), expected=ExpectedViews(policy.angles, policy.required, policy.reason),
             failures=tuple(failures), rationale=rationale)
 
+    def _approach(self, driver: Driver, target: Target, radius: float, towards=None, tries: int = 3):
+        """Far-view navigation: walk to a free point at ``radius`` from the target (the one nearest
+        the side ``towards``, by default where we stand); if that way fails, the next point."""
+        goals = approach_goals(driver.map, (target.x_m, target.z_m), radius, towards or driver.pose.xz)
+        if not goals:
+            return "blocked", (target.x_m, target.z_m)
+        outcome = "blocked"
+        for goal in goals[:tries]:
+            outcome = driver.go_to(*goal, within_m=0.4, phase="far")
+            if outcome == "reached":
+                return outcome, goal
+        return outcome, goals[0]
+
+    # ---------------------------------------------------------------- grouped mode
+    def _group(self, trace: ObjectTrace, anchor: Candidate, task, tracker: Tracker, documented) -> ObjectTrace:
+        """Attach the members seen around a group anchor in its orbit views, as member traces."""
+        group = next(((name, cats[1:]) for name, cats in task.groups if cats and cats[0] == anchor.label), None)
+        if group is None or not self._orbit_frames:
+            return trace
+        name, member_labels = group
+        reach = anchor.width_m / 2 + GROUP_REACH_M.get(anchor.label, 1.0)
+        done = {(label, round(x, 1), round(z, 1)) for label, x, z in documented}
+        pool = [c for c in tracker.candidates if c.label in member_labels and c.id != anchor.id
+                and math.dist((c.position[0], c.position[2]), (anchor.position[0], anchor.position[2])) <= reach
+                and (c.label, round(c.position[0], 1), round(c.position[2], 1)) not in done]
+        if not pool:
+            return replace(trace, group=name)
+        detections = [(side, obs, self.detector.detect(obs)) for side, obs in self._orbit_frames]
+        members = []
+        for c in pool:
+            views = []
+            for side, obs, found in detections:
+                det = _projected(c, obs, found)
+                if det is None or any(v.angle == side for v in views):
+                    continue
+                views.append(View(side, float(obs.pose.yaw_deg), time.perf_counter() - self._t0, True,
+                                  float(det.confidence), "", "",
+                                  tuple(float(v) for v in signature(crop(obs.rgb, det.box)))))
+            if not views:
+                continue  # not seen from the group's orbit: left for its own trace
+            support = [self._det_ids[k] for k in ((s.frame, s.detection.label, s.detection.box)
+                                                  for s in c.sightings) if k in self._det_ids]
+            members.append(ObjectTrace(
+                f"{trace.id}-m{len(members)}-{c.id}", c.label, c.position, "completed",
+                (max(c.width_m, 0.1), 0.0, max(c.width_m, 0.1)), group=name,
+                detections=tuple(dict.fromkeys(i[0] for i in support)),
+                scans=tuple(dict.fromkeys(i[1] for i in support)), views=tuple(views),
+                rationale=self.brain.record(c.label, {"support": len(c.frames), "confidence": c.confidence,
+                                                      "group": name, "views": [v.angle for v in views]})))
+        return replace(trace, group=name, members=tuple(members))
+
     # ---------------------------------------------------------------- RecoverMissingTrace
     def _recover(self, driver: Driver) -> Iterator[Event]:
         kb = self.kb
@@ -250,8 +325,8 @@ class Explorer:
             front_yaw = trace.views[0].yaw_deg if trace.views else 0.0
             bearing = (front_yaw + 180.0 + SIDES.get(decision.side, 0.0)) % 360
             r = target.width_m / 2 + self.config.approach_margin_m
-            goal = (target.x_m + r * math.sin(math.radians(bearing)), target.z_m + r * math.cos(math.radians(bearing)))
-            outcome = driver.go_to(*goal, within_m=0.4, phase="far")
+            side = (target.x_m + 3 * r * math.sin(math.radians(bearing)), target.z_m + 3 * r * math.cos(math.radians(bearing)))
+            outcome, goal = self._approach(driver, target, r, towards=side)
             added: list[View] = []
             if outcome == "reached" and centre_on(driver, self.detector, target, phase="near") is not None:
                 result = orbit_capture(driver, self.detector, target, self._sink(tid + "_r"), wanted=("front",),
@@ -261,3 +336,22 @@ class Explorer:
             kb.add_recovery(tid, Recovery(True, "recovered" if ok else "unresolved", decision.side,
                                           tuple(v.angle for v in added), decision.reason), tuple(added))
             yield Event("recover", {"trace": tid, "retry": True, "side": decision.side, "recovered": ok})
+
+
+def _projected(c: Candidate, obs, found):
+    """The detection of ``c``'s label whose box contains ``c``'s projected position, if any."""
+    h, w = obs.rgb.shape[:2]
+    dx, dz = c.position[0] - obs.pose.x_m, c.position[2] - obs.pose.z_m
+    offset = (math.degrees(math.atan2(dx, dz)) - obs.pose.yaw_deg + 180.0) % 360.0 - 180.0
+    half = obs.hfov_deg / 2
+    if abs(offset) >= half:
+        return None
+    u = w / 2 + math.tan(math.radians(offset)) / math.tan(math.radians(half)) * w / 2
+    best = None
+    for d in found:
+        x0, _, x1, _ = d.box
+        slack = 0.15 * (x1 - x0) + 4
+        if d.label == c.label and x0 - slack <= u <= x1 + slack:
+            if best is None or abs((x0 + x1) / 2 - u) < abs((best.box[0] + best.box[2]) / 2 - u):
+                best = d
+    return best

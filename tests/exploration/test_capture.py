@@ -4,8 +4,8 @@ import math
 
 from exploreai.app import make
 from exploreai.evaluation.oracle_detector import OracleDetector
-from exploreai.explore.capture import Target, centre_on, orbit_capture
-from exploreai.explore.motion import Driver
+from exploreai.exploration.capture import Target, centre_on, orbit_capture
+from exploreai.exploration.motion import Driver
 from exploreai.oracle import oracle_for
 from exploreai.perception import signature
 from exploreai.perception.signature import crop

@@ -5,7 +5,7 @@ import math
 import pytest
 
 from exploreai.app import make
-from exploreai.explore.motion import BudgetExhausted, Driver, angle_diff, heading_to
+from exploreai.exploration.motion import BudgetExhausted, Driver, angle_diff, heading_to
 
 
 def test_angles():

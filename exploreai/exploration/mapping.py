@@ -15,7 +15,7 @@ import numpy as np
 
 from ..app.types import Observation, Pose
 
-__all__ = ["LocalMap"]
+__all__ = ["LocalMap", "approach_goals"]
 
 FREE, UNKNOWN, BLOCKED, WALKED = 0, 1, 2, 3  # FREE: seen free in depth; WALKED: the body has been there
 
@@ -162,6 +162,31 @@ class LocalMap:
             cells.append(came[cells[-1]])
         cells.reverse()
         return _simplify([self.centre(r, c) for r, c in cells], self, base)
+
+
+def approach_goals(grid: LocalMap, target_xz: tuple[float, float], radius_m: float, from_xz: tuple[float, float],
+                   bearings: int = 16) -> list[tuple[float, float]]:
+    """Points on the circle of ``radius_m`` around a target where the body fits, best first.
+
+    Known-free points come before unknown ones; within each, the bearing closest to where the
+    tester stands comes first (the shortest walk, and the side it already saw the target from).
+    A point inside an obstacle's clearance zone, or in a wall, is never proposed.
+    """
+    cost = grid.clearance_cost()
+    tx, tz = target_xz
+    home = math.atan2(from_xz[0] - tx, from_xz[1] - tz)
+    scored = []
+    for k in range(bearings):
+        a = home + 2 * math.pi * k / bearings
+        x, z = tx + radius_m * math.sin(a), tz + radius_m * math.cos(a)
+        r, c = grid.cell(x, z)
+        if not grid._inside(r, c) or not math.isfinite(cost[r, c]):
+            continue
+        unknown = grid.grid[r, c] == UNKNOWN
+        turn = abs((2 * math.pi * k / bearings + math.pi) % (2 * math.pi) - math.pi)
+        scored.append((unknown, turn, (x, z)))
+    scored.sort(key=lambda s: (s[0], s[1]))
+    return [p for _, _, p in scored]
 
 
 def _samples(a: tuple[float, float], b: tuple[float, float], step: float):

@@ -5,7 +5,7 @@ from exploreai.app import make
 from exploreai.brain import RulesBrain
 from exploreai.evaluation import load_manifest, manifest_path, score
 from exploreai.evaluation.oracle_detector import OracleDetector
-from exploreai.explore.engine import ExploreConfig, Explorer
+from exploreai.exploration.engine import ExploreConfig, Explorer
 from exploreai.oracle import oracle_for
 
 

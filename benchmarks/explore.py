@@ -1,0 +1,74 @@
+"""Complete exploration of the built-in scenes, scored against their frozen manifests.
+
+    python benchmarks/explore.py [--scenes bar cabin ...] [--detector yolo|oracle]
+                                 [--ablate none planning multiview recording verification]
+                                 [--width 640 --height 360] [--out runs/bench] [--json]
+
+One run per (scene, ablation): object / view / path / log completeness, traces, steps and wall
+time, then the macro average per ablation. Acceptance (issue 5): with the shipped YOLO detector
+and the rules brain, macro object and view >= 0.95 (cabin >= 0.90 / 0.85), path and log >= 0.95.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import shutil
+import statistics
+import time
+from pathlib import Path
+
+from exploreai.runner import explore
+
+SCENES = ("bar", "cabin", "living-room", "road", "city", "parking")
+KEYS = ("object", "view", "path", "log")
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--scenes", nargs="+", default=list(SCENES))
+    ap.add_argument("--detector", default="yolo", choices=("yolo", "oracle"))
+    ap.add_argument("--ablate", nargs="+", default=["none"],
+                    help="none and/or hooks to switch off: planning multiview recording verification")
+    ap.add_argument("--width", type=int, default=640)
+    ap.add_argument("--height", type=int, default=360)
+    ap.add_argument("--cycles", type=int, default=30)
+    ap.add_argument("--budget", type=int, default=6000)
+    ap.add_argument("--ungrouped", action="store_true")
+    ap.add_argument("--out", type=Path, default=Path("runs/bench"))
+    ap.add_argument("--json", action="store_true")
+    args = ap.parse_args()
+
+    rows = []
+    for ablation in args.ablate:
+        for scene in args.scenes:
+            folder = args.out / f"{scene}-{args.detector}-{ablation}"
+            shutil.rmtree(folder, ignore_errors=True)
+            t0 = time.perf_counter()
+            result = explore(scene, out=folder, detector=args.detector, grouped=not args.ungrouped,
+                             ablate=None if ablation == "none" else ablation, width=args.width,
+                             height=args.height, max_scan_cycles=args.cycles, step_budget=args.budget,
+                             video=False)
+            s = result.summary()
+            row = {"scene": scene, "ablate": ablation, **{k: s[k] for k in KEYS}, "targets": s["targets"],
+                   "completed": s["completed"], "traces": s["traces"], "steps": s["steps"],
+                   "wall_s": round(time.perf_counter() - t0, 1)}
+            rows.append(row)
+            if not args.json:
+                print(" ".join(f"{k}={v}" for k, v in row.items()), flush=True)
+    macro = {}
+    for ablation in args.ablate:
+        mine = [r for r in rows if r["ablate"] == ablation]
+        macro[ablation] = {k: round(statistics.mean(r[k] for r in mine), 4) for k in KEYS}
+    report = {"detector": args.detector, "resolution": [args.width, args.height], "grouped": not args.ungrouped,
+              "runs": rows, "macro": macro}
+    if args.json:
+        print(json.dumps(report, indent=2))
+        return
+    print(f"macro over {len(args.scenes)} scenes ({args.detector} detector):")
+    for ablation, m in macro.items():
+        print(f"  {ablation:<13} " + "  ".join(f"{k} {m[k]:.3f}" for k in KEYS))
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,162 @@
+"""One exploration run, end to end: app + detector + brain → Explorer → run folder, video, score.
+
+This is the composition edge the CLI and ``exploreai.explore(...)`` share. It may pick the
+oracle detector (an upper-bound ablation, never the default) and score against the frozen
+manifest, because it sits outside the black-box packages; the Explorer itself never sees either.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Callable, Iterator
+
+from .errors import ExploreAIError
+
+__all__ = ["RunResult", "explore", "prepare", "parse_task", "DETECTORS"]
+
+DETECTORS = ("yolo", "oracle")
+VIDEO_FPS = 5.0
+
+@dataclass(frozen=True)
+class RunResult:
+    """What a run left behind: its folder, the loaded EKB and (for built-in scenes) its score."""
+
+    folder: Path
+    ekb: object  # exploreai.ekb.EKB
+    score: object | None  # exploreai.evaluation.Score, when a frozen manifest exists for the scene
+    video: Path | None
+    steps: int
+    wall_s: float
+
+    def summary(self) -> dict:
+        out = {"run": self.ekb.run_id, "folder": str(self.folder), "traces": len(self.ekb.traces()),
+               "steps": self.steps, "wall_s": round(self.wall_s, 1)}
+        if self.score is not None:
+            out.update({k: round(v, 4) if isinstance(v, float) else v for k, v in self.score.summary().items()})
+        return out
+
+def parse_task(task: str) -> str:
+    """``complete`` → "" (complete exploration); ``target:QUERY`` or plain text → the query."""
+    text = (task or "").strip()
+    if text in ("", "complete"):
+        return ""
+    if text.startswith("target:"):
+        query = text[len("target:"):].strip()
+        if not query:
+            raise ExploreAIError(f"task {task!r}: give the query after 'target:' (e.g. 'target:inspect cars')")
+        return query
+    return text
+
+def _app_id(scene: str) -> str:
+    return scene if ":" in scene and not Path(scene).exists() else f"world:{scene}"
+
+def _detector(kind, app):
+    if not isinstance(kind, str):
+        return kind  # a Detector instance
+    if kind == "yolo":
+        from .perception import YoloDetector
+
+        return YoloDetector()
+    if kind == "oracle":
+        from .evaluation.oracle_detector import OracleDetector
+        from .oracle import oracle_for
+
+        return OracleDetector(oracle_for(app))
+    raise ExploreAIError(f"detector {kind!r}: choose one of {', '.join(DETECTORS)} (or pass a Detector)")
+
+def _brain(name):
+    if not isinstance(name, str):
+        return name
+    from .brain import make_brain
+
+    return make_brain(name)
+
+@dataclass
+class Prepared:
+    """An Explorer ready to step, plus what closes the run (video, app)."""
+
+    explorer: object
+    app: object
+    video: object | None
+    owns_app: bool
+
+    def close(self) -> Path | None:
+        path = self.video.close() if self.video is not None and self.video.frames else None
+        if self.owns_app:
+            self.app.close()
+        return path
+
+def prepare(app="living-room", *, out: str | Path, task: str = "complete", brain="rules", detector="yolo",
+            grouped: bool = True, max_scan_cycles: int = 30, step_budget: int = 6000, seed: int = 0,
+            ablate: str | None = None, width: int = 640, height: int = 360, video: bool = True,
+            run_id: str | None = None) -> Prepared:
+    """Build the Explorer for a run without starting it (the step API: ``prepare(...).explorer.steps()``)."""
+    from .app import StreamFrames, make
+    from .exploration.engine import ExploreConfig, Explorer
+    from .media import VideoWriter
+
+    out = Path(out)
+    if out.exists() and any(out.iterdir()):
+        raise ExploreAIError(f"{out}: the run folder exists and is not empty; choose a new --out")
+    owns = isinstance(app, str)
+    world = make(_app_id(app), width=width, height=height) if owns else app
+    det = _detector(detector, world)  # the oracle needs the unwrapped app
+    writer = VideoWriter(out / "run.mp4", VIDEO_FPS) if video else None
+    driven = StreamFrames(world, writer.write) if writer is not None else world
+    config = ExploreConfig(query=parse_task(task), grouped=grouped, max_scan_cycles=max_scan_cycles,
+                           step_budget=step_budget, seed=seed, ablate=ablate, run_id=run_id or out.name)
+    return Prepared(Explorer(driven, det, _brain(brain), config, out=out), world, writer, owns)
+
+def explore(app="living-room", *, out: str | Path, task: str = "complete", brain="rules", detector="yolo",
+            grouped: bool = True, max_scan_cycles: int = 30, step_budget: int = 6000, seed: int = 0,
+            ablate: str | None = None, width: int = 640, height: int = 360, video: bool = True,
+            manifest: str | Path | None = None, on_event: Callable | None = None,
+            run_id: str | None = None) -> RunResult:
+    """Run a whole exploration and return its folder, EKB and score.
+
+    ``app`` is a built-in scene (``"bar"``, ``"cabin@blocked-door"``), an app id, a scene spec path
+    or an :class:`~exploreai.app.App`. ``task`` is ``"complete"`` or ``"target:check the shelf
+    bottles"``. ``detector`` is ``"yolo"`` (the shipped weights), ``"oracle"`` (upper bound,
+    ablation only) or a Detector. The score uses the scene's frozen manifest when there is one
+    (or ``manifest``).
+    """
+    import time
+
+    t0 = time.perf_counter()
+    run = prepare(app, out=out, task=task, brain=brain, detector=detector, grouped=grouped,
+                  max_scan_cycles=max_scan_cycles, step_budget=step_budget, seed=seed, ablate=ablate,
+                  width=width, height=height, video=video, run_id=run_id)
+    steps = 0
+    try:
+        for event in run.explorer.steps():
+            if event.kind == "done":
+                steps = event.detail.get("steps", 0)
+            if on_event is not None:
+                on_event(event, run.explorer)
+    finally:
+        video_path = run.close()
+    from .ekb import load
+
+    ekb = load(out)
+    return RunResult(Path(out), ekb, score_run(ekb, manifest), video_path, steps, time.perf_counter() - t0)
+
+def score_run(ekb, manifest: str | Path | None = None):
+    """Score against ``manifest`` or the frozen manifest of the run's scene (None when there is none)."""
+    from .evaluation import load_manifest, manifest_path, score
+
+    if manifest is None:
+        path = manifest_path(ekb.run.get("scene", ""), ekb.run.get("sceneVersion", "base"))
+        if not Path(path).exists():
+            return None
+        manifest = path
+    return score(ekb, load_manifest(manifest))
+
+
+def events(prepared: Prepared) -> Iterator:
+    """Step through a prepared run, closing it (video, app) when the run ends."""
+    try:
+        yield from prepared.explorer.steps()
+    finally:
+        prepared.close()
+

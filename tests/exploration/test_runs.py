@@ -1,0 +1,80 @@
+"""Whole runs through the public entry points: determinism, target mode, grouped mode, video, CLI."""
+
+import json
+import subprocess
+import sys
+
+import pytest
+from rdflib import URIRef
+
+import exploreai
+from exploreai.ekb.vocab import EKB
+from exploreai.errors import ExploreAIError
+from exploreai.runner import explore, parse_task
+
+# values that depend on the wall clock, not on what the agent did
+CLOCK = {EKB.tSeconds, EKB.startedAt, EKB.endedAt, EKB.wallSeconds, EKB.latencySeconds}
+
+
+def small(out, **kw):
+    kw = {"detector": "oracle", "width": 192, "height": 108, "max_scan_cycles": 2, **kw}
+    return explore("living-room", out=out, **kw)
+
+
+def triples(ekb) -> set:
+    return {(s, p, o) for s, p, o in ekb.graph if p not in CLOCK}
+
+
+def test_same_seed_same_brain_same_app_gives_the_same_ekb(tmp_path):
+    a = small(tmp_path / "a", run_id="same", video=False)
+    b = small(tmp_path / "b", run_id="same", video=False)
+    ta, tb = triples(a.ekb), triples(b.ekb)
+    assert len(ta) > 500 and ta == tb
+    assert a.steps == b.steps
+    # the clock values exist and are the only difference allowed
+    assert any(p == EKB.tSeconds for _, p, _ in a.ekb.graph)
+
+
+def test_a_run_writes_folder_video_and_score(tmp_path):
+    result = small(tmp_path / "run")
+    assert result.video == tmp_path / "run" / "run.mp4" and result.video.stat().st_size > 10_000
+    s = result.summary()
+    assert s["targets"] == 10 and s["traces"] == len(result.ekb.traces()) >= 2
+    assert set(s) >= {"object", "view", "path", "log", "steps", "wall_s"}
+    assert result.ekb.run["grouped"] is True
+    with pytest.raises(ExploreAIError, match="not empty"):
+        small(tmp_path / "run")
+
+
+def test_target_mode_scores_only_the_query_relevant_targets(tmp_path):
+    result = small(tmp_path / "t", task="target:inspect the armchairs", max_scan_cycles=3, video=False)
+    run = result.ekb.run
+    assert run["taskMode"] == "target" and run["query"] == "inspect the armchairs"
+    assert run["targetCategory"] == ["chair"] or run["targetCategory"] == "chair"
+    assert result.score.targets == 2  # the two armchairs of the living-room manifest
+    assert set(result.ekb.traces()["category"]) <= {"chair"}
+
+
+def test_task_text():
+    assert parse_task("complete") == "" and parse_task("target:inspect cars") == "inspect cars"
+    with pytest.raises(ExploreAIError, match="after 'target:'"):
+        parse_task("target:")
+
+
+def test_unknown_detector_and_hook_are_one_line_errors(tmp_path):
+    cmd = [sys.executable, "-m", "exploreai", "explore", "living-room", "--out", str(tmp_path / "x")]
+    out = subprocess.run(cmd + ["--detector", "magic"], capture_output=True, text=True)
+    assert out.returncode == 2 and out.stderr.strip() == \
+        "error: detector 'magic': choose one of yolo, oracle (or pass a Detector)"
+    out = subprocess.run(cmd + ["--ablate", "perception", "--detector", "oracle"], capture_output=True, text=True)
+    assert out.returncode == 2 and "unknown hook 'perception'" in out.stderr
+
+
+def test_cli_explore_prints_a_json_summary(tmp_path):
+    out = subprocess.run([sys.executable, "-m", "exploreai", "explore", "parking", "--out", str(tmp_path / "p"),
+                          "--detector", "oracle", "--cycles", "1", "--width", "192", "--height", "108",
+                          "--no-video", "--json"], capture_output=True, text=True)
+    assert out.returncode == 0, out.stderr
+    summary = json.loads(out.stdout)
+    assert summary["targets"] == 5 and summary["traces"] >= 1 and 0.0 <= summary["object"] <= 1.0
+    assert exploreai.load(tmp_path / "p").run["scene"] == "parking"
