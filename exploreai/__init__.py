@@ -21,14 +21,36 @@ def load(run_dir):
     return _load(run_dir)
 
 
+def explore(app="living-room", **kwargs):
+    """Run a whole exploration; returns a :class:`~exploreai.runner.RunResult` (folder, EKB, score).
+
+    ``exploreai.explore("bar", out="runs/bar", task="target:check the shelf bottles")``; see
+    :func:`exploreai.runner.explore` for every option.
+    """
+    from .runner import explore as _explore
+
+    return _explore(app, **kwargs)
+
+
+def __getattr__(name: str):
+    if name in ("Explorer", "ExploreConfig"):  # the step API, imported on first use
+        from .exploration import engine
+
+        return getattr(engine, name)
+    raise AttributeError(f"module 'exploreai' has no attribute {name!r}")
+
+
 __version__ = "0.1.0"
 
 __all__ = [
     "Action",
     "App",
     "ExploreAIError",
+    "ExploreConfig",
+    "Explorer",
     "Observation",
     "Pose",
+    "explore",
     "load",
     "make",
     "register",

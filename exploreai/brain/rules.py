@@ -138,8 +138,15 @@ class RulesBrain:
         blocked = [a for a in ANGLES if not reachable.get(a)]
         if not sides:
             return CapturePolicy((), 0, "no side reachable")
-        return CapturePolicy(sides, min(2, len(sides)),
-                             f"wall-adjacent: {', '.join(blocked)} not reachable, {min(2, len(sides))} views suffice")
+        if len(sides) == 1:
+            # one side is not "wall-adjacent", it is an orbit that got stuck: the paper's policy
+            # still wants two views, so the neighbouring sides stay expected for verification
+            side = sides[0]
+            i = ANGLES.index(side)
+            expected = tuple(a for a in ANGLES if a in (side, ANGLES[(i + 1) % 4], ANGLES[(i - 1) % 4]))
+            return CapturePolicy(expected, 2, f"only {side} reached on the orbit: 2 views required, "
+                                              f"{' or '.join(a for a in expected if a != side)} still to capture")
+        return CapturePolicy(sides, 2, f"wall-adjacent: {', '.join(blocked)} not reachable, 2 views suffice")
 
     # evidence recording --------------------------------------------------------------------
     def record(self, label: str, evidence: dict) -> str:

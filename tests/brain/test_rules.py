@@ -81,6 +81,9 @@ def test_capture_policy_from_what_the_orbit_reached(brain):
     assert (free.angles, free.required) == (("front", "left", "back", "right"), 4)
     wall = brain.capture_policy("shelf", {"front": True, "left": True, "right": True, "back": False})
     assert (wall.angles, wall.required) == (("front", "left", "right"), 2) and "back" in wall.reason
+    stuck = brain.capture_policy("tv", {"front": True, "left": False, "right": False, "back": False})
+    assert (stuck.angles, stuck.required) == (("front", "left", "right"), 2)  # one view never completes a trace
+    assert brain.capture_policy("tv", {}).required == 0
 
 
 def review(**kw):
