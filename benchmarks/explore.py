@@ -35,6 +35,7 @@ def main() -> None:
     ap.add_argument("--cycles", type=int, default=30)
     ap.add_argument("--budget", type=int, default=6000)
     ap.add_argument("--ungrouped", action="store_true")
+    ap.add_argument("--rgb-only", action="store_true", help="do not use the depth image")
     ap.add_argument("--out", type=Path, default=Path("runs/bench"))
     ap.add_argument("--json", action="store_true")
     args = ap.parse_args()
@@ -48,7 +49,7 @@ def main() -> None:
             result = explore(scene, out=folder, detector=args.detector, grouped=not args.ungrouped,
                              ablate=None if ablation == "none" else ablation, width=args.width,
                              height=args.height, max_scan_cycles=args.cycles, step_budget=args.budget,
-                             video=False)
+                             video=False, depth=not args.rgb_only)
             s = result.summary()
             row = {"scene": scene, "ablate": ablation, **{k: s[k] for k in KEYS}, "targets": s["targets"],
                    "completed": s["completed"], "traces": s["traces"], "steps": s["steps"],
@@ -61,6 +62,7 @@ def main() -> None:
         mine = [r for r in rows if r["ablate"] == ablation]
         macro[ablation] = {k: round(statistics.mean(r[k] for r in mine), 4) for k in KEYS}
     report = {"detector": args.detector, "resolution": [args.width, args.height], "grouped": not args.ungrouped,
+              "depth": not args.rgb_only,
               "runs": rows, "macro": macro}
     if args.json:
         print(json.dumps(report, indent=2))

@@ -98,6 +98,7 @@ def explore(
     ablate: Optional[str] = typer.Option(None, help="switch one hook off: planning, multiview, recording, verification"),
     width: int = typer.Option(640), height: int = typer.Option(360),
     video: bool = typer.Option(True, "--video/--no-video", help="a 5 FPS video of the run (run.mp4)"),
+    depth: bool = typer.Option(True, "--depth/--rgb-only", help="use the app's depth image when it has one"),
     as_json: bool = typer.Option(False, "--json", help="print the summary as JSON"),
 ) -> None:
     """Explore an app: sweep, select, approach, orbit, verify; writes the EKB run folder and scores it."""
@@ -107,7 +108,7 @@ def explore(
 
     summary = _explore_with_progress(run_explore, scene, dict(
         out=out, task=task, brain=brain, detector=detector, grouped=grouped, step_budget=budget,
-        max_scan_cycles=cycles, seed=seed, ablate=ablate, width=width, height=height, video=video),
+        max_scan_cycles=cycles, seed=seed, ablate=ablate, width=width, height=height, video=video, depth=depth),
         quiet=as_json)
     if as_json:
         typer.echo(json.dumps(summary, indent=2))

@@ -90,7 +90,7 @@ class Prepared:
 def prepare(app="living-room", *, out: str | Path, task: str = "complete", brain="rules", detector="yolo",
             grouped: bool = True, max_scan_cycles: int = 30, step_budget: int = 6000, seed: int = 0,
             ablate: str | None = None, width: int = 640, height: int = 360, video: bool = True,
-            run_id: str | None = None) -> Prepared:
+            run_id: str | None = None, depth: bool = True) -> Prepared:
     """Build the Explorer for a run without starting it (the step API: ``prepare(...).explorer.steps()``)."""
     from .app import StreamFrames, make
     from .exploration.engine import ExploreConfig, Explorer
@@ -100,7 +100,13 @@ def prepare(app="living-room", *, out: str | Path, task: str = "complete", brain
     if out.exists() and any(out.iterdir()):
         raise ExploreAIError(f"{out}: the run folder exists and is not empty; choose a new --out")
     owns = isinstance(app, str)
-    world = make(_app_id(app), width=width, height=height) if owns else app
+    if owns:
+        app_id = _app_id(app)
+        # the embedded world offers a depth image, as AI2-THOR and most engines do: a tester uses it
+        extra = {"depth": depth} if app_id.startswith("world:") else {}
+        world = make(app_id, width=width, height=height, **extra)
+    else:
+        world = app
     det = _detector(detector, world)  # the oracle needs the unwrapped app
     writer = VideoWriter(out / "run.mp4", VIDEO_FPS) if video else None
     driven = StreamFrames(world, writer.write) if writer is not None else world
@@ -112,7 +118,7 @@ def explore(app="living-room", *, out: str | Path, task: str = "complete", brain
             grouped: bool = True, max_scan_cycles: int = 30, step_budget: int = 6000, seed: int = 0,
             ablate: str | None = None, width: int = 640, height: int = 360, video: bool = True,
             manifest: str | Path | None = None, on_event: Callable | None = None,
-            run_id: str | None = None) -> RunResult:
+            run_id: str | None = None, depth: bool = True) -> RunResult:
     """Run a whole exploration and return its folder, EKB and score.
 
     ``app`` is a built-in scene (``"bar"``, ``"cabin@blocked-door"``), an app id, a scene spec path
@@ -126,7 +132,7 @@ def explore(app="living-room", *, out: str | Path, task: str = "complete", brain
     t0 = time.perf_counter()
     run = prepare(app, out=out, task=task, brain=brain, detector=detector, grouped=grouped,
                   max_scan_cycles=max_scan_cycles, step_budget=step_budget, seed=seed, ablate=ablate,
-                  width=width, height=height, video=video, run_id=run_id)
+                  width=width, height=height, video=video, run_id=run_id, depth=depth)
     steps = 0
     try:
         for event in run.explorer.steps():

@@ -121,7 +121,7 @@ class RulesBrain:
 
     def _skip_reason(self, c: CandidateInfo, ctx: RankContext) -> str | None:
         if c.done:
-            return "already documented by a completed trace"
+            return "already documented (a partial trace is finished by self-verification, not re-traced)"
         if c.label not in ctx.task.categories:
             return "outside the task scope"
         if c.failures >= self.max_retries:
@@ -167,7 +167,8 @@ class RulesBrain:
             return VerifyDecision(False, "", "budget exhausted")
         if review.attempts >= self.max_retries:
             return VerifyDecision(False, "", f"gave up after {review.attempts} attempts")
-        if not review.missing_angles and review.failure not in ("target_lost", "path_failure", "no_confirmation"):
+        if not review.missing_angles and review.failure not in ("target_lost", "path_failure", "blocked",
+                                                                "no_confirmation"):
             return VerifyDecision(False, "", "nothing missing")
         open_sides = [a for a in review.missing_angles if a not in review.blocked_angles]
         if open_sides:

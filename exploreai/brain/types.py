@@ -47,7 +47,7 @@ class CandidateInfo:
     confidence: float
     attempts: int = 0  # how often it was selected before
     failures: int = 0  # how often that failed
-    done: bool = False  # a completed trace already documents it
+    done: bool = False  # a trace with views (completed, or partial for self-verification) documents it
 
 
 @dataclass(frozen=True)

@@ -19,9 +19,12 @@ __all__ = ["living_room_fixture", "synthetic_kb"]
 _YAW = {"front": 0.0, "right": 90.0, "back": 180.0, "left": 270.0}
 
 
-def _views(angles: str, confirmed: bool = True, recovered: bool = False) -> tuple[View, ...]:
-    return tuple(View(a, _YAW[a], 10.0 + i, confirmed, 0.8 if confirmed else 0.1, f"views/{a}.jpg",
-                      f"frames/{a}.jpg", (0.1 * i, 0.2, 0.3), recovered) for i, a in enumerate(angles.split()))
+def _views(angles: str, confirmed: bool = True, recovered: bool = False, object_yaw: float = 0.0) -> tuple[View, ...]:
+    """Views of an object whose front faces ``object_yaw``: each camera stands on the named side
+    and looks back at the object, so its heading is the side's bearing + 180°."""
+    return tuple(View(a, (object_yaw + _YAW[a] + 180.0) % 360.0, 10.0 + i, confirmed, 0.8 if confirmed else 0.1,
+                      f"views/{a}.jpg", f"frames/{a}.jpg", (0.1 * i, 0.2, 0.3), recovered)
+                 for i, a in enumerate(angles.split()))
 
 
 def _path(x: float, z: float, outcome: str = "reached", returned: bool = True) -> NavigationPath:
@@ -53,6 +56,9 @@ def living_room_fixture(run_id: str = "fixture-living-room") -> KnowledgeBase:
                  "armchair_east": (5.6, 3.8), "media_set": (3.5, 5.6), "tv": (3.5, 5.6), "bookcase": (0.3, 1.6),
                  "floor_lamp": (6.4, 5.4), "painting": (6.9, 5.0), "ghost_tv": (1.0, 5.5),
                  "unconfirmed_probe": (2.0, 2.0)}
+    # which way each object faces in the living-room spec (the manifest's yaw_deg)
+    yaws = {"media_set": 180.0, "tv": 180.0, "sofa": 0.0, "armchair_west": 90.0, "armchair_east": 270.0,
+            "bookcase": 90.0, "painting": 270.0}
     labels = {"sofa": "sofa", "coffee_table": "table", "armchair_west": "chair", "armchair_east": "chair",
               "media_set": "cabinet", "tv": "tv", "bookcase": "shelf", "floor_lamp": "lamp",
               "painting": "picture_frame", "ghost_tv": "tv", "unconfirmed_probe": "stool"}
@@ -67,7 +73,7 @@ def living_room_fixture(run_id: str = "fixture-living-room") -> KnowledgeBase:
                         selected=SelectedTarget(f"{labels[name]} is task-relevant and visible", 0.7, 0,
                                                 (("sem", 1.0), ("vis", 0.5), ("prom", 0.3), ("dist", 0.4),
                                                  ("repeat", 0.0))),
-                        path=_path(x, z), views=_views(views) if views else (),
+                        path=_path(x, z), views=_views(views, object_yaw=yaws.get(name, 0.0)) if views else (),
                         expected=ExpectedViews(tuple(reachable.split()), required, "capture policy"),
                         rationale=f"{labels[name]} documented for regression checks")
         defaults.update(kw)
@@ -86,7 +92,7 @@ def living_room_fixture(run_id: str = "fixture-living-room") -> KnowledgeBase:
                        members=(tv,)))
     kb.add_trace(trace("bookcase", "partial", "front", 2, "front left right"))
     kb.add_recovery("bookcase", Recovery(True, "recovered", "left", ("left",), "rescanned from the south-west"),
-                    _views("left", recovered=True))
+                    _views("left", recovered=True, object_yaw=yaws["bookcase"]))
     lamp = trace("floor_lamp", "completed", "back left", 2, "back left", path=_path(6.4, 5.4, returned=False))
     kb.add_trace(lamp)
     kb.add_trace(trace("painting", "completed", "front left", 2, "front left right"))

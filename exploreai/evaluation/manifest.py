@@ -19,12 +19,18 @@ import yaml
 
 from ..errors import ManifestError
 
-__all__ = ["MANIFEST_FORMAT", "ManifestTarget", "Manifest", "load_manifest", "save_manifest", "freeze",
+__all__ = ["MANIFEST_FORMAT", "ManifestTarget", "Manifest", "load_manifest", "save_manifest", "freeze", "side_seen",
            "draft_manifest", "DraftConfig", "manifest_path", "manifests_dir", "scene_sha256", "SIDE_OFFSETS_DEG"]
 
 MANIFEST_FORMAT = "exploreai-manifest/1"
 #: compass offset from an object's yaw to the side a camera stands on for each view
 SIDE_OFFSETS_DEG = {"front": 0.0, "right": 90.0, "back": 180.0, "left": 270.0}
+
+
+def side_seen(camera_yaw_deg: float, object_yaw_deg: float) -> str:
+    """The object side a camera looking at it from heading ``camera_yaw_deg`` sees (nearest of four)."""
+    rel = (camera_yaw_deg + 180.0 - object_yaw_deg) % 360.0
+    return min(SIDE_OFFSETS_DEG, key=lambda a: abs((rel - SIDE_OFFSETS_DEG[a] + 180.0) % 360.0 - 180.0))
 
 
 @dataclass(frozen=True)
@@ -38,6 +44,7 @@ class ManifestTarget:
     required: int  # views that complete the target: 4 free-standing, 2 wall-adjacent, fewer if fewer reachable
     reason: str
     group: str | None = None
+    yaw_deg: float | None = None  # the object's compass yaw: which way its front faces (views are scored by bearing)
 
 
 @dataclass(frozen=True)
@@ -72,6 +79,10 @@ def _target_dict(t: ManifestTarget) -> dict:
     d["views"] = list(t.views)
     if d["group"] is None:
         del d["group"]
+    if d["yaw_deg"] is None:
+        del d["yaw_deg"]
+    else:
+        d["yaw_deg"] = round(float(t.yaw_deg), 1)
     return d
 
 
@@ -160,9 +171,13 @@ def _target(src: str, path: str, t) -> ManifestTarget:
     required = t["required"]
     if isinstance(required, bool) or not isinstance(required, int) or not 1 <= required <= len(views):
         raise ManifestError(src, f"{path}.required", f"must be an integer 1..{len(views)} (got {required!r})")
+    yaw = t.get("yaw_deg")
+    if yaw is not None and (isinstance(yaw, bool) or not isinstance(yaw, (int, float)) or not 0 <= yaw < 360):
+        raise ManifestError(src, f"{path}.yaw_deg", f"must be a compass heading in [0, 360) (got {yaw!r})")
     return ManifestTarget(id=str(t["id"]), category=str(t["category"]), asset=str(t.get("asset", "")),
                           position=vec("position"), size=vec("size", [0, 0, 0]), views=tuple(views),
-                          required=required, reason=str(t.get("reason", "")), group=t.get("group"))
+                          required=required, reason=str(t.get("reason", "")), group=t.get("group"),
+                          yaw_deg=None if yaw is None else float(yaw))
 
 
 def manifests_dir() -> Path:
@@ -261,7 +276,7 @@ def draft_manifest(scene: str, config: "DraftConfig | None" = None) -> Manifest:
             reason = f"wall-adjacent or hemmed in: {', '.join(blocked)} not reachable"
         targets.append(ManifestTarget(obj.id, obj.category, obj.variant, tuple(round(v, 3) for v in obj.position),
                                       tuple(round(v, 3) for v in obj.size_m), tuple(views), required, reason,
-                                      obj.group))
+                                      obj.group, round(obj.yaw_deg % 360.0, 1)))
     return Manifest(scene=spec.name, version=spec.version, targets=tuple(targets), excluded=tuple(excluded),
                     status="draft", scene_sha256=scene_sha256(spec), tolerance_m=2.0 if outdoor else 0.75,
                     notes="drafted from the oracle: visibility from walkable space connected to the spawn, "

@@ -2,7 +2,8 @@
 
 - object = |{m ∈ M : completed(m)}| / |M|, a target completed when its matched trace holds the
   required reachable views (4, or the reachable subset the wall policy allows);
-- view = Σ_m |V_m ∩ E_m| / Σ_m |E_m|, with |V_m ∩ E_m| capped at the required count;
+- view = Σ_m |V_m ∩ E_m| / Σ_m |E_m|, with |V_m ∩ E_m| capped at the required count; a view
+  belongs to the side of the object it was taken from (camera heading vs the object's yaw);
 - path and log completeness over completed targets (see :func:`score`).
 
 Traces are matched to manifest targets by category and position (optimal assignment within
@@ -18,12 +19,12 @@ from dataclasses import asdict, dataclass
 import numpy as np
 
 from ..ekb.artifact import EKB
-from .manifest import Manifest
+from .manifest import Manifest, side_seen
 
 __all__ = ["Observation", "TargetScore", "Score", "observations", "match", "score", "check_manifest_fits"]
 
 _TRACES = """PREFIX ekb: <urn:exploreai:ekb:>
-SELECT ?t ?trace_id ?category ?x ?z ?status ?parent ?outcome ?returned ?phases ?angles
+SELECT ?t ?trace_id ?category ?x ?z ?status ?parent ?outcome ?returned ?phases ?angles ?yaws
        ?scans ?detections ?selected ?rationale ?expects ?recovery WHERE {
   ?t a ekb:ObjectTrace ; ekb:traceId ?trace_id ; ekb:category ?category ; ekb:x ?x ; ekb:z ?z ; ekb:status ?first .
   OPTIONAL { ?t ekb:finalStatus ?final } BIND(COALESCE(?final, ?first) AS ?status)
@@ -31,8 +32,9 @@ SELECT ?t ?trace_id ?category ?x ?z ?status ?parent ?outcome ?returned ?phases ?
   OPTIONAL { ?t ekb:path ?p . ?p ekb:outcome ?outcome . OPTIONAL { ?p ekb:returned ?returned } }
   OPTIONAL { SELECT ?t (GROUP_CONCAT(DISTINCT ?ph; separator=",") AS ?phases) WHERE {
       ?t ekb:path/ekb:hasWaypoint/ekb:phase ?ph } GROUP BY ?t }
-  OPTIONAL { SELECT ?t (GROUP_CONCAT(DISTINCT ?a; separator=",") AS ?angles) WHERE {
-      ?t ekb:hasView ?v . ?v ekb:confirmed true ; ekb:angle ?a } GROUP BY ?t }
+  OPTIONAL { SELECT ?t (GROUP_CONCAT(DISTINCT ?a; separator=",") AS ?angles)
+                        (GROUP_CONCAT(STR(?yaw); separator=",") AS ?yaws) WHERE {
+      ?t ekb:hasView ?v . ?v ekb:confirmed true ; ekb:angle ?a ; ekb:yaw ?yaw } GROUP BY ?t }
   OPTIONAL { SELECT ?t (COUNT(DISTINCT ?s) AS ?scans) WHERE { ?t ekb:exposedBy ?s } GROUP BY ?t }
   OPTIONAL { SELECT ?t (COUNT(DISTINCT ?d) AS ?detections) WHERE { ?t ekb:supportedBy ?d } GROUP BY ?t }
   OPTIONAL { ?t ekb:selectedAs/ekb:reason ?selected }
@@ -51,9 +53,10 @@ class Observation:
     x: float
     z: float
     status: str
-    angles: frozenset[str]
+    angles: frozenset[str]  # the labels the agent gave its confirmed views
     path_ok: bool
     log_ok: bool
+    yaws: tuple[float, ...] = ()  # camera headings of the confirmed views (what scoring credits)
 
 
 @dataclass(frozen=True)
@@ -99,7 +102,8 @@ def observations(ekb: EKB) -> list[Observation]:
     for r in ekb.graph.query(_TRACES):
         rows[str(r.t)] = {k: _py(getattr(r, k)) for k in ("trace_id", "category", "x", "z", "status", "outcome",
                                                              "returned", "phases", "angles", "scans", "detections",
-                                                             "selected", "rationale", "expects", "recovery")}
+                                                             "selected", "rationale", "expects", "recovery",
+                                                             "yaws")}
         rows[str(r.t)]["parent"] = None if r.parent is None else str(r.parent)
 
     def evidence(row: dict) -> tuple[frozenset, bool, bool]:
@@ -112,17 +116,35 @@ def observations(ekb: EKB) -> list[Observation]:
             bool(row["rationale"]) and row["expects"] is not None and verified
         return angles, path_ok, log_ok
 
+    def yaws(row: dict) -> tuple[float, ...]:
+        return tuple(float(y) for y in (row["yaws"] or "").split(",") if y)
+
     out = []
     for iri, row in rows.items():
         angles, path_ok, log_ok = evidence(row)
+        headings = yaws(row)
         parent = rows.get(row["parent"]) if row["parent"] else None
         if parent is not None:  # a member of a grouped trace: the group's capture documents it
             p_angles, p_path, p_log = evidence(parent)
             angles, path_ok = angles | p_angles, path_ok or p_path
             log_ok = log_ok or (p_log and bool(row["detections"]))
+            headings = headings + yaws(parent)
         out.append(Observation(row["trace_id"], row["category"], float(row["x"]), float(row["z"]), row["status"],
-                               angles, path_ok, log_ok))
+                               angles, path_ok, log_ok, headings))
     return out
+
+
+def sides_captured(o: Observation, t) -> frozenset[str]:
+    """The target's sides a trace's confirmed views show.
+
+    With the object's yaw in the manifest, a view counts for the side it was taken from (its
+    camera heading), whatever the agent called it: a black-box agent cannot know which way an
+    object faces, so its own front/left/back/right labels are relative to its approach. Without
+    a yaw, the labels are compared as they are.
+    """
+    if t.yaw_deg is None or not o.yaws:
+        return frozenset(o.angles)
+    return frozenset(side_seen(y, t.yaw_deg) for y in o.yaws)
 
 
 def match(manifest: Manifest, obs: list[Observation]) -> dict[str, tuple[Observation, float]]:
@@ -176,7 +198,7 @@ def score(ekb: EKB, manifest: Manifest, check: bool = True) -> Score:
     detail = []
     for t in targets:
         o, dist = matched.get(t.id, (None, None))
-        captured = min(len(o.angles & set(t.views)), t.required) if o else 0
+        captured = min(len(sides_captured(o, t) & set(t.views)), t.required) if o else 0
         completed = o is not None and captured >= t.required
         detail.append(TargetScore(t.id, t.category, o.trace_id if o else None, None if dist is None else round(dist, 3),
                                   captured, t.required, completed, bool(o and completed and o.path_ok),

@@ -1,8 +1,12 @@
 """Near-view control and multi-view capture: centre the target, orbit it, save the views.
 
-Angles are relative to the side the target was approached from: ``front`` is where the
-tester stood when capture began, ``right`` a quarter turn clockwise around the target seen from
-above (compass bearing + 90° from the target), then ``back`` and ``left``. The orbit has 36 steps
+Angles are relative to the face the target showed when capture began: where the app gives
+depth, the visible surface is fitted with a line (RANSAC over the box's middle rows) and the
+orbit's sides are squared up to that face, as a tester squares up to an object before photographing
+its four sides; without depth (or without a clear face) the sides are relative to the approach
+bearing, snapped to the scene's axes (built scenes square most furniture to their walls). ``front`` is
+the side the tester started on, ``right`` a quarter turn clockwise around the
+target seen from above (compass bearing + 90° from the target), then ``back`` and ``left``. The orbit has 36 steps
 (10° each) at an adaptive radius; when a step is blocked it tries a tighter and a wider circle,
 and if the way stays blocked it goes back and tries the other way round for the sides it missed.
 Afterwards the orbit path is reversed back to where capture began.
@@ -19,7 +23,7 @@ from ..ekb.records import View, Waypoint
 from ..perception import Detection, Detector
 from .motion import Driver, angle_diff, heading_to
 
-__all__ = ["Target", "CaptureResult", "centre_on", "orbit_capture", "SIDES"]
+__all__ = ["Target", "CaptureResult", "centre_on", "face_bearing", "orbit_capture", "SIDES"]
 
 SIDES = {"front": 0.0, "right": 90.0, "back": 180.0, "left": 270.0}
 ViewSink = Callable[[str, Observation, Detection | None], tuple[str, str, tuple[float, ...]]]
@@ -91,13 +95,80 @@ def _side_of(bearing0: float, bearing: float) -> str | None:
     return None
 
 
+def face_bearing(obs: Observation, det: Detection, rng_seed: int = 0) -> float | None:
+    """Compass bearing of the outward normal of the target's most visible face, from depth.
+
+    Back-projects the box's middle rows into the ground plane and fits a line with RANSAC; the
+    normal is turned to point at the camera. None without depth or without a clear planar face.
+    """
+    import numpy as np
+
+    from ..perception.tracking import pixel_ray
+
+    if obs.depth_m is None:
+        return None
+    w, h = obs.size
+    x0, y0, x1, y1 = (float(v) for v in det.box)
+    if x1 - x0 < 6:
+        return None
+    us = np.linspace(x0 + 1, x1 - 1, 48)
+    pts = []
+    for v in np.linspace(y0 + 0.3 * (y1 - y0), y0 + 0.7 * (y1 - y0), 5):
+        row = int(min(max(v, 0), h - 1))
+        for u in us:
+            d = float(obs.depth_m[row, int(min(max(u, 0), w - 1))])
+            if math.isfinite(d) and d > 0:
+                ray = pixel_ray(obs.pose, u, row, w, h, obs.hfov_deg)
+                pts.append((obs.pose.x_m + d * ray[0], obs.pose.z_m + d * ray[2], d))
+    if len(pts) < 20:
+        return None
+    p = np.array(pts)
+    near = p[p[:, 2] <= np.percentile(p[:, 2], 60) + 0.3][:, :2]  # the object, not the wall behind it
+    if len(near) < 15:
+        return None
+    rng = np.random.default_rng(rng_seed)
+    best, best_n = None, 0
+    for _ in range(80):
+        i, j = rng.choice(len(near), 2, replace=False)
+        d = near[j] - near[i]
+        n = np.hypot(*d)
+        if n < 0.1:
+            continue
+        normal = np.array([-d[1], d[0]]) / n
+        inliers = np.abs((near - near[i]) @ normal) < 0.03
+        if inliers.sum() > best_n:
+            best_n, best = int(inliers.sum()), inliers
+    if best is None or best_n < max(20, 0.5 * len(near)):
+        return None  # no face dominates the view (a chair's legs, a plant): no clear answer
+    pts_in = near[best]
+    centre = pts_in.mean(axis=0)
+    _, _, vt = np.linalg.svd(pts_in - centre)
+    direction = vt[0]
+    if np.ptp((pts_in - centre) @ direction) < 0.3:
+        return None  # too short a stretch of surface to trust its direction
+    normal = np.array([-direction[1], direction[0]])
+    if normal @ (np.array(obs.pose.xz) - centre) < 0:
+        normal = -normal
+    return math.degrees(math.atan2(normal[0], normal[1])) % 360
+
+
 def orbit_capture(driver: Driver, detector: Detector, target: Target, sink: ViewSink,
-                  wanted: tuple[str, ...] = tuple(SIDES), steps: int = 36, radius_m: float | None = None) -> CaptureResult:
+                  wanted: tuple[str, ...] = tuple(SIDES), steps: int = 36, radius_m: float | None = None,
+                  align: bool = True) -> CaptureResult:
     """Orbit the target and capture the ``wanted`` sides; see the module docstring."""
     result = CaptureResult()
     start = driver.pose.xz
     bearing0 = heading_to(target.x_m, target.z_m, *start)
     dist = math.dist(start, (target.x_m, target.z_m))
+    if align:
+        det = _match(detector.detect(driver.obs), target.label, driver.obs)
+        face = face_bearing(driver.obs, det) if det is not None else None
+        if face is None:
+            face = 0.0  # no clear face: built scenes square their furniture to the walls (a Manhattan prior)
+        if align:  # square up: the face normal (or a quarter turn of it) nearest to us
+            squared = (face + 90.0 * round(angle_diff(face, bearing0) / 90.0)) % 360
+            if abs(angle_diff(bearing0, squared)) > 4.0 and _step_to(driver, target, squared, dist, result):
+                bearing0, start = squared, driver.pose.xz
     base_r = radius_m or min(max(dist, 0.75 + target.width_m / 2), 2.5 + target.width_m / 2)
     done: set[str] = set()
     first_wp = len(driver.waypoints)
@@ -120,6 +191,7 @@ def orbit_capture(driver: Driver, detector: Detector, target: Target, sink: View
         if direction < 0:  # back to the start of the orbit before trying the other way
             driver.go_to(*start, within_m=0.2, phase="orbit")
         r = base_r
+        last = bearing0
         for k in range(1, steps):
             theta = (bearing0 + direction * 10.0 * k) % 360
             side = _side_of(bearing0, theta)
@@ -130,7 +202,15 @@ def orbit_capture(driver: Driver, detector: Detector, target: Target, sink: View
                         r = r * factor
                         break
                 else:
-                    break  # this way round is blocked
+                    # this way round is blocked: a side within 40° of where we stand is still seen
+                    # from that side (at an angle, as along a wall), so capture it here
+                    for s, offset in SIDES.items():
+                        if s in wanted and s not in done and s != "front" and \
+                                abs(angle_diff(last, (bearing0 + offset) % 360)) <= 40.0:
+                            result.reached[s] = True
+                            capture_here(s)
+                    break
+            last = theta
             if side is not None and side not in done and abs(angle_diff(theta, (bearing0 + SIDES[side]) % 360)) < 5:
                 result.reached[side] = True
                 if side in wanted:

@@ -27,7 +27,7 @@ from ..perception.signature import crop
 from ..perception.tracking import HEIGHT_PRIOR_M, Candidate
 from .capture import SIDES, Target, centre_on, orbit_capture
 from .mapping import approach_goals
-from .motion import BudgetExhausted, Driver
+from .motion import BudgetExhausted, Driver, angle_diff, heading_to
 
 __all__ = ["ExploreConfig", "Event", "Explorer"]
 
@@ -163,8 +163,9 @@ class Explorer:
                         documented.append((m.category, m.position[0], m.position[2]))
                 kb.add_trace(trace)
                 if trace.status == "completed":
-                    documented.append((cand.label, cand.position[0], cand.position[2]))
                     completed_labels.append(cand.label)
+                if trace.views:  # completed or partial: RecoverMissingTrace finishes a partial trace
+                    documented.append((cand.label, cand.position[0], cand.position[2]))
                 else:
                     failures[cand.id] = failures.get(cand.id, 0) + 1
                     self._failed_spots.append((cand.label, cand.position[0], cand.position[2]))
@@ -253,10 +254,15 @@ class Explorer:
             views=tuple(views), expected=ExpectedViews(policy.angles, policy.required, policy.reason),
             failures=tuple(failures), rationale=rationale)
 
-    def _approach(self, driver: Driver, target: Target, radius: float, towards=None, tries: int = 3):
+    def _approach(self, driver: Driver, target: Target, radius: float, towards=None, tries: int = 3,
+                  within_deg: float = 180.0):
         """Far-view navigation: walk to a free point at ``radius`` from the target (the one nearest
-        the side ``towards``, by default where we stand); if that way fails, the next point."""
-        goals = approach_goals(driver.map, (target.x_m, target.z_m), radius, towards or driver.pose.xz)
+        the side ``towards``, by default where we stand, and within ``within_deg`` of it); if that
+        way fails, the next point."""
+        towards = towards or driver.pose.xz
+        goals = approach_goals(driver.map, (target.x_m, target.z_m), radius, towards)
+        aim = heading_to(target.x_m, target.z_m, *towards)
+        goals = [g for g in goals if abs(angle_diff(aim, heading_to(target.x_m, target.z_m, *g))) <= within_deg]
         if not goals:
             return "blocked", (target.x_m, target.z_m)
         outcome = "blocked"
@@ -306,6 +312,8 @@ class Explorer:
 
     # ---------------------------------------------------------------- RecoverMissingTrace
     def _recover(self, driver: Driver) -> Iterator[Event]:
+        """For each trace that is not complete: ask the verification hook, then go to the missing
+        sides (or, for a trace with no views, approach from another side and orbit again)."""
         kb = self.kb
         for tid, trace in list(kb.traces.items()):
             if trace.status == "completed":
@@ -320,22 +328,67 @@ class Explorer:
                 kb.add_recovery(tid, Recovery(False, "not_attempted", "", (), decision.reason))
                 yield Event("recover", {"trace": tid, "retry": False, "reason": decision.reason})
                 continue
-            target = Target(trace.category, trace.position[0], trace.position[2], max(trace.extent_m[0], 0.3))
-            # the alternate side: the missing side's bearing, measured from the first view's side
-            front_yaw = trace.views[0].yaw_deg if trace.views else 0.0
-            bearing = (front_yaw + 180.0 + SIDES.get(decision.side, 0.0)) % 360
+            target = Target(trace.category, trace.position[0], trace.position[2], max(trace.extent_m[0], 0.3),
+                            HEIGHT_PRIOR_M.get(trace.category, 0.8) / 2)
             r = target.width_m / 2 + self.config.approach_margin_m
-            side = (target.x_m + 3 * r * math.sin(math.radians(bearing)), target.z_m + 3 * r * math.cos(math.radians(bearing)))
-            outcome, goal = self._approach(driver, target, r, towards=side)
-            added: list[View] = []
-            if outcome == "reached" and centre_on(driver, self.detector, target, phase="near") is not None:
-                result = orbit_capture(driver, self.detector, target, self._sink(tid + "_r"), wanted=("front",),
-                                       steps=self.config.orbit_steps)
-                added = [replace(v, angle=decision.side, recovered=True) for v in result.views if v.confirmed]
-            ok = bool(added) and len(confirmed | {decision.side}) >= (exp.required if exp else 1)
+            confirmed_views = [v for v in trace.views if v.confirmed]
+            if confirmed_views:
+                added = self._recover_sides(driver, tid, target, r, confirmed_views, decision.side, missing,
+                                            (exp.required if exp else 2) - len(confirmed & set(exp.angles if exp else ())))
+                have = confirmed | {v.angle for v in added}
+                ok = bool(added) and len(have & set(exp.angles if exp else have)) >= (exp.required if exp else 1)
+            else:
+                added, ok = self._recover_orbit(driver, tid, target, r, trace)
             kb.add_recovery(tid, Recovery(True, "recovered" if ok else "unresolved", decision.side,
                                           tuple(v.angle for v in added), decision.reason), tuple(added))
-            yield Event("recover", {"trace": tid, "retry": True, "side": decision.side, "recovered": ok})
+            yield Event("recover", {"trace": tid, "retry": True, "side": decision.side, "recovered": ok,
+                                    "views_added": [v.angle for v in added]})
+
+    def _recover_sides(self, driver, tid, target, r, views, first_side, missing, needed) -> list[View]:
+        """Visit missing sides (the hook's choice first) and keep a view only when it was really
+        taken from that side (camera bearing within 45° of the side's bearing)."""
+        front_bearing = (views[0].yaw_deg + 180.0 - SIDES.get(views[0].angle, 0.0)) % 360
+        order = [first_side] + [m for m in missing if m != first_side]
+        added: list[View] = []
+        for side in order:
+            if len(added) >= max(needed, 1) or side not in SIDES:
+                break
+            bearing = (front_bearing + SIDES[side]) % 360
+            towards = (target.x_m + 3 * r * math.sin(math.radians(bearing)),
+                       target.z_m + 3 * r * math.cos(math.radians(bearing)))
+            outcome, _ = self._approach(driver, target, r, towards=towards, within_deg=50.0)
+            if outcome != "reached":
+                continue
+            det = centre_on(driver, self.detector, target, phase="near")
+            if det is None:
+                continue
+            obs = driver.obs
+            seen_from = (obs.pose.yaw_deg + 180.0) % 360
+            if abs(angle_diff(seen_from, bearing)) > 45.0:
+                continue  # we ended up on another side: no view for this one
+            crop_path, frame_path, sig = self._sink(f"{tid}_r")(side, obs, det)
+            added.append(View(side, obs.pose.yaw_deg, float(driver.steps), True, float(det.confidence), crop_path,
+                              frame_path, sig, True))
+        return added
+
+    def _recover_orbit(self, driver, tid, target, r, trace) -> tuple[list[View], bool]:
+        """A trace with no views: approach from the side opposite the failed approach, orbit again."""
+        start = trace.path.waypoints[0] if trace.path and trace.path.waypoints else None
+        if start is not None:
+            away = math.atan2(target.x_m - start.x_m, target.z_m - start.z_m)  # beyond the target
+            towards = (target.x_m + 3 * r * math.sin(away), target.z_m + 3 * r * math.cos(away))
+        else:
+            towards = None
+        outcome, _ = self._approach(driver, target, r, towards=towards)
+        if outcome != "reached" or centre_on(driver, self.detector, target, phase="near") is None:
+            return [], False
+        result = orbit_capture(driver, self.detector, target, self._sink(f"{tid}_r"), steps=self.config.orbit_steps)
+        for w in list(reversed(result.waypoints))[1:]:
+            driver.go_to(w.x_m, w.z_m, within_m=0.2, phase="return", max_replans=2)
+        added = [replace(v, recovered=True) for v in result.views if v.confirmed]
+        policy = self.brain.capture_policy(trace.category, result.reached)
+        ok = policy.required > 0 and len({v.angle for v in added} & set(policy.angles)) >= policy.required
+        return added, ok
 
 
 def _projected(c: Candidate, obs, found):

@@ -78,3 +78,18 @@ def test_scoring_refuses_drafts_and_other_scenes(tmp_path):
         score(ekb, load_manifest(manifest_path("bar")))
     with pytest.raises(ManifestError, match="only frozen manifests"):
         score(ekb, draft_manifest("living-room"))
+
+
+def test_views_count_for_the_side_they_were_taken_from_not_their_label():
+    from exploreai.evaluation.manifest import side_seen
+    from exploreai.evaluation.score import Observation, sides_captured
+
+    # the painting faces west (yaw 270): a camera west of it looks east (heading 90) and sees its front
+    assert side_seen(90.0, 270.0) == "front" and side_seen(0.0, 270.0) == "left"
+    assert side_seen(180.0, 0.0) == "front" and side_seen(135.0 + 40.0, 0.0) == "front"
+    painting = next(t for t in load_manifest(manifest_path("living-room")).targets if t.id == "painting")
+    labelled_wrong = Observation("t", "picture_frame", 6.9, 2.4, "completed", frozenset({"back", "right"}), True, True,
+                                 (90.0, 0.0))
+    assert sides_captured(labelled_wrong, painting) == {"front", "left"}
+    unlabelled_yaw = Observation("t", "picture_frame", 6.9, 2.4, "completed", frozenset({"front"}), True, True)
+    assert sides_captured(unlabelled_yaw, painting) == {"front"}  # no headings recorded: labels as they are

@@ -43,3 +43,30 @@ def test_a_shelf_against_the_wall_gives_its_reachable_sides():
     assert result.reached["front"] and not result.reached["back"]  # the wall is behind it
     assert sum(v.confirmed for v in result.views) >= 2
     assert result.blocked_steps > 0
+
+
+def test_face_bearing_squares_up_to_the_visible_face():
+    import math
+
+    from exploreai.app import Action, Pose, make
+    from exploreai.evaluation.oracle_detector import OracleDetector
+    from exploreai.exploration.capture import face_bearing
+    from exploreai.exploration.motion import angle_diff
+    from exploreai.oracle import oracle_for
+
+    # the sedan at (14, 9) faces north (yaw 0): its faces' normals point 0, 90, 180, 270
+    with make("world:parking", width=320, height=180, depth=True) as app:
+        det = OracleDetector(oracle_for(app))
+        for bearing in (60.0, 135.0, 200.0, 250.0):  # stand off-axis, look at the car
+            b = math.radians(bearing)
+            x, z = 14.0 + 6.0 * math.sin(b), 9.0 + 6.0 * math.cos(b)
+            app.reset()
+            app._pose = Pose(x, 1.6, z, (bearing + 180.0) % 360, -5.0)  # test set-up: stand there
+            obs = app.act(Action.turn(0.0))
+            car = next(d for d in det.detect(obs) if d.label == "car")
+            face = face_bearing(obs, car)
+            assert face is not None
+            assert min(abs(angle_diff(face, a)) for a in (0, 90, 180, 270)) < 8.0, (bearing, face)
+    from dataclasses import replace
+
+    assert face_bearing(replace(obs, depth_m=None), car) is None
