@@ -167,7 +167,7 @@ def orbit_capture(driver: Driver, detector: Detector, target: Target, sink: View
             face = 0.0  # no clear face: built scenes square their furniture to the walls (a Manhattan prior)
         if align:  # square up: the face normal (or a quarter turn of it) nearest to us
             squared = (face + 90.0 * round(angle_diff(face, bearing0) / 90.0)) % 360
-            if abs(angle_diff(bearing0, squared)) > 4.0 and _step_to(driver, target, squared, dist, result):
+            if abs(angle_diff(bearing0, squared)) > 4.0 and _walk_arc(driver, target, bearing0, squared, dist, result):
                 bearing0, start = squared, driver.pose.xz
     base_r = radius_m or min(max(dist, 0.75 + target.width_m / 2), 2.5 + target.width_m / 2)
     done: set[str] = set()
@@ -221,6 +221,17 @@ def orbit_capture(driver: Driver, detector: Detector, target: Target, sink: View
         result.reached.setdefault(side, False)
     result.waypoints = driver.waypoints[first_wp:]
     return result
+
+
+def _walk_arc(driver: Driver, target: Target, frm: float, to: float, r: float, result: CaptureResult) -> bool:
+    """Walk around the target from bearing ``frm`` to ``to`` in 10° steps (tighter or wider where blocked)."""
+    turn = angle_diff(frm, to)
+    n = max(1, int(math.ceil(abs(turn) / 10.0)))
+    for k in range(1, n + 1):
+        theta = (frm + turn * k / n) % 360
+        if not any(_step_to(driver, target, theta, r * f, result) for f in (1.0, 0.8, 1.3)):
+            return False
+    return True
 
 
 def _step_to(driver: Driver, target: Target, theta: float, r: float, result: CaptureResult) -> bool:

@@ -126,7 +126,8 @@ class LocalMap:
         sr, sc = self.cell(*start)
         gr, gc = self.cell(*goal)
         # the body is where it is: let it leave a zone it is already inside (at a price)
-        k = int(math.ceil((self.body_radius_m + 0.1) / self.res_m))
+        # (wide enough to get out of a corner the orbit squeezed into: behind a sofa, beside a bed)
+        k = int(math.ceil((3 * self.body_radius_m + 0.1) / self.res_m))
         near = cost[max(sr - k, 0):sr + k + 1, max(sc - k, 0):sc + k + 1]
         near[~np.isfinite(near) & (self.grid[max(sr - k, 0):sr + k + 1, max(sc - k, 0):sc + k + 1] != BLOCKED)] = 8.0
         cost[sr, sc] = min(cost[sr, sc], 1.0)
