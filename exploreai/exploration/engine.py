@@ -26,7 +26,7 @@ from ..perception import Detector, Tracker, signature
 from ..perception.signature import crop
 from ..perception.tracking import HEIGHT_PRIOR_M, Candidate
 from .capture import SIDES, Target, centre_on, orbit_capture
-from .mapping import approach_goals
+from .mapping import approach_goals, frontiers, unswept
 from .motion import BudgetExhausted, Driver, angle_diff, heading_to
 
 __all__ = ["ExploreConfig", "Event", "Explorer"]
@@ -75,7 +75,7 @@ class Explorer:
     # ---------------------------------------------------------------- helpers
     def _sink(self, trace_id: str):
         def save(side, obs, det):
-            self._orbit_frames.append((side, obs))
+            self._orbit_frames.append((side, obs, det))
             sig = tuple(float(v) for v in signature(crop(obs.rgb, det.box))) if det else ()
             crop_path, frame_path = f"views/{trace_id}_{side}.jpg", f"views/{trace_id}_{side}_frame.jpg"
             if self.out is not None:
@@ -129,6 +129,8 @@ class Explorer:
         driver = self.driver = Driver.start(self.app, seed=cfg.seed, max_steps=cfg.step_budget)
         tracker = self.tracker = Tracker()
         home = driver.pose
+        scan_states = [home.xz]
+        tried_frontiers: list[tuple[float, float]] = []
         attempts: dict[str, int] = {}
         failures: dict[str, int] = {}
         skipped: set[tuple[str, str]] = set()
@@ -150,7 +152,20 @@ class Explorer:
                         kb.add_skip(Skip(f"k{len(skipped)}", r.candidate, label, r.reason, cycle))
                 chosen = next((r for r in ranked if r.selected), None)
                 if chosen is None:
-                    break
+                    # nothing left to inspect from here: sweep from the nearest frontier (a doorway,
+                    # the unseen part of a hall) as a new scan state, or stop when there is none
+                    if not self._move_to_frontier(driver, scan_states, tried_frontiers):
+                        break
+                    home = driver.pose
+                    scan_states.append(home.xz)
+                    cycle += 1
+                    scans.append(self._sweep(driver, tracker, cycle))
+                    kb.add_scan(scans[-1])
+                    if writer is not None:
+                        writer.checkpoint(kb)
+                    yield Event("sweep", {"cycle": cycle, "candidates": len(tracker.candidates),
+                                          "frontier": [round(v, 2) for v in home.xz]})
+                    continue
                 cand = next(c for c in tracker.candidates if c.id == chosen.candidate)
                 yield Event("select", {"candidate": cand.id, "label": cand.label, "score": chosen.score,
                                        "reason": chosen.reason, "terms": dict(chosen.terms)})
@@ -166,6 +181,7 @@ class Explorer:
                     completed_labels.append(cand.label)
                 if trace.views:  # completed or partial: RecoverMissingTrace finishes a partial trace
                     documented.append((cand.label, cand.position[0], cand.position[2]))
+                    documented.append((cand.label, trace.position[0], trace.position[2]))
                 else:
                     failures[cand.id] = failures.get(cand.id, 0) + 1
                     self._failed_spots.append((cand.label, cand.position[0], cand.position[2]))
@@ -244,8 +260,12 @@ class Explorer:
         wps = tuple(driver.waypoints[first_wp:])
         support = [self._det_ids[k] for k in ((s.frame, s.detection.label, s.detection.box) for s in cand.sightings)
                    if k in self._det_ids]
+        position = cand.position
+        seen = _triangulate(self._orbit_frames)
+        if seen is not None and math.dist(seen, (position[0], position[2])) <= 3.0:  # else: keep the scans' estimate
+            position = (seen[0], position[1], seen[1])
         return ObjectTrace(
-            f"t{len(self.kb.traces):03d}-{cand.id}", cand.label, cand.position, status, (width, 0.0, width),
+            f"t{len(self.kb.traces):03d}-{cand.id}", cand.label, position, status, (width, 0.0, width),
             detections=tuple(dict.fromkeys(ids[0] for ids in support)), scans=tuple(dict.fromkeys(ids[1] for ids in support)),
             selected=SelectedTarget(chosen.reason, chosen.score, cycle,
                                                                                      chosen.terms),
@@ -253,6 +273,20 @@ class Explorer:
                                 returned=outcome == "reached"),
             views=tuple(views), expected=ExpectedViews(policy.angles, policy.required, policy.reason),
             failures=tuple(failures), rationale=rationale)
+
+    def _move_to_frontier(self, driver: Driver, scan_states, tried, tries: int = 6) -> bool:
+        """Walk to the nearest frontier (or, when depth has already seen past every frontier, the
+        nearest free place far from every sweep) not tried before; False when none is left."""
+        for _ in range(tries):
+            visited = scan_states + tried
+            goals = frontiers(driver.map, driver.pose.xz, visited) or unswept(driver.map, driver.pose.xz, visited)
+            if not goals:
+                return False
+            goal = goals[0]
+            tried.append(goal)
+            if driver.go_to(*goal, within_m=0.5, phase="far") == "reached":
+                return True
+        return False
 
     def _approach(self, driver: Driver, target: Target, radius: float, towards=None, tries: int = 3,
                   within_deg: float = 180.0):
@@ -286,7 +320,7 @@ class Explorer:
                 and (c.label, round(c.position[0], 1), round(c.position[2], 1)) not in done]
         if not pool:
             return replace(trace, group=name)
-        detections = [(side, obs, self.detector.detect(obs)) for side, obs in self._orbit_frames]
+        detections = [(side, obs, self.detector.detect(obs)) for side, obs, _ in self._orbit_frames]
         members = []
         for c in pool:
             views = []
@@ -408,3 +442,40 @@ def _projected(c: Candidate, obs, found):
             if best is None or abs((x0 + x1) / 2 - u) < abs((best.box[0] + best.box[2]) / 2 - u):
                 best = d
     return best
+
+
+def _triangulate(frames) -> tuple[float, float] | None:
+    """The point nearest (least squares) to the rays through the target's box centre in the
+    orbit's confirmed views: from several sides these cross at the object, a far better p̂ than
+    one view's depth. None with fewer than two views 30° apart."""
+    import numpy as np
+
+    from ..perception.tracking import pixel_ray
+
+    rays = []
+    for _, obs, det in frames:
+        if det is None:
+            continue
+        w, h = obs.size
+        d = pixel_ray(obs.pose, det.centre[0], det.centre[1], w, h, obs.hfov_deg)
+        v = np.array([d[0], d[2]])
+        n = np.linalg.norm(v)
+        if n > 1e-6:
+            rays.append((np.array(obs.pose.xz), v / n, obs.pose.yaw_deg))
+    if len(rays) < 2:
+        return None
+    yaws = [r[2] for r in rays]
+    spread = max(abs((a - b + 180.0) % 360.0 - 180.0) for a in yaws for b in yaws)
+    if spread < 30.0:
+        return None
+    a = np.zeros((2, 2))
+    b = np.zeros(2)
+    for c, v, _ in rays:
+        m = np.eye(2) - np.outer(v, v)
+        a += m
+        b += m @ c
+    try:
+        x, z = np.linalg.solve(a, b)
+    except np.linalg.LinAlgError:
+        return None
+    return (float(x), float(z))

@@ -15,7 +15,7 @@ import numpy as np
 
 from ..app.types import Observation, Pose
 
-__all__ = ["LocalMap", "approach_goals"]
+__all__ = ["LocalMap", "approach_goals", "frontiers", "unswept"]
 
 FREE, UNKNOWN, BLOCKED, WALKED = 0, 1, 2, 3  # FREE: seen free in depth; WALKED: the body has been there
 
@@ -163,6 +163,74 @@ class LocalMap:
             cells.append(came[cells[-1]])
         cells.reverse()
         return _simplify([self.centre(r, c) for r, c in cells], self, base)
+
+
+def frontiers(grid: LocalMap, here: tuple[float, float], visited: list[tuple[float, float]],
+              min_gap_m: float = 2.5, min_cells: int = 8, max_goals: int = 8) -> list[tuple[float, float]]:
+    """Where known free space meets the unknown (a doorway, the end of a corridor), nearest first.
+
+    Each frontier is a connected run of free cells next to unknown ones, at least ``min_cells``
+    long; its goal is the free cell of that run nearest its middle where the body fits, at least
+    ``min_gap_m`` from every place already swept from.
+    """
+    import cv2
+
+    g = grid.grid
+    free = (g == FREE) | (g == WALKED)
+    unknown = g == UNKNOWN
+    near_unknown = np.zeros_like(unknown)
+    near_unknown[1:, :] |= unknown[:-1, :]
+    near_unknown[:-1, :] |= unknown[1:, :]
+    near_unknown[:, 1:] |= unknown[:, :-1]
+    near_unknown[:, :-1] |= unknown[:, 1:]
+    edge = (free & near_unknown).astype(np.uint8)
+    if not edge.any():
+        return []
+    cost = grid.clearance_cost()
+    count, labels, stats, _ = cv2.connectedComponentsWithStats(edge, connectivity=8)
+    goals = []
+    for k in range(1, count):
+        if stats[k, cv2.CC_STAT_AREA] < min_cells:
+            continue
+        rs, cs = np.nonzero(labels == k)
+        mid_r, mid_c = np.median(rs), np.median(cs)
+        order = np.argsort((rs - mid_r) ** 2 + (cs - mid_c) ** 2)
+        for i in order[:40]:
+            if math.isfinite(cost[rs[i], cs[i]]):
+                x, z = grid.centre(int(rs[i]), int(cs[i]))
+                if all(math.dist((x, z), v) >= min_gap_m for v in visited):
+                    goals.append((math.dist((x, z), here), (x, z)))
+                break
+    goals.sort()
+    return [p for _, p in goals[:max_goals]]
+
+
+def unswept(grid: LocalMap, here: tuple[float, float], visited: list[tuple[float, float]],
+            min_gap_m: float = 3.0, stride: int = 3, max_goals: int = 8) -> list[tuple[float, float]]:
+    """Known free places (seen in depth, e.g. through a doorway) at least ``min_gap_m`` from every
+    place swept from, nearest first: where a new sweep would see what the old ones could not."""
+    cost = grid.clearance_cost()
+    g = grid.grid[::stride, ::stride]
+    ok = ((g == FREE) | (g == WALKED)) & np.isfinite(cost[::stride, ::stride])
+    rs, cs = np.nonzero(ok)
+    if not len(rs):
+        return []
+    pts = np.stack([grid.x0 + (cs * stride + 0.5) * grid.res_m, grid.z0 + (rs * stride + 0.5) * grid.res_m], axis=1)
+    if visited:
+        v = np.array(visited)
+        gap = np.min(np.linalg.norm(pts[:, None, :] - v[None, :, :], axis=2), axis=1)
+        pts = pts[gap >= min_gap_m]
+    if not len(pts):
+        return []
+    order = np.argsort(np.linalg.norm(pts - np.array(here), axis=1))
+    out: list[tuple[float, float]] = []
+    for i in order:  # spread the proposals out: one per 2 m
+        p = (float(pts[i][0]), float(pts[i][1]))
+        if all(math.dist(p, q) >= 2.0 for q in out):
+            out.append(p)
+        if len(out) >= max_goals:
+            break
+    return out
 
 
 def approach_goals(grid: LocalMap, target_xz: tuple[float, float], radius_m: float, from_xz: tuple[float, float],
