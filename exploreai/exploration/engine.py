@@ -75,7 +75,6 @@ class Explorer:
     # ---------------------------------------------------------------- helpers
     def _sink(self, trace_id: str):
         def save(side, obs, det):
-            self._orbit_frames.append((side, obs, det))
             sig = tuple(float(v) for v in signature(crop(obs.rgb, det.box))) if det else ()
             crop_path, frame_path = f"views/{trace_id}_{side}.jpg", f"views/{trace_id}_{side}_frame.jpg"
             if self.out is not None:
@@ -85,6 +84,7 @@ class Explorer:
                     write_png(self.out / crop_path.replace(".jpg", ".png"), crop(obs.rgb, det.box))
                 write_png(self.out / frame_path.replace(".jpg", ".png"), obs.rgb)
                 crop_path, frame_path = crop_path.replace(".jpg", ".png"), frame_path.replace(".jpg", ".png")
+            self._orbit_frames.append((side, obs, det, frame_path))
             return (crop_path if det else ""), frame_path, sig
         return save
 
@@ -173,7 +173,7 @@ class Explorer:
                 self._orbit_frames = []
                 trace = self._document(driver, cand, chosen, scans, cycle)
                 if cfg.grouped and task.grouped:
-                    trace = self._group(trace, cand, task, tracker, documented)
+                    trace = self._group(trace, cand, task, tracker, documented, cycle, driver)
                     for m in trace.members:
                         documented.append((m.category, m.position[0], m.position[2]))
                 kb.add_trace(trace)
@@ -261,7 +261,7 @@ class Explorer:
         support = [self._det_ids[k] for k in ((s.frame, s.detection.label, s.detection.box) for s in cand.sightings)
                    if k in self._det_ids]
         position = cand.position
-        seen = _triangulate(self._orbit_frames)
+        seen = _triangulate([(side, obs, det) for side, obs, det, _ in self._orbit_frames])
         if seen is not None and math.dist(seen, (position[0], position[2])) <= 3.0:  # else: keep the scans' estimate
             position = (seen[0], position[1], seen[1])
         return ObjectTrace(
@@ -307,12 +307,29 @@ class Explorer:
         return outcome, goals[0]
 
     # ---------------------------------------------------------------- grouped mode
-    def _group(self, trace: ObjectTrace, anchor: Candidate, task, tracker: Tracker, documented) -> ObjectTrace:
+    def _group(self, trace: ObjectTrace, anchor: Candidate, task, tracker: Tracker, documented, cycle: int,
+               driver: Driver) -> ObjectTrace:
         """Attach the members seen around a group anchor in its orbit views, as member traces."""
         group = next(((name, cats[1:]) for name, cats in task.groups if cats and cats[0] == anchor.label), None)
         if group is None or not self._orbit_frames:
             return trace
         name, member_labels = group
+        # the orbit's close-up frames show the small members a far sweep cannot (bottles on a
+        # shelf): their member detections join the tracker and are kept as a near-view scan
+        detections = [(side, obs, self.detector.detect(obs), path) for side, obs, _, path in self._orbit_frames]
+        frames, dets = [], []
+        for k, (side, obs, found, path) in enumerate(detections):
+            members_here = [d for d in found if d.label in member_labels]
+            fid = f"g{cycle}f{k}"
+            for i, d in enumerate(members_here):
+                self._det_ids[(tracker.frames, d.label, d.box)] = (f"{fid}d{i}", f"g{cycle}")
+            tracker.update(obs, members_here)
+            p = obs.pose
+            frames.append(FrameRec(fid, path, p.x_m, p.y_m, p.z_m, p.yaw_deg, p.pitch_deg, driver.steps,
+                                   time.perf_counter() - self._t0))
+            dets += [DetectionRec(f"{fid}d{i}", fid, d.label, d.confidence, d.box) for i, d in enumerate(members_here)]
+        if dets:
+            self.kb.add_scan(Scan(f"g{cycle}", cycle, tuple(frames), tuple(dets), time.perf_counter() - self._t0))
         reach = anchor.width_m / 2 + GROUP_REACH_M.get(anchor.label, 1.0)
         done = {(label, round(x, 1), round(z, 1)) for label, x, z in documented}
         pool = [c for c in tracker.candidates if c.label in member_labels and c.id != anchor.id
@@ -320,11 +337,10 @@ class Explorer:
                 and (c.label, round(c.position[0], 1), round(c.position[2], 1)) not in done]
         if not pool:
             return replace(trace, group=name)
-        detections = [(side, obs, self.detector.detect(obs)) for side, obs, _ in self._orbit_frames]
         members = []
         for c in pool:
             views = []
-            for side, obs, found in detections:
+            for side, obs, found, _ in detections:
                 det = _projected(c, obs, found)
                 if det is None or any(v.angle == side for v in views):
                     continue

@@ -36,6 +36,9 @@ SURFACE_TO_CENTRE_M = {"chair": 0.25, "stool": 0.18, "table": 0.4, "sofa": 0.6, 
                        "building": 3.5}
 #: Categories that usually stand on something else or hang on a wall: no ground contact.
 ELEVATED = {"bottle", "glass", "tv", "picture_frame"}
+#: small objects stand close together (bottles on a shelf, glasses on a counter): merge them only
+#: when their estimates nearly coincide, and never by projection into a neighbour's box
+SMALL_MERGE_M = {"bottle": 0.12, "glass": 0.12}
 
 
 def pixel_ray(pose: Pose, u: float, v: float, width: int, height: int, hfov_deg: float) -> np.ndarray:
@@ -151,10 +154,11 @@ class Tracker:
                 if c.label != s.detection.label or c.id in taken:
                     continue
                 d = self._distance(c, s)
-                radius = max(self.merge_radius_m, 0.5 * max(c.width_m, s.width_m))
+                small = SMALL_MERGE_M.get(s.detection.label)
+                radius = max(small or self.merge_radius_m, 0.5 * max(c.width_m, s.width_m))
                 if self._truncated(s) or all(self._truncated(x) for x in c.sightings):
                     radius *= 2.5  # cut by the frame edge: the point is off-centre, be lenient
-                if d < radius or self._projects_into(c, s, obs):
+                if d < radius or (small is None and self._projects_into(c, s, obs)):
                     if d < best_d:
                         best, best_d = c, d
             if best is None:
