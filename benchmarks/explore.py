@@ -21,6 +21,15 @@ from pathlib import Path
 from exploreai.runner import explore
 
 SCENES = ("bar", "cabin", "living-room", "road", "city", "parking")
+#: two target-exploration queries per scene (issue 5: every query-relevant target completed)
+QUERIES = {
+    "bar": ("check the shelf bottles", "look at the table sets"),
+    "cabin": ("inspect the chairs", "check the lamps and plants"),
+    "living-room": ("inspect the sofa and the armchairs", "look at the tv and the paintings"),
+    "road": ("inspect cars", "check the traffic cones and the hydrant"),
+    "city": ("inspect the trees", "look at the buildings"),
+    "parking": ("inspect cars", "check the trucks and buses"),
+}
 KEYS = ("object", "view", "path", "log")
 
 
@@ -37,8 +46,11 @@ def main() -> None:
     ap.add_argument("--ungrouped", action="store_true")
     ap.add_argument("--rgb-only", action="store_true", help="do not use the depth image")
     ap.add_argument("--out", type=Path, default=Path("runs/bench"))
+    ap.add_argument("--targets", action="store_true", help="target exploration: the two QUERIES of each scene")
     ap.add_argument("--json", action="store_true")
     args = ap.parse_args()
+    if args.targets:
+        return target_runs(args)
 
     rows = []
     for ablation in args.ablate:
@@ -70,6 +82,28 @@ def main() -> None:
     print(f"macro over {len(args.scenes)} scenes ({args.detector} detector):")
     for ablation, m in macro.items():
         print(f"  {ablation:<13} " + "  ".join(f"{k} {m[k]:.3f}" for k in KEYS))
+
+
+def target_runs(args) -> None:
+    rows = []
+    for scene in args.scenes:
+        for k, query in enumerate(QUERIES[scene]):
+            folder = args.out / f"{scene}-{args.detector}-target{k}"
+            shutil.rmtree(folder, ignore_errors=True)
+            result = explore(scene, out=folder, task=f"target:{query}", detector=args.detector, width=args.width,
+                             height=args.height, max_scan_cycles=args.cycles, step_budget=args.budget, video=False,
+                             depth=not args.rgb_only)
+            s = result.summary()
+            row = {"scene": scene, "query": query, "categories": result.ekb.run.get("targetCategory"),
+                   **{key: s[key] for key in KEYS}, "targets": s["targets"], "completed": s["completed"],
+                   "all_completed": s["completed"] == s["targets"], "traces": s["traces"], "steps": s["steps"]}
+            rows.append(row)
+            if not args.json:
+                print(" ".join(f"{key}={v}" for key, v in row.items()), flush=True)
+    report = {"detector": args.detector, "runs": rows, "all_completed": sum(r["all_completed"] for r in rows),
+              "queries": len(rows)}
+    print(json.dumps(report, indent=2) if args.json else
+          f"{report['all_completed']}/{len(rows)} queries with every query-relevant target completed")
 
 
 if __name__ == "__main__":

@@ -94,6 +94,7 @@ def explore(
     grouped: bool = typer.Option(True, "--grouped/--ungrouped", help="functional groups as one trace"),
     budget: int = typer.Option(6000, help="step budget (inputs sent to the app)"),
     cycles: int = typer.Option(30, help="maximum scan cycles"),
+    wall_s: Optional[float] = typer.Option(None, "--wall-s", help="optional wall-clock budget in seconds"),
     seed: int = typer.Option(0),
     ablate: Optional[str] = typer.Option(None, help="switch one hook off: planning, multiview, recording, verification"),
     width: int = typer.Option(640), height: int = typer.Option(360),
@@ -108,7 +109,8 @@ def explore(
 
     summary = _explore_with_progress(run_explore, scene, dict(
         out=out, task=task, brain=brain, detector=detector, grouped=grouped, step_budget=budget,
-        max_scan_cycles=cycles, seed=seed, ablate=ablate, width=width, height=height, video=video, depth=depth),
+        max_scan_cycles=cycles, seed=seed, ablate=ablate, width=width, height=height, video=video, depth=depth,
+        max_wall_s=wall_s),
         quiet=as_json)
     if as_json:
         typer.echo(json.dumps(summary, indent=2))

@@ -90,7 +90,7 @@ class Prepared:
 def prepare(app="living-room", *, out: str | Path, task: str = "complete", brain="rules", detector="yolo",
             grouped: bool = True, max_scan_cycles: int = 30, step_budget: int = 6000, seed: int = 0,
             ablate: str | None = None, width: int = 640, height: int = 360, video: bool = True,
-            run_id: str | None = None, depth: bool = True) -> Prepared:
+            run_id: str | None = None, depth: bool = True, max_wall_s: float | None = None) -> Prepared:
     """Build the Explorer for a run without starting it (the step API: ``prepare(...).explorer.steps()``)."""
     from .app import StreamFrames, make
     from .exploration.engine import ExploreConfig, Explorer
@@ -111,14 +111,15 @@ def prepare(app="living-room", *, out: str | Path, task: str = "complete", brain
     writer = VideoWriter(out / "run.mp4", VIDEO_FPS) if video else None
     driven = StreamFrames(world, writer.write) if writer is not None else world
     config = ExploreConfig(query=parse_task(task), grouped=grouped, max_scan_cycles=max_scan_cycles,
-                           step_budget=step_budget, seed=seed, ablate=ablate, run_id=run_id or out.name)
+                           step_budget=step_budget, seed=seed, ablate=ablate, run_id=run_id or out.name,
+                           max_wall_s=max_wall_s)
     return Prepared(Explorer(driven, det, _brain(brain), config, out=out), world, writer, owns)
 
 def explore(app="living-room", *, out: str | Path, task: str = "complete", brain="rules", detector="yolo",
             grouped: bool = True, max_scan_cycles: int = 30, step_budget: int = 6000, seed: int = 0,
             ablate: str | None = None, width: int = 640, height: int = 360, video: bool = True,
             manifest: str | Path | None = None, on_event: Callable | None = None,
-            run_id: str | None = None, depth: bool = True) -> RunResult:
+            run_id: str | None = None, depth: bool = True, max_wall_s: float | None = None) -> RunResult:
     """Run a whole exploration and return its folder, EKB and score.
 
     ``app`` is a built-in scene (``"bar"``, ``"cabin@blocked-door"``), an app id, a scene spec path
@@ -132,7 +133,7 @@ def explore(app="living-room", *, out: str | Path, task: str = "complete", brain
     t0 = time.perf_counter()
     run = prepare(app, out=out, task=task, brain=brain, detector=detector, grouped=grouped,
                   max_scan_cycles=max_scan_cycles, step_budget=step_budget, seed=seed, ablate=ablate,
-                  width=width, height=height, video=video, run_id=run_id, depth=depth)
+                  width=width, height=height, video=video, run_id=run_id, depth=depth, max_wall_s=max_wall_s)
     steps = 0
     try:
         for event in run.explorer.steps():

@@ -37,6 +37,7 @@ class ExploreConfig:
     query: str = ""  # "" = complete exploration; otherwise the target query ("inspect cars")
     max_scan_cycles: int = 30
     step_budget: int = 6000
+    max_wall_s: float | None = None  # optional wall-clock budget (a run using it is not reproducible)
     sweep_steps: int = 12
     orbit_steps: int = 36
     approach_margin_m: float = 0.9  # approach radius beyond the target's half width
@@ -127,6 +128,8 @@ class Explorer:
             seed=cfg.seed, started_at=time.strftime("%Y-%m-%dT%H:%M:%S"), risk_notes=task.risk_notes))
         writer = RunWriter(self.out) if self.out is not None else None
         driver = self.driver = Driver.start(self.app, seed=cfg.seed, max_steps=cfg.step_budget)
+        if cfg.max_wall_s is not None:
+            driver.deadline_s = self._t0 + cfg.max_wall_s
         tracker = self.tracker = Tracker()
         home = driver.pose
         scan_states = [home.xz]
@@ -171,7 +174,14 @@ class Explorer:
                                        "reason": chosen.reason, "terms": dict(chosen.terms)})
                 attempts[cand.id] = attempts.get(cand.id, 0) + 1
                 self._orbit_frames = []
-                trace = self._document(driver, cand, chosen, scans, cycle)
+                try:
+                    trace = self._document(driver, cand, chosen, scans, cycle)
+                except BudgetExhausted as exc:  # the target in hand is recorded, not dropped
+                    kb.add_trace(ObjectTrace(
+                        f"t{len(kb.traces):03d}-{cand.id}", cand.label, cand.position, "failed",
+                        selected=SelectedTarget(chosen.reason, chosen.score, cycle, chosen.terms),
+                        failures=(Failure("budget_exhausted", str(exc), driver.steps),)))
+                    raise
                 if cfg.grouped and task.grouped:
                     trace = self._group(trace, cand, task, tracker, documented, cycle, driver)
                     for m in trace.members:
@@ -199,8 +209,11 @@ class Explorer:
                     writer.checkpoint(kb)
                 yield Event("sweep", {"cycle": cycle, "candidates": len(tracker.candidates)})
             yield from self._recover(driver)
-        except BudgetExhausted:
-            yield Event("budget", {"steps": driver.steps})
+        except BudgetExhausted as exc:
+            for tid, trace in kb.traces.items():  # what self-verification never reached
+                if trace.status != "completed" and trace.recovery is None:
+                    kb.add_recovery(tid, Recovery(False, "not_attempted", "", (), f"budget exhausted ({exc})"))
+            yield Event("budget", {"steps": driver.steps, "reason": str(exc)})
         kb.finish(time.strftime("%Y-%m-%dT%H:%M:%S"), time.perf_counter() - self._t0)
         if writer is not None:
             writer.checkpoint(kb)

@@ -8,6 +8,7 @@ pose as a waypoint tagged with its phase (far / near / orbit / return), and keep
 from __future__ import annotations
 
 import math
+import time
 from dataclasses import dataclass, field
 
 from ..app import Action, App, Observation
@@ -41,6 +42,7 @@ class Driver:
     step_m: float = 0.3
     steps: int = 0
     waypoints: list[Waypoint] = field(default_factory=list)
+    deadline_s: float | None = None  # time.perf_counter() value after which no input is sent
 
     @classmethod
     def start(cls, app: App, seed: int | None = None, **kw) -> "Driver":
@@ -61,6 +63,8 @@ class Driver:
         """One input; the map learns from it; raises :class:`BudgetExhausted` when none are left."""
         if self.steps >= self.max_steps:
             raise BudgetExhausted(f"step budget of {self.max_steps} inputs is spent")
+        if self.deadline_s is not None and time.perf_counter() > self.deadline_s:
+            raise BudgetExhausted("wall-clock budget is spent")
         before = self.obs.pose
         obs = self.app.act(action)
         self.steps += 1

@@ -78,3 +78,11 @@ def test_cli_explore_prints_a_json_summary(tmp_path):
     summary = json.loads(out.stdout)
     assert summary["targets"] == 5 and summary["traces"] >= 1 and 0.0 <= summary["object"] <= 1.0
     assert exploreai.load(tmp_path / "p").run["scene"] == "parking"
+
+
+def test_a_spent_step_budget_is_its_own_failure_and_the_run_still_loads(tmp_path):
+    result = small(tmp_path / "b", step_budget=150, max_scan_cycles=5, video=False)
+    kinds = set(result.ekb.query("PREFIX ekb: <urn:exploreai:ekb:> SELECT ?k WHERE { ?f ekb:kind ?k }")["k"])
+    assert "budget_exhausted" in kinds
+    recoveries = result.ekb.preset("recoveries")
+    assert (recoveries["reason"].str.contains("budget exhausted")).all() and len(recoveries) >= 1
