@@ -128,7 +128,7 @@ def observations(ekb: EKB) -> list[Observation]:
             p_angles, p_path, p_log = evidence(parent)
             angles, path_ok = angles | p_angles, path_ok or p_path
             log_ok = log_ok or (p_log and bool(row["detections"]))
-            headings = headings + yaws(parent)
+            headings = headings or yaws(parent)  # its own views' headings when it has them
         out.append(Observation(row["trace_id"], row["category"], float(row["x"]), float(row["z"]), row["status"],
                                angles, path_ok, log_ok, headings))
     return out

@@ -357,7 +357,9 @@ class Explorer:
                 det = _projected(c, obs, found)
                 if det is None or any(v.angle == side for v in views):
                     continue
-                views.append(View(side, float(obs.pose.yaw_deg), time.perf_counter() - self._t0, True,
+                # the heading along which the member was seen (the camera aims at the anchor)
+                seen_along = heading_to(obs.pose.x_m, obs.pose.z_m, c.position[0], c.position[2])
+                views.append(View(side, seen_along, time.perf_counter() - self._t0, True,
                                   float(det.confidence), "", "",
                                   tuple(float(v) for v in signature(crop(obs.rgb, det.box)))))
             if not views:
