@@ -179,14 +179,7 @@ class KnowledgeBase:
             if extra:
                 out.append((si, EKB.scoreTerms, ";".join(extra)))
         if trace.path is not None:
-            pi = self._iri("trace", trace.id, "path")
-            out += [(t, EKB.path, pi), (pi, RDF.type, EKB.NavigationPath), (pi, EKB.outcome, trace.path.outcome),
-                    (pi, EKB.returned, trace.path.returned)]
-            for i, w in enumerate(trace.path.waypoints):
-                wi = self._iri("trace", trace.id, "path", f"w{i:04d}")
-                out += [(pi, EKB.hasWaypoint, wi), (wi, RDF.type, EKB.Waypoint), (wi, EKB["index"], i),
-                        (wi, EKB.x, float(w.x_m)), (wi, EKB.z, float(w.z_m)), (wi, EKB.yaw, float(w.yaw_deg)),
-                        (wi, EKB.phase, w.phase), (wi, EKB.step, w.step)]
+            out += self._path_triples(t, ("trace", trace.id, "path"), trace.path)
         for i, v in enumerate(trace.views):
             out += self._view_triples(t, trace.id, i, v)
         if trace.expected is not None:
@@ -207,10 +200,23 @@ class KnowledgeBase:
             self.add_trace(member, parent=t)
         return t
 
+    def _path_triples(self, owner: URIRef, parts: tuple[str, ...], path) -> list[Triple]:
+        pi = self._iri(*parts)
+        out: list[Triple] = [(owner, EKB.path, pi), (pi, RDF.type, EKB.NavigationPath), (pi, EKB.outcome, path.outcome),
+                             (pi, EKB.returned, path.returned)]
+        for i, w in enumerate(path.waypoints):
+            wi = self._iri(*parts, f"w{i:04d}")
+            out += [(pi, EKB.hasWaypoint, wi), (wi, RDF.type, EKB.Waypoint), (wi, EKB["index"], i),
+                    (wi, EKB.x, float(w.x_m)), (wi, EKB.z, float(w.z_m)), (wi, EKB.yaw, float(w.yaw_deg)),
+                    (wi, EKB.phase, w.phase), (wi, EKB.step, w.step)]
+        return out
+
     def _recovery_triples(self, t: URIRef, trace_id: str, rec: Recovery) -> list[Triple]:
         ri = self._iri("trace", trace_id, "recovery")
         out = [(t, EKB.recovery, ri), (ri, RDF.type, EKB.Recovery), (ri, EKB.attempted, rec.attempted),
                (ri, EKB.result, rec.result), (ri, EKB.side, rec.side), (ri, EKB.reason, rec.reason)]
+        if rec.path is not None:
+            out += self._path_triples(ri, ("trace", trace_id, "recovery", "path"), rec.path)
         return out + [(ri, EKB.viewAdded, a) for a in rec.views_added]
 
     def add_recovery(self, trace_id: str, recovery: Recovery, views: tuple[View, ...] = ()) -> None:

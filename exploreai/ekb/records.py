@@ -141,6 +141,7 @@ class Recovery:
     side: str = ""
     views_added: tuple[str, ...] = ()
     reason: str = ""
+    path: "NavigationPath | None" = None  # the recovery's own walk (approach, capture, return)
 
 
 @dataclass(frozen=True)

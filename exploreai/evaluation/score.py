@@ -25,7 +25,7 @@ __all__ = ["Observation", "TargetScore", "Score", "observations", "match", "scor
 
 _TRACES = """PREFIX ekb: <urn:exploreai:ekb:>
 SELECT ?t ?trace_id ?category ?x ?z ?status ?parent ?outcome ?returned ?phases ?angles ?yaws
-       ?scans ?detections ?selected ?rationale ?expects ?recovery WHERE {
+       ?r_outcome ?r_returned ?r_phases ?scans ?detections ?selected ?rationale ?expects ?recovery WHERE {
   ?t a ekb:ObjectTrace ; ekb:traceId ?trace_id ; ekb:category ?category ; ekb:x ?x ; ekb:z ?z ; ekb:status ?first .
   OPTIONAL { ?t ekb:finalStatus ?final } BIND(COALESCE(?final, ?first) AS ?status)
   OPTIONAL { ?parent ekb:member ?t }
@@ -41,6 +41,9 @@ SELECT ?t ?trace_id ?category ?x ?z ?status ?parent ?outcome ?returned ?phases ?
   OPTIONAL { ?t ekb:rationale ?rationale }
   OPTIONAL { ?t ekb:expects ?expects }
   OPTIONAL { ?t ekb:recovery/ekb:result ?recovery }
+  OPTIONAL { ?t ekb:recovery/ekb:path ?rp . ?rp ekb:outcome ?r_outcome . OPTIONAL { ?rp ekb:returned ?r_returned } }
+  OPTIONAL { SELECT ?t (GROUP_CONCAT(DISTINCT ?rph; separator=",") AS ?r_phases) WHERE {
+      ?t ekb:recovery/ekb:path/ekb:hasWaypoint/ekb:phase ?rph } GROUP BY ?t }
 }"""
 
 
@@ -103,14 +106,18 @@ def observations(ekb: EKB) -> list[Observation]:
         rows[str(r.t)] = {k: _py(getattr(r, k)) for k in ("trace_id", "category", "x", "z", "status", "outcome",
                                                              "returned", "phases", "angles", "scans", "detections",
                                                              "selected", "rationale", "expects", "recovery",
-                                                             "yaws")}
+                                                             "yaws", "r_outcome", "r_returned", "r_phases")}
         rows[str(r.t)]["parent"] = None if r.parent is None else str(r.parent)
 
     def evidence(row: dict) -> tuple[frozenset, bool, bool]:
         angles = frozenset((row["angles"] or "").split(",")) - {""}
-        phases = set((row["phases"] or "").split(","))
-        path_ok = (row["outcome"] == "reached" and bool(row["returned"]) and "orbit" in phases
-                   and bool(phases & {"far", "near"}))
+        def walked(outcome, returned, phase_text) -> bool:
+            phases = set((phase_text or "").split(","))
+            return outcome == "reached" and bool(returned) and "orbit" in phases and bool(phases & {"far", "near"})
+
+        # the first pass's path, or the recovery's own walk when self-verification re-did the trace
+        path_ok = walked(row["outcome"], row["returned"], row["phases"]) or \
+            walked(row["r_outcome"], row["r_returned"], row["r_phases"])
         verified = row["status"] == "completed" or row["recovery"] is not None
         log_ok = bool(row["scans"]) and bool(row["detections"]) and bool(row["selected"]) and \
             bool(row["rationale"]) and row["expects"] is not None and verified

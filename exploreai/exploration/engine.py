@@ -208,7 +208,7 @@ class Explorer:
                 if writer is not None:
                     writer.checkpoint(kb)
                 yield Event("sweep", {"cycle": cycle, "candidates": len(tracker.candidates)})
-            yield from self._recover(driver)
+            yield from self._recover(driver, scan_states)
         except BudgetExhausted as exc:
             for tid, trace in kb.traces.items():  # what self-verification never reached
                 if trace.status != "completed" and trace.recovery is None:
@@ -376,7 +376,7 @@ class Explorer:
         return replace(trace, group=name, members=tuple(members))
 
     # ---------------------------------------------------------------- RecoverMissingTrace
-    def _recover(self, driver: Driver) -> Iterator[Event]:
+    def _recover(self, driver: Driver, scan_states: list[tuple[float, float]]) -> Iterator[Event]:
         """For each trace that is not complete: ask the verification hook, then go to the missing
         sides (or, for a trace with no views, approach from another side and orbit again)."""
         kb = self.kb
@@ -397,6 +397,7 @@ class Explorer:
                             HEIGHT_PRIOR_M.get(trace.category, 0.8) / 2)
             r = target.width_m / 2 + self.config.approach_margin_m
             confirmed_views = [v for v in trace.views if v.confirmed]
+            first_wp = len(driver.waypoints)
             if confirmed_views:
                 added = self._recover_sides(driver, tid, target, r, confirmed_views, decision.side, missing,
                                             (exp.required if exp else 2) - len(confirmed & set(exp.angles if exp else ())))
@@ -404,8 +405,13 @@ class Explorer:
                 ok = bool(added) and len(have & set(exp.angles if exp else have)) >= (exp.required if exp else 1)
             else:
                 added, ok = self._recover_orbit(driver, tid, target, r, trace)
+            # back to the nearest scan state, as after every capture; the walk is the recovery's path
+            base = min(scan_states, key=lambda p: math.dist(p, driver.pose.xz))
+            back = driver.go_to(*base, within_m=0.3, phase="return")
+            path = NavigationPath(tuple(driver.waypoints[first_wp:]), "reached" if added else "failed",
+                                  returned=bool(added) and back == "reached")
             kb.add_recovery(tid, Recovery(True, "recovered" if ok else "unresolved", decision.side,
-                                          tuple(v.angle for v in added), decision.reason), tuple(added))
+                                          tuple(v.angle for v in added), decision.reason, path), tuple(added))
             yield Event("recover", {"trace": tid, "retry": True, "side": decision.side, "recovered": ok,
                                     "views_added": [v.angle for v in added]})
 
