@@ -9,7 +9,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Callable, Iterator
+from typing import Callable
 
 from .errors import ExploreAIError
 
@@ -158,12 +158,3 @@ def score_run(ekb, manifest: str | Path | None = None):
             return None
         manifest = path
     return score(ekb, load_manifest(manifest))
-
-
-def events(prepared: Prepared) -> Iterator:
-    """Step through a prepared run, closing it (video, app) when the run ends."""
-    try:
-        yield from prepared.explorer.steps()
-    finally:
-        prepared.close()
-
