@@ -465,8 +465,7 @@ class Explorer:
 def _projected(c: Candidate, obs, found):
     """The detection of ``c``'s label whose box contains ``c``'s projected position, if any."""
     h, w = obs.rgb.shape[:2]
-    dx, dz = c.position[0] - obs.pose.x_m, c.position[2] - obs.pose.z_m
-    offset = (math.degrees(math.atan2(dx, dz)) - obs.pose.yaw_deg + 180.0) % 360.0 - 180.0
+    offset = angle_diff(obs.pose.yaw_deg, heading_to(obs.pose.x_m, obs.pose.z_m, *c.position[::2]))
     half = obs.hfov_deg / 2
     if abs(offset) >= half:
         return None
@@ -502,7 +501,7 @@ def _triangulate(frames) -> tuple[float, float] | None:
     if len(rays) < 2:
         return None
     yaws = [r[2] for r in rays]
-    spread = max(abs((a - b + 180.0) % 360.0 - 180.0) for a in yaws for b in yaws)
+    spread = max(abs(angle_diff(a, b)) for a in yaws for b in yaws)
     if spread < 30.0:
         return None
     a = np.zeros((2, 2))
