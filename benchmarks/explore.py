@@ -18,7 +18,9 @@ import statistics
 import time
 from pathlib import Path
 
-from exploreai.runner import explore
+from exploreai.app import Timed, make
+from exploreai.perception import TimedDetector
+from exploreai.runner import explore, make_detector
 
 SCENES = ("bar", "cabin", "living-room", "road", "city", "parking")
 #: two target-exploration queries per scene (issue 5: every query-relevant target completed)
@@ -47,6 +49,7 @@ def main() -> None:
     ap.add_argument("--rgb-only", action="store_true", help="do not use the depth image")
     ap.add_argument("--out", type=Path, default=Path("runs/bench"))
     ap.add_argument("--targets", action="store_true", help="target exploration: the two QUERIES of each scene")
+    ap.add_argument("--video", action="store_true", help="also write each run's 5 FPS video (as `explore` does)")
     ap.add_argument("--json", action="store_true")
     args = ap.parse_args()
     if args.targets:
@@ -58,30 +61,48 @@ def main() -> None:
             folder = args.out / f"{scene}-{args.detector}-{ablation}"
             shutil.rmtree(folder, ignore_errors=True)
             t0 = time.perf_counter()
-            result = explore(scene, out=folder, detector=args.detector, grouped=not args.ungrouped,
-                             ablate=None if ablation == "none" else ablation, width=args.width,
-                             height=args.height, max_scan_cycles=args.cycles, step_budget=args.budget,
-                             video=False, depth=not args.rgb_only)
+            # time the app (rendering) and the detector separately; the rest is the engine itself
+            # (planning, tracking, EKB records, PNG and video writing)
+            world = make(f"world:{scene}", width=args.width, height=args.height, depth=not args.rgb_only)
+            app, detector = Timed(world), TimedDetector(make_detector(args.detector, world))
+            try:
+                result = explore(app, out=folder, detector=detector, grouped=not args.ungrouped,
+                                 ablate=None if ablation == "none" else ablation, max_scan_cycles=args.cycles,
+                                 step_budget=args.budget, video=args.video)
+            finally:
+                world.close()
+            wall = time.perf_counter() - t0
             s = result.summary()
+            views = sum(t.views_captured for t in result.score.detail)
             row = {"scene": scene, "ablate": ablation, **{k: s[k] for k in KEYS}, "targets": s["targets"],
                    "completed": s["completed"], "traces": s["traces"], "steps": s["steps"],
-                   "wall_s": round(time.perf_counter() - t0, 1)}
+                   "wall_s": round(wall, 1), "render_s": round(app.seconds, 1), "detect_s": round(detector.seconds, 1),
+                   "engine_s": round(wall - app.seconds - detector.seconds, 1), "frames": app.calls,
+                   "detections": detector.calls, "views": views,
+                   "frames_per_view": round(app.calls / views, 1) if views else None}
             rows.append(row)
             if not args.json:
                 print(" ".join(f"{k}={v}" for k, v in row.items()), flush=True)
-    macro = {}
+    macro, timing = {}, {}
     for ablation in args.ablate:
         mine = [r for r in rows if r["ablate"] == ablation]
         macro[ablation] = {k: round(statistics.mean(r[k] for r in mine), 4) for k in KEYS}
+        wall = sum(r["wall_s"] for r in mine)
+        views = sum(r["views"] for r in mine)
+        timing[ablation] = {"wall_s": round(wall, 1), **{f"{k}_share": round(sum(r[f"{k}_s"] for r in mine) / wall, 3)
+                                                         for k in ("render", "detect", "engine")},
+                            "frames_per_view": round(sum(r["frames"] for r in mine) / views, 1) if views else None}
     report = {"detector": args.detector, "resolution": [args.width, args.height], "grouped": not args.ungrouped,
-              "depth": not args.rgb_only,
-              "runs": rows, "macro": macro}
+              "depth": not args.rgb_only, "video": args.video, "runs": rows, "macro": macro, "timing": timing}
     if args.json:
         print(json.dumps(report, indent=2))
         return
     print(f"macro over {len(args.scenes)} scenes ({args.detector} detector):")
     for ablation, m in macro.items():
         print(f"  {ablation:<13} " + "  ".join(f"{k} {m[k]:.3f}" for k in KEYS))
+    for ablation, t in timing.items():
+        print(f"  {ablation:<13} wall {t['wall_s']:.0f} s  render {t['render_share']:.0%}  detect "
+              f"{t['detect_share']:.0%}  engine {t['engine_share']:.0%}  frames per credited view {t['frames_per_view']}")
 
 
 def target_runs(args) -> None:

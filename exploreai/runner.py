@@ -51,7 +51,8 @@ def parse_task(task: str) -> str:
 def _app_id(scene: str) -> str:
     return scene if ":" in scene and not Path(scene).exists() else f"world:{scene}"
 
-def _detector(kind, app):
+def make_detector(kind, app):
+    """A detector by name (``"yolo"``, ``"oracle"`` for the unwrapped world ``app``) or as given."""
     if not isinstance(kind, str):
         return kind  # a Detector instance
     if kind == "yolo":
@@ -107,7 +108,7 @@ def prepare(app="living-room", *, out: str | Path, task: str = "complete", brain
         world = make(app_id, width=width, height=height, **extra)
     else:
         world = app
-    det = _detector(detector, world)  # the oracle needs the unwrapped app
+    det = make_detector(detector, world)  # the oracle needs the unwrapped app
     writer = VideoWriter(out / "run.mp4", VIDEO_FPS) if video else None
     driven = StreamFrames(world, writer.write) if writer is not None else world
     config = ExploreConfig(query=parse_task(task), grouped=grouped, max_scan_cycles=max_scan_cycles,

@@ -2,11 +2,13 @@
 
 from __future__ import annotations
 
+import time
+
 from .protocol import App, AppBase
 from .types import Action, AppInfo, Observation
 from ..errors import AppError
 
-__all__ = ["Wrapper", "RecordFrames", "StreamFrames", "StepLimit", "StepLimitReached"]
+__all__ = ["Wrapper", "RecordFrames", "StreamFrames", "StepLimit", "StepLimitReached", "Timed"]
 
 
 class Wrapper(AppBase):
@@ -94,3 +96,28 @@ class StepLimit(Wrapper):
             raise StepLimitReached(f"step budget of {self.max_steps} inputs is spent")
         self.steps_ += 1
         return self.app.act(action)
+
+
+class Timed(Wrapper):
+    """Adds up the wall time the app spends answering (rendering, for the embedded world)."""
+
+    def __init__(self, app: App) -> None:
+        super().__init__(app)
+        self.seconds = 0.0
+        self.calls = 0
+
+    def reset(self, *, seed: int | None = None) -> Observation:
+        t0 = time.perf_counter()
+        try:
+            return self.app.reset(seed=seed)
+        finally:
+            self.seconds += time.perf_counter() - t0
+            self.calls += 1
+
+    def act(self, action: Action) -> Observation:
+        t0 = time.perf_counter()
+        try:
+            return self.app.act(action)
+        finally:
+            self.seconds += time.perf_counter() - t0
+            self.calls += 1

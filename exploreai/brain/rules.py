@@ -7,7 +7,7 @@ import re
 from .types import (CandidateInfo, CapturePolicy, RankContext, Ranked, ScoreWeights, Task, TraceReview,
                     VerifyDecision)
 
-__all__ = ["RulesBrain", "SYNONYMS", "GROUPS", "score_terms"]
+__all__ = ["RulesBrain", "SYNONYMS", "GROUPS", "COMPLETE_GROUPS", "score_terms"]
 
 ANGLES = ("front", "left", "back", "right")
 OPPOSITE = {"front": "back", "back": "front", "left": "right", "right": "left"}
@@ -37,6 +37,12 @@ GROUPS: dict[str, tuple[str, str, tuple[str, ...]]] = {
     "shelf bottles": ("shelf set", "shelf", ("bottle",)), "bottles on the shelves": ("shelf set", "shelf", ("bottle",)),
     "shelf set": ("shelf set", "shelf", ("bottle",)), "counter": ("counter set", "bar_counter", ("stool", "glass")),
 }
+#: in complete exploration a surface's group also holds what stands on it (the dining table's
+#: bottle and glass, the tv on its stand, a desk's lamp): one close orbit documents them all
+ON_TOP = ("bottle", "glass", "tv", "lamp")
+COMPLETE_GROUPS: tuple[tuple[str, tuple[str, ...]], ...] = (
+    ("table set", ("table", "chair", *ON_TOP)), ("shelf set", ("shelf", "bottle")),
+    ("counter set", ("bar_counter", "stool", "glass", "bottle")), ("cabinet set", ("cabinet", *ON_TOP)))
 _COMPLETE = re.compile(r"^\s*(complete|explore|everything|all|document everything)\b", re.I)
 _SMALL = {"bottle", "glass", "traffic_cone", "hydrant"}
 
@@ -72,8 +78,7 @@ class RulesBrain:
         if not text or _COMPLETE.match(text):
             small = sorted(set(known) & _SMALL)
             notes = "dense scenes hide small objects; approach them closely" if small else ""
-            return Task("complete", text, tuple(known), True, tuple(
-                (name, (anchor, *members)) for name, anchor, members in dict.fromkeys(GROUPS.values())), notes)
+            return Task("complete", text, tuple(known), True, COMPLETE_GROUPS, notes)
         lower = text.lower()
         groups, cats = [], []
         for phrase, (name, anchor, members) in GROUPS.items():

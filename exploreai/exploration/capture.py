@@ -21,6 +21,7 @@ from typing import Callable
 from ..app import Action, Observation
 from ..ekb.records import View, Waypoint
 from ..perception import Detection, Detector
+from ..perception.tracking import box_depth, pixel_ray
 from .motion import Driver, angle_diff, heading_to
 
 __all__ = ["Target", "CaptureResult", "centre_on", "face_bearing", "orbit_capture", "SIDES"]
@@ -46,13 +47,30 @@ class CaptureResult:
     blocked_steps: int = 0
 
 
-def _match(dets: list[Detection], label: str, obs: Observation) -> Detection | None:
-    """The detection of ``label`` nearest the image centre (the target once it is centred)."""
+def _match(dets: list[Detection], label: str, obs: Observation, target: "Target | None" = None) -> Detection | None:
+    """The detection of ``label`` nearest the image centre (the target once it is centred).
+
+    With depth and a ``target``, a detection whose surface lies away from the target (a cabinet
+    in the next room, seen through a doorway) is another object of the label and confirms nothing.
+    """
     w, h = obs.size
     same = [d for d in dets if d.label == label]
+    if target is not None and obs.depth_m is not None:
+        slack = target.width_m / 2 + 0.75
+        same = [d for d in same if _near_target(obs, d, target, slack)]
     if not same:
         return None
     return min(same, key=lambda d: math.hypot(d.centre[0] - w / 2, d.centre[1] - h / 2))
+
+
+def _near_target(obs: Observation, det: Detection, target: Target, slack_m: float) -> bool:
+    depth = box_depth(obs, det.box)
+    if depth is None:
+        return True  # nothing measured: no reason to doubt it
+    w, h = obs.size
+    ray = pixel_ray(obs.pose, det.centre[0], det.centre[1], w, h, obs.hfov_deg)
+    x, z = obs.pose.x_m + depth * ray[0], obs.pose.z_m + depth * ray[2]
+    return math.dist((x, z), (target.x_m, target.z_m)) <= slack_m
 
 
 def centre_on(driver: Driver, detector: Detector, target: Target, phase: str = "near", tolerance_px: float = 0.06,
@@ -63,7 +81,7 @@ def centre_on(driver: Driver, detector: Detector, target: Target, phase: str = "
     det = None
     for _ in range(max_steps):
         obs = driver.obs
-        det = _match(detector.detect(obs), target.label, obs)
+        det = _match(detector.detect(obs), target.label, obs, target)
         if det is None:
             return None
         w, h = obs.size
@@ -102,8 +120,6 @@ def face_bearing(obs: Observation, det: Detection, rng_seed: int = 0) -> float |
     normal is turned to point at the camera. None without depth or without a clear planar face.
     """
     import numpy as np
-
-    from ..perception.tracking import pixel_ray
 
     if obs.depth_m is None:
         return None
@@ -154,14 +170,18 @@ def face_bearing(obs: Observation, det: Detection, rng_seed: int = 0) -> float |
 
 def orbit_capture(driver: Driver, detector: Detector, target: Target, sink: ViewSink,
                   wanted: tuple[str, ...] = tuple(SIDES), steps: int = 36, radius_m: float | None = None,
-                  align: bool = True) -> CaptureResult:
-    """Orbit the target and capture the ``wanted`` sides; see the module docstring."""
+                  align: bool = True, on_step: Callable[[Observation], None] | None = None) -> CaptureResult:
+    """Orbit the target and capture the ``wanted`` sides; see the module docstring.
+
+    ``on_step`` sees the frame of every orbit position (facing the target), not only the
+    captured sides: what the orbit passes at oblique angles (a shelf's bottles from the side).
+    """
     result = CaptureResult()
     start = driver.pose.xz
     bearing0 = heading_to(target.x_m, target.z_m, *start)
     dist = math.dist(start, (target.x_m, target.z_m))
     if align:
-        det = _match(detector.detect(driver.obs), target.label, driver.obs)
+        det = _match(detector.detect(driver.obs), target.label, driver.obs, target)
         face = face_bearing(driver.obs, det) if det is not None else None
         if face is None:
             face = 0.0  # no clear face: built scenes square their furniture to the walls (a Manhattan prior)
@@ -211,6 +231,8 @@ def orbit_capture(driver: Driver, detector: Detector, target: Target, sink: View
                             capture_here(s)
                     break
             last = theta
+            if on_step is not None:
+                on_step(driver.obs)
             if side is not None and side not in done and abs(angle_diff(theta, (bearing0 + SIDES[side]) % 360)) < 5:
                 result.reached[side] = True
                 if side in wanted:

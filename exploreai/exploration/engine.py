@@ -45,11 +45,17 @@ class ExploreConfig:
     weights: ScoreWeights = field(default_factory=ScoreWeights)
     ablate: str | None = None
     grouped: bool = True  # group members (chairs of a table, bottles of a shelf) into one group trace
+    # complete exploration first sweeps from up to this many frontiers (doorways, unseen parts of
+    # a hall), as a tester walks through every room before documenting: far rooms are not left
+    # for cycles that never come
+    explore_sweeps: int = 4
     run_id: str = "run"
 
 
 #: how far beyond the anchor's half width a group member may stand (metres)
-GROUP_REACH_M = {"table": 1.0, "shelf": 0.45, "bar_counter": 1.1}
+GROUP_REACH_M = {"table": 1.0, "shelf": 0.45, "bar_counter": 1.1, "cabinet": 0.25}
+#: members that stand on the anchor (a bottle on a table) lie within its footprint
+ON_TOP_REACH_M = {"bottle": 0.25, "glass": 0.25, "tv": 0.25, "lamp": 0.25}
 
 
 @dataclass(frozen=True)
@@ -116,9 +122,11 @@ class Explorer:
         self._t0 = time.perf_counter()
         self._det_ids: dict[tuple, tuple[str, str]] = {}
         self._orbit_frames: list = []
+        self._orbit_steps: list = []  # every orbit position's frame, for a group anchor's members
         self._failed_spots: list[tuple[str, float, float]] = []
         known = tuple(getattr(self.detector, "classes", ()))
         task = self.brain.interpret(cfg.query, known)
+        self._anchors = {cats[0] for _, cats in task.groups if cats} if cfg.grouped and task.grouped else set()
         info = getattr(self.app, "info", None)
         kb = self.kb = KnowledgeBase(RunInfo(
             cfg.run_id, info.app_id if info else "app", (info.app_id.split(":", 1)[-1].split("@")[0] if info else ""),
@@ -142,7 +150,7 @@ class Explorer:
         scans = [self._sweep(driver, tracker, 0)]
         kb.add_scan(scans[-1])
         yield Event("sweep", {"cycle": 0, "candidates": len(tracker.candidates)})
-        cycle = 0
+        cycle = scouted = 0
         try:
             while cycle < cfg.max_scan_cycles:
                 infos = [self._info(c, driver, attempts, failures, documented) for c in tracker.candidates]
@@ -154,10 +162,17 @@ class Explorer:
                         skipped.add((r.candidate, r.reason))
                         kb.add_skip(Skip(f"k{len(skipped)}", r.candidate, label, r.reason, cycle))
                 chosen = next((r for r in ranked if r.selected), None)
-                if chosen is None:
-                    # nothing left to inspect from here: sweep from the nearest frontier (a doorway,
-                    # the unseen part of a hall) as a new scan state, or stop when there is none
+                scouting = task.mode == "complete" and scouted < cfg.explore_sweeps and \
+                    cycle < cfg.max_scan_cycles // 3
+                if scouting:
+                    scouted += 1
+                if chosen is None or scouting:
+                    # scouting, or nothing left to inspect from here: sweep from the nearest frontier
+                    # (a doorway, the unseen part of a hall) as a new scan state, or stop when there is none
                     if not self._move_to_frontier(driver, scan_states, tried_frontiers):
+                        if scouting:  # nothing left to scout: document from here on
+                            scouted = cfg.explore_sweeps
+                            continue
                         break
                     home = driver.pose
                     scan_states.append(home.xz)
@@ -173,7 +188,7 @@ class Explorer:
                 yield Event("select", {"candidate": cand.id, "label": cand.label, "score": chosen.score,
                                        "reason": chosen.reason, "terms": dict(chosen.terms)})
                 attempts[cand.id] = attempts.get(cand.id, 0) + 1
-                self._orbit_frames = []
+                self._orbit_frames, self._orbit_steps = [], []
                 try:
                     trace = self._document(driver, cand, chosen, scans, cycle)
                 except BudgetExhausted as exc:  # the target in hand is recorded, not dropped
@@ -193,11 +208,16 @@ class Explorer:
                     documented.append((cand.label, cand.position[0], cand.position[2]))
                     documented.append((cand.label, trace.position[0], trace.position[2]))
                 else:
-                    failures[cand.id] = failures.get(cand.id, 0) + 1
-                    self._failed_spots.append((cand.label, cand.position[0], cand.position[2]))
+                    # reached the place and found nothing there: the candidate was a false estimate
+                    # (a door jamb's depth, a far sign's background), not worth a second walk
+                    weight = 2 if any(f.kind == "target_lost" for f in trace.failures) else 1
+                    failures[cand.id] = failures.get(cand.id, 0) + weight
+                    self._failed_spots += [(cand.label, cand.position[0], cand.position[2])] * weight
                 yield Event("trace", {"trace": trace.id, "status": trace.status,
                                       "views": [v.angle for v in trace.views if v.confirmed]})
-                driver.go_to(*home.xz, within_m=0.3, phase="return")
+                # back to the scan state nearest the target (after scouting, not always the last one)
+                home_xz = min(scan_states, key=lambda p: math.dist(p, driver.pose.xz))
+                driver.go_to(*home_xz, within_m=0.3, phase="return")
                 yield Event("return", {"pose": driver.pose})
                 cycle += 1
                 scans.append(self._sweep(driver, tracker, cycle))
@@ -226,8 +246,11 @@ class Explorer:
 
     # ---------------------------------------------------------------- one target
     def _info(self, c: Candidate, driver: Driver, attempts, failures, documented) -> CandidateInfo:
+        # the same object: same label within 0.8 m, or within half its width for a big one (a bed)
+        radius = max(0.8, 0.5 * c.width_m)
+
         def near(spots) -> int:
-            return sum(label == c.label and math.hypot(x - c.position[0], z - c.position[2]) < 0.8
+            return sum(label == c.label and math.hypot(x - c.position[0], z - c.position[2]) < radius
                        for label, x, z in spots)
 
         # failures are remembered by place, not by candidate id: a rescan that re-creates the
@@ -253,7 +276,8 @@ class Explorer:
             if det is None:
                 failures.append(Failure("target_lost", "no detection of the target after the approach", driver.steps))
             else:
-                result = orbit_capture(driver, self.detector, target, self._sink(cand.id), steps=cfg.orbit_steps)
+                result = orbit_capture(driver, self.detector, target, self._sink(cand.id), steps=cfg.orbit_steps,
+                                       on_step=self._orbit_steps.append if self._is_anchor(cand.label) else None)
                 views, reached = result.views, result.reached
                 back = [w for w in reversed(result.waypoints)]
                 for w in back[1:]:  # reverse the orbit path before returning
@@ -320,6 +344,9 @@ class Explorer:
         return outcome, goals[0]
 
     # ---------------------------------------------------------------- grouped mode
+    def _is_anchor(self, label: str) -> bool:
+        return label in self._anchors
+
     def _group(self, trace: ObjectTrace, anchor: Candidate, task, tracker: Tracker, documented, cycle: int,
                driver: Driver) -> ObjectTrace:
         """Attach the members seen around a group anchor in its orbit views, as member traces."""
@@ -328,12 +355,24 @@ class Explorer:
             return trace
         name, member_labels = group
         # the orbit's close-up frames show the small members a far sweep cannot (bottles on a
-        # shelf): their member detections join the tracker and are kept as a near-view scan
-        detections = [(side, obs, self.detector.detect(obs), path) for side, obs, _, path in self._orbit_frames]
+        # shelf): every orbit position's frame, not only the captured sides, since the oblique
+        # positions in between show members from their sides. Member detections join the tracker
+        # and the frames that hold them are kept as a near-view scan
+        shots = [(obs, path) for _, obs, _, path in self._orbit_frames] + [(obs, None) for obs in self._orbit_steps]
+        detections = []
         frames, dets = [], []
-        for k, (side, obs, found, path) in enumerate(detections):
-            members_here = [d for d in found if d.label in member_labels]
-            fid = f"g{cycle}f{k}"
+        for obs, path in shots:
+            members_here = [d for d in self.detector.detect(obs) if d.label in member_labels]
+            detections.append((obs, members_here))
+            if not members_here:
+                continue
+            fid = f"g{cycle}f{len(frames)}"
+            if path is None:
+                path = f"scans/{fid}.png"
+                if self.out is not None:
+                    from ..media import write_png
+
+                    write_png(self.out / path, obs.rgb)
             for i, d in enumerate(members_here):
                 self._det_ids[(tracker.frames, d.label, d.box)] = (f"{fid}d{i}", f"g{cycle}")
             tracker.update(obs, members_here)
@@ -343,25 +382,42 @@ class Explorer:
             dets += [DetectionRec(f"{fid}d{i}", fid, d.label, d.confidence, d.box) for i, d in enumerate(members_here)]
         if dets:
             self.kb.add_scan(Scan(f"g{cycle}", cycle, tuple(frames), tuple(dets), time.perf_counter() - self._t0))
-        reach = anchor.width_m / 2 + GROUP_REACH_M.get(anchor.label, 1.0)
+        def reach(label: str) -> float:
+            beyond = GROUP_REACH_M.get(anchor.label, 1.0)
+            if anchor.label != "shelf":  # a shelf holds its bottles within its own reach
+                beyond = min(beyond, ON_TOP_REACH_M.get(label, beyond))
+            return anchor.width_m / 2 + beyond
+
         done = {(label, round(x, 1), round(z, 1)) for label, x, z in documented}
         pool = [c for c in tracker.candidates if c.label in member_labels and c.id != anchor.id
-                and math.dist((c.position[0], c.position[2]), (anchor.position[0], anchor.position[2])) <= reach
+                and math.dist((c.position[0], c.position[2]), (anchor.position[0], anchor.position[2])) <= reach(c.label)
                 and (c.label, round(c.position[0], 1), round(c.position[2], 1)) not in done]
         if not pool:
             return replace(trace, group=name)
+        # sides are relative to the anchor's front (where its orbit began, squared up to its face)
+        front = next((obs.pose for side, obs, _, _ in self._orbit_frames if side == "front"), None)
+        front_bearing = heading_to(trace.position[0], trace.position[2], front.x_m, front.z_m) if front else 0.0
         members = []
         for c in pool:
-            views = []
-            for side, obs, found, _ in detections:
+            best: dict[str, tuple[float, View]] = {}
+            for obs, found in detections:
                 det = _projected(c, obs, found)
-                if det is None or any(v.angle == side for v in views):
+                if det is None:
+                    continue
+                # the side of the member the camera stood on: within 35° of that side's bearing,
+                # as the manifest counts a side (the orbit passes the members at every angle)
+                from_bearing = heading_to(c.position[0], c.position[2], obs.pose.x_m, obs.pose.z_m)
+                rel = angle_diff(front_bearing, from_bearing)
+                side = min(SIDES, key=lambda a: abs(angle_diff(SIDES[a], rel)))
+                off = abs(angle_diff(SIDES[side], rel))
+                if off > 35.0 or (side in best and best[side][0] <= off):
                     continue
                 # the heading along which the member was seen (the camera aims at the anchor)
                 seen_along = heading_to(obs.pose.x_m, obs.pose.z_m, c.position[0], c.position[2])
-                views.append(View(side, seen_along, time.perf_counter() - self._t0, True,
-                                  float(det.confidence), "", "",
-                                  tuple(float(v) for v in signature(crop(obs.rgb, det.box)))))
+                best[side] = (off, View(side, seen_along, time.perf_counter() - self._t0, True,
+                                        float(det.confidence), "", "",
+                                        tuple(float(v) for v in signature(crop(obs.rgb, det.box)))))
+            views = [best[s][1] for s in SIDES if s in best]
             if not views:
                 continue  # not seen from the group's orbit: left for its own trace
             support = [self._det_ids[k] for k in ((s.frame, s.detection.label, s.detection.box)

@@ -3,10 +3,10 @@
 Sees only :class:`~exploreai.app.Observation` records (never the oracle or the world).
 """
 
-from .detector import Detector, DetectorError, YoloDetector, default_weights
+from .detector import Detector, DetectorError, TimedDetector, YoloDetector, default_weights
 from .signature import SIGNATURE_SIZE, signature, signature_distance
 from .tracking import Candidate, Sighting, Tracker
 from .types import MIN_AREA_RATIO, Detection, iou
 
 __all__ = ["Candidate", "Detection", "Detector", "DetectorError", "MIN_AREA_RATIO", "SIGNATURE_SIZE", "Sighting",
-           "Tracker", "YoloDetector", "default_weights", "iou", "signature", "signature_distance"]
+           "TimedDetector", "Tracker", "YoloDetector", "default_weights", "iou", "signature", "signature_distance"]

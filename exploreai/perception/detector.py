@@ -103,3 +103,25 @@ class YoloDetector:
             if det.area_ratio(w, h) >= self.min_area_ratio:
                 out.append(det)
         return out
+
+
+class TimedDetector:
+    """Wraps a detector and adds up the wall time of its ``detect`` calls."""
+
+    def __init__(self, detector: Detector) -> None:
+        self.detector = detector
+        self.seconds = 0.0
+        self.calls = 0
+
+    def __getattr__(self, name: str):  # name, classes, ... of the wrapped detector
+        return getattr(self.detector, name)
+
+    def detect(self, obs: Observation) -> list[Detection]:
+        import time
+
+        t0 = time.perf_counter()
+        try:
+            return self.detector.detect(obs)
+        finally:
+            self.seconds += time.perf_counter() - t0
+            self.calls += 1

@@ -39,6 +39,8 @@ ELEVATED = {"bottle", "glass", "tv", "picture_frame"}
 #: small objects stand close together (bottles on a shelf, glasses on a counter): merge them only
 #: when their estimates nearly coincide, and never by projection into a neighbour's box
 SMALL_MERGE_M = {"bottle": 0.12, "glass": 0.12}
+#: a box cut by the frame edge and smaller than this share of the frame cannot start a candidate
+SLIVER_AREA = 0.02
 
 
 def pixel_ray(pose: Pose, u: float, v: float, width: int, height: int, hfov_deg: float) -> np.ndarray:
@@ -93,6 +95,19 @@ class Candidate:
         return float(np.median([s.width_m for s in self.sightings])) if self.sightings else 0.0
 
 
+def box_depth(obs: Observation, box) -> float | None:
+    """Range (metres along the ray) of what a box shows: the near quartile of the depth in the
+    box's central part (the object, not the background through its gaps); None without depth."""
+    if obs.depth_m is None:
+        return None
+    x0, y0, x1, y1 = box
+    ix0, ix1 = int(x0 + 0.3 * (x1 - x0)), int(math.ceil(x1 - 0.3 * (x1 - x0)))
+    iy0, iy1 = int(y0 + 0.3 * (y1 - y0)), int(math.ceil(y1 - 0.3 * (y1 - y0)))
+    patch = obs.depth_m[max(iy0, 0):max(iy1, iy0 + 1), max(ix0, 0):max(ix1, ix0 + 1)]
+    finite = patch[np.isfinite(patch)]
+    return float(np.percentile(finite, 25)) if finite.size else None
+
+
 class Tracker:
     """Associates detections over a sequence of observations into candidates."""
 
@@ -112,12 +127,8 @@ class Tracker:
         norm = math.hypot(bx, bz) or 1.0
         point, depth, method = None, None, "none"
         if obs.depth_m is not None:
-            ix0, ix1 = int(x0 + 0.3 * (x1 - x0)), int(math.ceil(x1 - 0.3 * (x1 - x0)))
-            iy0, iy1 = int(y0 + 0.3 * (y1 - y0)), int(math.ceil(y1 - 0.3 * (y1 - y0)))
-            patch = obs.depth_m[max(iy0, 0):max(iy1, iy0 + 1), max(ix0, 0):max(ix1, ix0 + 1)]
-            finite = patch[np.isfinite(patch)]
-            if finite.size:
-                depth = float(np.percentile(finite, 25))  # the object, not the background through its gaps
+            depth = box_depth(obs, det.box)
+            if depth is not None:
                 p = np.array([pose.x_m, pose.y_m, pose.z_m]) + depth * ray
                 point = (float(p[0]), float(p[1]), float(p[2]))
                 method = "depth"
@@ -161,6 +172,9 @@ class Tracker:
                 if d < radius or (small is None and self._projects_into(c, s, obs)):
                     if d < best_d:
                         best, best_d = c, d
+            if best is None and self._sliver(s):
+                continue  # a sliver cut by the frame edge is no evidence of a new object (the
+                # overlapping neighbour frame of a sweep shows it whole); it may support a known one
             if best is None:
                 best = Candidate(f"c{self._next:03d}", s.detection.label)
                 self._next += 1
@@ -177,6 +191,17 @@ class Tracker:
         x0, y0, x1, y1 = s.detection.box
         w, h = s.frame_size
         return x0 <= 2 or y0 <= 2 or x1 >= w - 2 or y1 >= h - 2
+
+    @staticmethod
+    def _sliver(s: Sighting) -> bool:
+        x0, y0, x1, y1 = s.detection.box
+        w, h = s.frame_size
+        return Tracker._truncated(s) and (x1 - x0) * (y1 - y0) < SLIVER_AREA * w * h
+
+    @staticmethod
+    def _cut_at_side(s: Sighting) -> bool:
+        x0, _, x1, _ = s.detection.box
+        return x0 <= 2 or x1 >= s.frame_size[0] - 2
 
     def _projects_into(self, c: Candidate, s: Sighting, obs: Observation) -> bool:
         """The candidate's centre falls inside the box, at a consistent range (large objects seen in part)."""
@@ -214,14 +239,21 @@ class Tracker:
         return abs(px * s.bearing_xz[1] - pz * s.bearing_xz[0])
 
     def _estimate(self, c: Candidate) -> None:
-        """Depth points if any; else triangulated bearings when they spread; else ground contacts.
-
-        Sightings cut by the frame edge are used only while no whole one exists."""
+        """Depth points if any (the nearest sightings'); else triangulated bearings when they
+        spread; else ground contacts. Sightings cut by the frame edge are used only while no whole
+        one exists."""
         whole = [s for s in c.sightings if not self._truncated(s)]
         sightings = whole or c.sightings
-        depth = [s.point for s in sightings if s.method == "depth"]
-        if depth:
-            c.position, c.method = tuple(float(v) for v in np.median(np.array(depth), axis=0)), "depth"
+        # depth: the nearest sightings decide (a far one may have hit a door jamb or the edge of
+        # what hides the object). A close-up cut by the frame's top or bottom still measures the
+        # object; one cut at a side is used only while no other exists (its point is off-centre)
+        ranged = [(math.hypot(s.point[0] - s.pose.x_m, s.point[2] - s.pose.z_m), s) for s in c.sightings
+                  if s.method == "depth"]
+        ranged = [(r, s) for r, s in ranged if not self._cut_at_side(s)] or ranged
+        if ranged:
+            nearest = min(r for r, _ in ranged)
+            near = [s for r, s in ranged if r <= max(2.0, 1.5 * nearest)]
+            c.position, c.method = tuple(float(v) for v in np.median(np.array([s.point for s in near]), axis=0)), "depth"
             return
         tri = self._triangulate(c, sightings)
         if tri is not None:

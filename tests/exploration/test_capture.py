@@ -70,3 +70,20 @@ def test_face_bearing_squares_up_to_the_visible_face():
     from dataclasses import replace
 
     assert face_bearing(replace(obs, depth_m=None), car) is None
+
+
+def test_a_same_label_object_elsewhere_confirms_nothing():
+    """With depth, the detection that confirms a view must lie at the target, not in the next room."""
+    import numpy as np
+
+    from exploreai.app.types import Observation, Pose
+    from exploreai.exploration.capture import _match
+    from exploreai.perception import Detection
+
+    depth = np.full((180, 320), 6.0, np.float32)  # what the box shows is 6 m away
+    obs = Observation(rgb=np.zeros((180, 320, 3), np.uint8), pose=Pose(0, 1.6, 0, 0), hfov_deg=90.0, depth_m=depth)
+    det = Detection("cabinet", 0.9, (140.0, 70.0, 180.0, 110.0))
+    assert _match([det], "cabinet", obs, Target("cabinet", 0.0, 2.0, 0.6)) is None  # target 2 m ahead
+    assert _match([det], "cabinet", obs, Target("cabinet", 0.0, 6.2, 0.6)) == det
+    no_depth = Observation(rgb=obs.rgb, pose=obs.pose, hfov_deg=90.0)
+    assert _match([det], "cabinet", no_depth, Target("cabinet", 0.0, 2.0, 0.6)) == det

@@ -83,3 +83,33 @@ def test_two_objects_in_one_frame_stay_apart():
     dets = [Detection("chair", 0.9, (100.0, 90.0, 120.0, 140.0)), Detection("chair", 0.8, (102.0, 92.0, 121.0, 141.0))]
     tracker.update(obs, dets)
     assert len(tracker.candidates) == 2
+
+
+def test_a_sliver_at_the_frame_edge_starts_no_candidate():
+    """A small box cut by the frame edge is not evidence of a new object, but it supports a known one."""
+    tracker = Tracker()
+    depth = np.full((180, 320), 3.0, np.float32)
+    obs = Observation(rgb=np.zeros((180, 320, 3), np.uint8), pose=Pose(0, 1.6, 0, 0), hfov_deg=90.0, depth_m=depth)
+    tracker.update(obs, [Detection("cabinet", 0.9, (306.0, 0.0, 320.0, 27.0))])
+    assert tracker.candidates == []
+    tracker.update(obs, [Detection("cabinet", 0.9, (200.0, 60.0, 300.0, 140.0))])  # seen whole
+    assert len(tracker.candidates) == 1
+    tracker.update(obs, [Detection("cabinet", 0.9, (296.0, 60.0, 320.0, 100.0))])  # cut, but the known one
+    assert len(tracker.candidates) == 1 and len(tracker.candidates[0].sightings) == 2
+
+
+def test_the_nearest_depth_sightings_place_a_candidate():
+    """A far sighting whose depth hit a door jamb does not outvote close-ups, even ones cut by the frame bottom."""
+    from exploreai.perception.tracking import Candidate, Sighting
+
+    def seen(i, x, z, point, box):
+        return Sighting(i, Pose(x, 1.6, z, 0.0, 0.0), Detection("chair", 0.9, box), (0.0, 1.0), point, 0.5, "depth",
+                        (320, 180))
+
+    far = seen(0, 0.0, 0.0, (0.0, 0.5, 3.6), (150.0, 80.0, 170.0, 100.0))  # whole, 3.6 m away, on the jamb
+    near = [seen(1, 0.0, 4.0, (0.05, 0.4, 5.2), (120.0, 100.0, 200.0, 180.0)),  # cut at the bottom only
+            seen(2, 0.0, 4.2, (-0.05, 0.4, 5.3), (110.0, 90.0, 210.0, 180.0))]
+    c = Candidate("c0", "chair", [far, *near])
+    Tracker()._estimate(c)
+    assert c.method == "depth"
+    assert (c.position[0], c.position[2]) == pytest.approx((0.0, 5.25), abs=1e-6)
