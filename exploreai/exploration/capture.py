@@ -18,10 +18,12 @@ import math
 from dataclasses import dataclass, field
 from typing import Callable
 
+import numpy as np
+
 from ..app import Action, Observation
 from ..ekb.records import View, Waypoint
 from ..perception import Detection, Detector
-from ..perception.tracking import box_depth, pixel_ray
+from ..perception.tracking import pixel_ray
 from .motion import Driver, angle_diff, heading_to
 
 __all__ = ["Target", "CaptureResult", "centre_on", "face_bearing", "orbit_capture", "SIDES"]
@@ -50,7 +52,7 @@ class CaptureResult:
 def _match(dets: list[Detection], label: str, obs: Observation, target: "Target | None" = None) -> Detection | None:
     """The detection of ``label`` nearest the image centre (the target once it is centred).
 
-    With depth and a ``target``, a detection whose surface lies away from the target (a cabinet
+    With depth and a ``target``, a detection showing only what lies beyond the target (a cabinet
     in the next room, seen through a doorway) is another object of the label and confirms nothing.
     """
     w, h = obs.size
@@ -64,13 +66,23 @@ def _match(dets: list[Detection], label: str, obs: Observation, target: "Target 
 
 
 def _near_target(obs: Observation, det: Detection, target: Target, slack_m: float) -> bool:
-    depth = box_depth(obs, det.box)
-    if depth is None:
+    """False when everything the box shows lies well beyond the target (what it shows is
+    something behind: a cabinet in the next room). The nearest depth in the box is used, so a
+    thin sign's pole counts, and something in front of the target (it may hide part of it) is
+    no reason to doubt the detection."""
+    if obs.depth_m is None:
+        return True
+    x0, y0, x1, y1 = (int(round(v)) for v in det.box)
+    h, w = obs.depth_m.shape
+    patch = obs.depth_m[max(y0, 0):max(min(y1, h), y0 + 1), max(x0, 0):max(min(x1, w), x0 + 1)]
+    finite = patch[np.isfinite(patch)]
+    if not finite.size:
         return True  # nothing measured: no reason to doubt it
-    w, h = obs.size
-    ray = pixel_ray(obs.pose, det.centre[0], det.centre[1], w, h, obs.hfov_deg)
-    x, z = obs.pose.x_m + depth * ray[0], obs.pose.z_m + depth * ray[2]
-    return math.dist((x, z), (target.x_m, target.z_m)) <= slack_m
+    nearest = float(np.percentile(finite, 5))
+    yaw, pitch = math.radians(obs.pose.yaw_deg), math.radians(obs.pose.pitch_deg)
+    ahead = ((target.x_m - obs.pose.x_m) * math.sin(yaw) + (target.z_m - obs.pose.z_m) * math.cos(yaw)) * math.cos(pitch) \
+        + (target.height_m - obs.pose.y_m) * math.sin(pitch)  # the target's planar depth
+    return nearest <= ahead + slack_m
 
 
 def centre_on(driver: Driver, detector: Detector, target: Target, phase: str = "near", tolerance_px: float = 0.06,
@@ -83,7 +95,17 @@ def centre_on(driver: Driver, detector: Detector, target: Target, phase: str = "
         obs = driver.obs
         det = _match(detector.detect(obs), target.label, obs, target)
         if det is None:
-            return None
+            # not where the typical height says: look level, then up, then down (a street sign's
+            # plate is above the eyes, a bottle on a low shelf below), as a tester would
+            for pitch in (0.0, 15.0, -25.0):
+                if abs(pitch - driver.pose.pitch_deg) < 5.0:
+                    continue
+                obs = driver.pitch_to(pitch, phase)
+                det = _match(detector.detect(obs), target.label, obs, target)
+                if det is not None:
+                    break
+            else:
+                return None
         w, h = obs.size
         err_u = det.centre[0] - w / 2
         err_v = det.centre[1] - h / 2

@@ -24,7 +24,7 @@ from ..ekb import (CoveragePoint, DetectionRec, ExpectedViews, Failure, FrameRec
 from ..ekb.records import View
 from ..perception import Detector, Tracker, signature
 from ..perception.signature import crop
-from ..perception.tracking import HEIGHT_PRIOR_M, Candidate
+from ..perception.tracking import HEIGHT_PRIOR_M, Candidate, box_depth
 from .capture import SIDES, Target, centre_on, orbit_capture
 from .mapping import approach_goals, frontiers, unswept
 from .motion import BudgetExhausted, Driver, angle_diff, heading_to
@@ -266,7 +266,7 @@ class Explorer:
         target = Target(cand.label, cand.position[0], cand.position[2], width,
                         HEIGHT_PRIOR_M.get(cand.label, 0.8) / 2 + (cand.position[1] if cand.method == "depth" else 0))
         first_wp = len(driver.waypoints)
-        radius = width / 2 + cfg.approach_margin_m
+        radius = self._approach_radius(driver, target)
         outcome, goal = self._approach(driver, target, radius)
         failures: list[Failure] = []
         views: list[View] = []
@@ -310,6 +310,15 @@ class Explorer:
                                 returned=outcome == "reached"),
             views=tuple(views), expected=ExpectedViews(policy.angles, policy.required, policy.reason),
             failures=tuple(failures), rationale=rationale)
+
+    def _approach_radius(self, driver: Driver, target: Target) -> float:
+        """The approach margin beyond the target's half width, or far enough back for its typical
+        height to fit the frame (a tester steps back from a street sign to see all of it)."""
+        obs = driver.obs
+        w, h = obs.size
+        vfov = 2 * math.atan(math.tan(math.radians(obs.hfov_deg) / 2) * h / w)
+        fit = HEIGHT_PRIOR_M.get(target.label, 0.8) / 2 / math.tan(vfov / 2)
+        return max(target.width_m / 2 + self.config.approach_margin_m, min(fit, 5.0))
 
     def _move_to_frontier(self, driver: Driver, scan_states, tried, tries: int = 6) -> bool:
         """Walk to the nearest frontier (or, when depth has already seen past every frontier, the
@@ -358,10 +367,14 @@ class Explorer:
         # shelf): every orbit position's frame, not only the captured sides, since the oblique
         # positions in between show members from their sides. Member detections join the tracker
         # and the frames that hold them are kept as a near-view scan
+        # Only the captured sides' frames (squarely in front of each side) feed the tracker: an
+        # oblique frame's boxes of small members overlap their neighbours and would scatter the
+        # estimates into duplicates; there the members are only looked up, for their side views.
         shots = [(obs, path) for _, obs, _, path in self._orbit_frames] + [(obs, None) for obs in self._orbit_steps]
+        squarely = len(self._orbit_frames)
         detections = []
         frames, dets = [], []
-        for obs, path in shots:
+        for k, (obs, path) in enumerate(shots):
             members_here = [d for d in self.detector.detect(obs) if d.label in member_labels]
             detections.append((obs, members_here))
             if not members_here:
@@ -373,9 +386,10 @@ class Explorer:
                     from ..media import write_png
 
                     write_png(self.out / path, obs.rgb)
-            for i, d in enumerate(members_here):
-                self._det_ids[(tracker.frames, d.label, d.box)] = (f"{fid}d{i}", f"g{cycle}")
-            tracker.update(obs, members_here)
+            if k < squarely:
+                for i, d in enumerate(members_here):
+                    self._det_ids[(tracker.frames, d.label, d.box)] = (f"{fid}d{i}", f"g{cycle}")
+                tracker.update(obs, members_here)
             p = obs.pose
             frames.append(FrameRec(fid, path, p.x_m, p.y_m, p.z_m, p.yaw_deg, p.pitch_deg, driver.steps,
                                    time.perf_counter() - self._t0))
@@ -451,7 +465,7 @@ class Explorer:
                 continue
             target = Target(trace.category, trace.position[0], trace.position[2], max(trace.extent_m[0], 0.3),
                             HEIGHT_PRIOR_M.get(trace.category, 0.8) / 2)
-            r = target.width_m / 2 + self.config.approach_margin_m
+            r = self._approach_radius(driver, target)
             confirmed_views = [v for v in trace.views if v.confirmed]
             first_wp = len(driver.waypoints)
             if confirmed_views:
@@ -526,10 +540,18 @@ def _projected(c: Candidate, obs, found):
     if abs(offset) >= half:
         return None
     u = w / 2 + math.tan(math.radians(offset)) / math.tan(math.radians(half)) * w / 2
+    # with depth, the box must show something at the member's range, not a neighbour in front of
+    # it (bottles along a shelf overlap when seen along the wall)
+    yaw = math.radians(obs.pose.yaw_deg)
+    ahead = (c.position[0] - obs.pose.x_m) * math.sin(yaw) + (c.position[2] - obs.pose.z_m) * math.cos(yaw)
     best = None
     for d in found:
         x0, _, x1, _ = d.box
         slack = 0.15 * (x1 - x0) + 4
+        if obs.depth_m is not None:
+            r = box_depth(obs, d.box)
+            if r is not None and abs(r * math.cos(math.radians(obs.pose.pitch_deg)) - ahead) > max(0.25, c.width_m / 2):
+                continue
         if d.label == c.label and x0 - slack <= u <= x1 + slack:
             if best is None or abs((x0 + x1) / 2 - u) < abs((best.box[0] + best.box[2]) / 2 - u):
                 best = d

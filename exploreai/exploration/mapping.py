@@ -30,6 +30,9 @@ class LocalMap:
         self.x0 = origin[0] - size_m / 2
         self.z0 = origin[1] - size_m / 2
         self.grid = np.full((self.n, self.n), UNKNOWN, np.uint8)
+        # cells marked only by a refused move (a bump marks a strip ahead, wider than what stopped
+        # the body): forgotten when a plan finds no way at all, so bumps cannot wall off a room
+        self.bumped = np.zeros((self.n, self.n), bool)
         self.body_radius_m = body_radius_m
         self.body_band_m = body_band_m
 
@@ -64,7 +67,18 @@ class LocalMap:
                              (pose.x_m + dx * reach, pose.z_m + dz * reach), self.res_m / 2):
             r, c = self.cell(x, z)
             if self._inside(r, c) and self.grid[r, c] != WALKED:  # a bump outranks what depth suggested
+                if self.grid[r, c] != BLOCKED:
+                    self.bumped[r, c] = True
                 self.grid[r, c] = BLOCKED
+
+    def forget_bumps(self) -> bool:
+        """Clear what only refused moves marked (a bump in a doorway must not wall off a room);
+        True when there was something to forget."""
+        if not self.bumped.any():
+            return False
+        self.grid[self.bumped & (self.grid == BLOCKED)] = UNKNOWN
+        self.bumped[:] = False
+        return True
 
     def integrate_depth(self, obs: Observation, rows: int = 9, cols: int = 64, max_m: float = 8.0) -> None:
         """Mark obstacles seen in the depth image within the body's height band, and the free
@@ -102,6 +116,7 @@ class LocalMap:
         ok = (r >= 0) & (r < self.n) & (c >= 0) & (c < self.n)
         cells = self.grid[r[ok], c[ok]]
         self.grid[r[ok], c[ok]] = np.where(cells == WALKED, WALKED, BLOCKED)
+        self.bumped[r[ok], c[ok]] = False
 
     # planning -------------------------------------------------------------------------------
     def clearance_cost(self) -> np.ndarray:

@@ -100,6 +100,8 @@ class Driver:
             if math.dist(self.pose.xz, (x, z)) <= within_m:
                 return "reached"
             path = self.map.plan(self.pose.xz, (x, z), goal_radius_m=within_m)
+            if path is None and self.map.forget_bumps():  # the way may be walled off by our own bumps
+                path = self.map.plan(self.pose.xz, (x, z), goal_radius_m=within_m)
             if path is None:
                 return "blocked"
             if self._follow(path, (x, z), within_m, phase):

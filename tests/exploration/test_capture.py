@@ -73,7 +73,7 @@ def test_face_bearing_squares_up_to_the_visible_face():
 
 
 def test_a_same_label_object_elsewhere_confirms_nothing():
-    """With depth, the detection that confirms a view must lie at the target, not in the next room."""
+    """With depth, a detection showing only what lies beyond the target (the next room) confirms nothing."""
     import numpy as np
 
     from exploreai.app.types import Observation, Pose
@@ -85,5 +85,7 @@ def test_a_same_label_object_elsewhere_confirms_nothing():
     det = Detection("cabinet", 0.9, (140.0, 70.0, 180.0, 110.0))
     assert _match([det], "cabinet", obs, Target("cabinet", 0.0, 2.0, 0.6)) is None  # target 2 m ahead
     assert _match([det], "cabinet", obs, Target("cabinet", 0.0, 6.2, 0.6)) == det
+    nearer = Observation(rgb=obs.rgb, pose=obs.pose, hfov_deg=90.0, depth_m=np.full((180, 320), 1.0, np.float32))
+    assert _match([det], "cabinet", nearer, Target("cabinet", 0.0, 3.0, 0.6)) == det  # something in front hides part
     no_depth = Observation(rgb=obs.rgb, pose=obs.pose, hfov_deg=90.0)
     assert _match([det], "cabinet", no_depth, Target("cabinet", 0.0, 2.0, 0.6)) == det

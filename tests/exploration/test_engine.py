@@ -18,9 +18,30 @@ def test_a_short_run_writes_a_scorable_ekb(tmp_path):
     assert kinds.count("select") == 3 and "trace" in kinds
     ekb = load(tmp_path / "run")
     traces = ekb.traces()
-    assert len(traces) == 3
+    assert traces["parent"].isna().sum() == 3  # one trace per selection, plus any group members
     assert ekb.run["scene"] == "living-room" and ekb.run["brain"] == "rules"
     s = score(ekb, load_manifest(manifest_path("living-room")))
-    assert s.targets == 10 and s.traces == 3
+    assert s.targets == 10 and s.traces == len(traces)
     assert len(ekb.metrics("coverage")) == 3
     assert list((tmp_path / "run" / "scans").glob("*.png"))
+
+
+def test_a_shelf_orbit_documents_its_bottles_from_their_sides(tmp_path):
+    """Members are seen in every orbit position's frame: a shelf's end bottles get a side view too."""
+    from rdflib import RDF
+
+    from exploreai.ekb.vocab import EKB
+
+    app = make("world:bar", width=320, height=180)
+    explorer = Explorer(app, OracleDetector(oracle_for(app)), RulesBrain(),
+                        ExploreConfig(run_id="shelf", query="check the shelf bottles", max_scan_cycles=1))
+    kb = explorer.run()
+    shelves = [t for t in kb.traces.values() if t.category == "shelf" and t.members]
+    assert shelves, "the first cycle documents a shelf set"
+    bottles = [m for m in shelves[0].members if m.category == "bottle"]
+    assert len(bottles) >= 4
+    sides = [{v.angle for v in m.views} for m in bottles]
+    assert sum("front" in s for s in sides) >= len(sides) // 2, sides
+    assert sum(len(s) >= 2 for s in sides) >= 2, sides  # the bottles at the shelf's ends, seen along the wall
+    scans = [str(s) for s in kb.graph.subjects(RDF.type, EKB.Scan)]
+    assert any("/scan/g" in s for s in scans)  # the near-view scan holding them

@@ -49,3 +49,14 @@ def test_depth_marks_walls_and_floor():
         m.integrate_depth(obs)
     assert m.state(3.5, 0.05) == BLOCKED or m.state(3.5, 0.1) == BLOCKED
     assert m.state(3.5, 0.5) == FREE
+
+
+def test_bumps_that_wall_the_body_in_are_forgotten_but_depth_walls_are_not():
+    """A refused move marks a strip ahead; if bumps alone enclose the body, forgetting them reopens the way."""
+    m = LocalMap((0.0, 0.0), size_m=10)
+    for a in range(0, 360, 5):
+        h = (math.sin(math.radians(a)), math.cos(math.radians(a)))
+        m.mark_blocked(Pose(0.0, 1.6, 0.0, a), h, 0.5)
+    assert m.plan((0.0, 0.0), (3.0, 3.0)) is None
+    assert m.forget_bumps() and not m.forget_bumps()  # nothing left to forget the second time
+    assert m.plan((0.0, 0.0), (3.0, 3.0)) is not None
