@@ -17,7 +17,7 @@ import numpy as np
 
 from ..app.types import Observation
 from ..errors import ExploreAIError
-from .types import MIN_AREA_RATIO, Detection
+from .types import MIN_AREA_RATIO, Detection, iou
 
 __all__ = ["Detector", "YoloDetector", "default_weights", "DetectorError"]
 
@@ -48,9 +48,12 @@ class YoloDetector:
 
     def __init__(self, weights: str | Path | None = None, *, imgsz: int = 384, conf: float = 0.25,
                  iou: float = 0.6, min_area_ratio: float = MIN_AREA_RATIO,
-                 label_map: Mapping[str, str | None] | None = None, device: str = "cpu") -> None:
+                 label_map: Mapping[str, str | None] | None = None, device: str = "cpu",
+                 cross_label_iou: float | None = 0.7) -> None:
         self.weights = Path(weights) if weights is not None else default_weights()
         self.imgsz, self.conf, self.iou = imgsz, conf, iou
+        # one object, two labels (a tv stand as "cabinet" and as "table"): keep the surer one
+        self.cross_label_iou = cross_label_iou
         self.min_area_ratio = min_area_ratio
         self.label_map = dict(label_map or {})
         self.device = device
@@ -102,7 +105,16 @@ class YoloDetector:
             det = Detection(label, float(conf), tuple(float(v) for v in xyxy))
             if det.area_ratio(w, h) >= self.min_area_ratio:
                 out.append(det)
-        return out
+        return suppress_cross_label(out, self.cross_label_iou) if self.cross_label_iou else out
+
+
+def suppress_cross_label(dets: list[Detection], iou_min: float) -> list[Detection]:
+    """Drop a detection when a surer one of another label covers the same box (IoU >= ``iou_min``)."""
+    kept: list[Detection] = []
+    for d in sorted(dets, key=lambda d: -d.confidence):
+        if not any(k.label != d.label and iou(k.box, d.box) >= iou_min for k in kept):
+            kept.append(d)
+    return kept
 
 
 class TimedDetector:

@@ -39,3 +39,14 @@ def test_detector_finds_the_objects_in_view(detector, scene, pose, wanted):
         hits = [b for b in boxes
                 if any(d.label == category and iou(d.box, (b.x0, b.y0, b.x1, b.y1)) >= 0.5 for d in dets)]
         assert hits, f"no {category} found: {[(d.label, round(d.confidence, 2)) for d in dets]}"
+
+
+def test_one_box_with_two_labels_keeps_the_surer_label():
+    from exploreai.perception import Detection
+    from exploreai.perception.detector import suppress_cross_label
+
+    stand = Detection("cabinet", 0.8, (100.0, 100.0, 200.0, 160.0))
+    confusion = Detection("table", 0.4, (102.0, 98.0, 203.0, 158.0))
+    tv = Detection("tv", 0.7, (120.0, 60.0, 180.0, 100.0))  # on the stand: another object
+    twin = Detection("cabinet", 0.5, (101.0, 101.0, 199.0, 161.0))  # same label: NMS's business, kept
+    assert suppress_cross_label([confusion, stand, tv, twin], 0.7) == [stand, tv, twin]
