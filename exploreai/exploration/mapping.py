@@ -33,6 +33,8 @@ class LocalMap:
         # cells marked only by a refused move (a bump marks a strip ahead, wider than what stopped
         # the body): forgotten when a plan finds no way at all, so bumps cannot wall off a room
         self.bumped = np.zeros((self.n, self.n), bool)
+        self._cost: np.ndarray | None = None  # clearance_cost's cache and the grid it was computed from
+        self._seen: np.ndarray | None = None
         self.body_radius_m = body_radius_m
         self.body_band_m = body_band_m
 
@@ -120,18 +122,28 @@ class LocalMap:
 
     # planning -------------------------------------------------------------------------------
     def clearance_cost(self) -> np.ndarray:
-        """Per-cell traversal cost: impassable within the body radius of a known obstacle."""
-        import cv2
+        """Per-cell traversal cost: impassable within the body radius of a known obstacle.
 
-        blocked = (self.grid == BLOCKED).astype(np.uint8)
+        Cached: only the window around cells changed since the last call is recomputed (a step
+        changes a few metres of a 120 m map). The returned array must not be modified."""
         k = max(1, int(math.ceil(self.body_radius_m / self.res_m)))
-        kernel = cv2.getStructuringElement(cv2.MORPH_ELLIPSE, (2 * k + 1, 2 * k + 1))
-        hard = cv2.dilate(blocked, kernel).astype(bool)
-        soft = cv2.dilate(blocked, cv2.getStructuringElement(cv2.MORPH_ELLIPSE, (4 * k + 1, 4 * k + 1))).astype(bool)
-        cost = np.where(self.grid == UNKNOWN, 1.5, 1.0).astype(np.float32)
-        cost[soft] += 2.0
-        cost[hard] = np.inf
-        return cost
+        cache = self._cost
+        if cache is None:
+            self._cost, self._seen = _clearance(self.grid, k), self.grid.copy()
+            return self._cost
+        changed = self.grid != self._seen
+        rows, cols = np.flatnonzero(changed.any(axis=1)), np.flatnonzero(changed.any(axis=0))
+        if rows.size == 0:
+            return cache
+        reach = 2 * k  # the soft band's radius: how far a changed cell affects the cost
+        r0, r1 = max(rows[0] - reach, 0), min(rows[-1] + reach + 1, self.n)  # outputs to redo
+        c0, c1 = max(cols[0] - reach, 0), min(cols[-1] + reach + 1, self.n)
+        i0, i1 = max(r0 - reach, 0), min(r1 + reach, self.n)  # inputs they depend on
+        j0, j1 = max(c0 - reach, 0), min(c1 + reach, self.n)
+        sub = _clearance(self.grid[i0:i1, j0:j1], k)
+        cache[r0:r1, c0:c1] = sub[r0 - i0:r1 - i0, c0 - j0:c1 - j0]
+        self._seen[i0:i1, j0:j1] = self.grid[i0:i1, j0:j1]
+        return cache
 
     def plan(self, start: tuple[float, float], goal: tuple[float, float], goal_radius_m: float = 0.0,
              max_expansions: int = 200_000) -> list[tuple[float, float]] | None:
@@ -154,6 +166,7 @@ class LocalMap:
         best = {(sr, sc): 0.0}
         end = None
         expansions = 0
+        n = self.n
         while openq and expansions < max_expansions:
             _, g, r, c = heapq.heappop(openq)
             if g > best.get((r, c), math.inf):
@@ -164,7 +177,7 @@ class LocalMap:
                 break
             for dr, dc, step in steps:
                 nr, nc = r + dr, c + dc
-                if not self._inside(nr, nc) or not math.isfinite(cost[nr, nc]):
+                if not (0 <= nr < n and 0 <= nc < n) or not math.isfinite(cost[nr, nc]):
                     continue
                 ng = g + step * cost[nr, nc]
                 if ng < best.get((nr, nc), math.inf):
@@ -178,6 +191,18 @@ class LocalMap:
             cells.append(came[cells[-1]])
         cells.reverse()
         return _simplify([self.centre(r, c) for r, c in cells], self, base)
+
+
+def _clearance(grid: np.ndarray, k: int) -> np.ndarray:
+    import cv2
+
+    blocked = (grid == BLOCKED).astype(np.uint8)
+    hard = cv2.dilate(blocked, cv2.getStructuringElement(cv2.MORPH_ELLIPSE, (2 * k + 1, 2 * k + 1))).astype(bool)
+    soft = cv2.dilate(blocked, cv2.getStructuringElement(cv2.MORPH_ELLIPSE, (4 * k + 1, 4 * k + 1))).astype(bool)
+    cost = np.where(grid == UNKNOWN, 1.5, 1.0).astype(np.float32)
+    cost[soft] += 2.0
+    cost[hard] = np.inf
+    return cost
 
 
 def frontiers(grid: LocalMap, here: tuple[float, float], visited: list[tuple[float, float]],

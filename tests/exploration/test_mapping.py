@@ -60,3 +60,19 @@ def test_bumps_that_wall_the_body_in_are_forgotten_but_depth_walls_are_not():
     assert m.plan((0.0, 0.0), (3.0, 3.0)) is None
     assert m.forget_bumps() and not m.forget_bumps()  # nothing left to forget the second time
     assert m.plan((0.0, 0.0), (3.0, 3.0)) is not None
+
+
+def test_the_cached_clearance_cost_equals_a_fresh_one():
+    """Only the window around changed cells is recomputed; the result is the same as from scratch."""
+    import numpy as np
+
+    from exploreai.exploration.mapping import UNKNOWN, _clearance
+
+    rng = np.random.default_rng(0)
+    m = LocalMap((0.0, 0.0), size_m=30)
+    k = max(1, math.ceil(m.body_radius_m / m.res_m))
+    for _ in range(40):
+        r, c = rng.integers(0, m.n, 2)
+        h, w = rng.integers(1, 30, 2)
+        m.grid[r:r + h, c:c + w] = rng.choice([BLOCKED, FREE, UNKNOWN])
+        assert np.array_equal(m.clearance_cost(), _clearance(m.grid, k))
