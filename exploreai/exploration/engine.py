@@ -145,7 +145,7 @@ class Explorer:
         attempts: dict[str, int] = {}
         failures: dict[str, int] = {}
         skipped: set[tuple[str, str]] = set()
-        documented: list[tuple[str, float, float]] = []
+        documented: list[tuple] = []  # (label, x, z[, how near counts as the same object])
         completed_labels: list[str] = []
         scans = [self._sweep(driver, tracker, 0)]
         kb.add_scan(scans[-1])
@@ -205,8 +205,9 @@ class Explorer:
                 if trace.status == "completed":
                     completed_labels.append(cand.label)
                 if trace.views:  # completed or partial: RecoverMissingTrace finishes a partial trace
-                    documented.append((cand.label, cand.position[0], cand.position[2]))
-                    documented.append((cand.label, trace.position[0], trace.position[2]))
+                    same_m = max(0.8, 0.5 * cand.width_m)  # a car's estimates from two sides differ
+                    documented.append((cand.label, cand.position[0], cand.position[2], same_m))
+                    documented.append((cand.label, trace.position[0], trace.position[2], same_m))
                 else:
                     # reached the place and found nothing there: the candidate was a false estimate
                     # (a door jamb's depth, a far sign's background), not worth a second walk
@@ -250,8 +251,8 @@ class Explorer:
         radius = max(0.8, 0.5 * c.width_m)
 
         def near(spots) -> int:
-            return sum(label == c.label and math.hypot(x - c.position[0], z - c.position[2]) < radius
-                       for label, x, z in spots)
+            return sum(s[0] == c.label and math.hypot(s[1] - c.position[0], s[2] - c.position[2])
+                       < max(radius, s[3] if len(s) > 3 else 0.0) for s in spots)
 
         # failures are remembered by place, not by candidate id: a rescan that re-creates the
         # same object under a new id must not make the planner walk into the same dead end
@@ -273,6 +274,10 @@ class Explorer:
         reached = {s: False for s in SIDES}
         if outcome == "reached":
             det = centre_on(driver, self.detector, target, phase="near")
+            if det is None:
+                # not made out up close (a thin sign seen from below): step back and look again
+                if self._approach(driver, target, 1.6 * radius, within_deg=60.0)[0] == "reached":
+                    det = centre_on(driver, self.detector, target, phase="near")
             if det is None:
                 failures.append(Failure("target_lost", "no detection of the target after the approach", driver.steps))
             else:
@@ -402,7 +407,7 @@ class Explorer:
                 beyond = min(beyond, ON_TOP_REACH_M.get(label, beyond))
             return anchor.width_m / 2 + beyond
 
-        done = {(label, round(x, 1), round(z, 1)) for label, x, z in documented}
+        done = {(s[0], round(s[1], 1), round(s[2], 1)) for s in documented}
         pool = [c for c in tracker.candidates if c.label in member_labels and c.id != anchor.id
                 and math.dist((c.position[0], c.position[2]), (anchor.position[0], anchor.position[2])) <= reach(c.label)
                 and (c.label, round(c.position[0], 1), round(c.position[2], 1)) not in done]
