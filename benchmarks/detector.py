@@ -5,7 +5,8 @@
 Held-out frames come from randomised layouts whose seeds no training or validation split uses.
 Reports mAP50 and mAP50-95 (COCO-style, 101-point, mean over classes present), recall at the
 operating point (conf 0.25, IoU 0.5) for boxes >= 0.002 of the frame and for the small ones
-down to 0.0004, inference ms per frame, and the median error of the estimated positions p̂ of
+down to 0.0004 (the model with per-class NMS; and as exploration runs it, with the surer label
+kept where two labels cover one box), inference ms per frame, and the median error of the estimated positions p̂ of
 detected targets in the six built-in scenes, RGB-only and with depth.
 Goals (issue 4): mAP50 >= 0.90, recall >= 0.95 on boxes >= 0.002, <= 30 ms per frame,
 median p̂ error <= 0.5 m.
@@ -133,7 +134,8 @@ def main() -> None:
     ap.add_argument("--json", action="store_true")
     args = ap.parse_args()
 
-    detector = YoloDetector(args.weights, imgsz=args.imgsz, conf=0.001).load()
+    # the model's own mAP, with the standard per-class NMS (no cross-label suppression)
+    detector = YoloDetector(args.weights, imgsz=args.imgsz, conf=0.001, cross_label_iou=None).load()
     frames = held_out_frames(args.frames)
     predictions = [detector.detect_frame(rgb) for rgb, _ in frames]
     report = {"weights": args.weights, "sha256": detector.sha256(), "imgsz": args.imgsz, "frames": len(frames)}
@@ -145,6 +147,9 @@ def main() -> None:
         op.detect_frame(rgb)
         times.append((time.perf_counter() - t0) * 1000)
     report["inference_ms"] = round(statistics.median(times[5:]), 1)
+    # recall of the detector as exploration runs it (conf 0.25, the surer label kept where two cover one box)
+    runtime = evaluate(frames, [op.detect_frame(rgb) for rgb, _ in frames])
+    report["runtime_recall_large"], report["runtime_recall_small"] = runtime["recall_large"], runtime["recall_small"]
     pos = {}
     for mode, depth in (("rgb", False), ("depth", True)):
         per_scene, pooled = {}, []
@@ -163,6 +168,8 @@ def main() -> None:
           f"({report['classes_evaluated']} classes)")
     print(f"recall @conf 0.25, IoU 0.5: boxes >= 0.002 {report['recall_large']:.3f} (n={report['boxes_large']}), "
           f"0.0004-0.002 {report['recall_small']:.3f} (n={report['boxes_small']})")
+    print(f"as run (cross-label suppression): recall boxes >= 0.002 {report['runtime_recall_large']:.3f}, "
+          f"0.0004-0.002 {report['runtime_recall_small']:.3f}")
     print(f"inference {report['inference_ms']:.1f} ms/frame")
     for mode, p in pos.items():
         scenes = ", ".join(f"{s} {v['median_m']} ({v['matched']})" for s, v in p["scenes"].items())

@@ -129,9 +129,9 @@ class RulesBrain:
             return "already documented (a partial trace is finished by self-verification, not re-traced)"
         if c.label not in ctx.task.categories:
             return "outside the task scope"
-        if c.failures >= self.max_retries:
+        if c.failures >= self.max_retries + (1 if ctx.second_look else 0):
             return f"failed {c.failures} times; left to self-verification"
-        if c.support <= 1 and c.confidence < 0.35:
+        if c.support <= 1 and c.confidence < 0.35 and not ctx.second_look:
             return "weak evidence: a single low-confidence detection"
         return None
 

@@ -56,6 +56,9 @@ class RankContext:
     scan_frames: int  # frames in the scans the candidates were seen in (vis = support / scan_frames)
     completed_labels: tuple[str, ...] = ()  # categories of completed traces so far, in order
     weights: ScoreWeights = field(default_factory=ScoreWeights)
+    # nothing selectable was left and nowhere new to sweep, with budget to spare: a second look
+    # at what was passed over (weak evidence, a place that failed once) before the run ends
+    second_look: bool = False
 
 
 @dataclass(frozen=True)

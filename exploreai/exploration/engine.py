@@ -151,11 +151,13 @@ class Explorer:
         kb.add_scan(scans[-1])
         yield Event("sweep", {"cycle": 0, "candidates": len(tracker.candidates)})
         cycle = scouted = 0
+        second_look = False
         try:
             while cycle < cfg.max_scan_cycles:
                 infos = [self._info(c, driver, attempts, failures, documented) for c in tracker.candidates]
                 ranked = self.ranked = self.brain.rank(infos, RankContext(task, cfg.sweep_steps * len(scans),
-                                                                          tuple(completed_labels), cfg.weights))
+                                                                          tuple(completed_labels), cfg.weights,
+                                                                          second_look))
                 for r in ranked:
                     label = next(i.label for i in infos if i.id == r.candidate)
                     if not r.selected and r.reason != "ranked lower" and (r.candidate, r.reason) not in skipped:
@@ -172,6 +174,9 @@ class Explorer:
                     if not self._move_to_frontier(driver, scan_states, tried_frontiers):
                         if scouting:  # nothing left to scout: document from here on
                             scouted = cfg.explore_sweeps
+                            continue
+                        if chosen is None and not second_look:  # budget to spare: look again first
+                            second_look = True
                             continue
                         break
                     home = driver.pose

@@ -76,6 +76,19 @@ def test_skip_reasons(brain):
     assert [r.candidate for r in ranked if r.selected] == ["ok"]
 
 
+def test_a_second_look_reconsiders_weak_evidence_and_one_more_failure(brain):
+    task = brain.interpret("inspect chairs", KNOWN)
+    pool = [cand("weak", "chair", 1, 1, 0.1, confidence=0.2), cand("bad", "chair", 1, 5, 0.1, failures=2, attempts=2),
+            cand("hopeless", "chair", 1, 5, 0.1, failures=3, attempts=3), cand("done", "chair", 1, 5, 0.1, done=True)]
+    first = brain.rank(pool, RankContext(task, 12))
+    assert not any(r.selected for r in first)
+    again = {r.candidate: r for r in brain.rank(pool, RankContext(task, 12, second_look=True))}
+    assert again["weak"].reason != "weak evidence: a single low-confidence detection"
+    assert "left to self-verification" not in again["bad"].reason
+    assert "left to self-verification" in again["hopeless"].reason and "already documented" in again["done"].reason
+    assert sum(r.selected for r in again.values()) == 1
+
+
 def test_capture_policy_from_what_the_orbit_reached(brain):
     free = brain.capture_policy("chair", {a: True for a in ("front", "left", "back", "right")})
     assert (free.angles, free.required) == (("front", "left", "back", "right"), 4)
