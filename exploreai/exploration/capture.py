@@ -141,7 +141,6 @@ def face_bearing(obs: Observation, det: Detection, rng_seed: int = 0) -> float |
     Back-projects the box's middle rows into the ground plane and fits a line with RANSAC; the
     normal is turned to point at the camera. None without depth or without a clear planar face.
     """
-    import numpy as np
 
     if obs.depth_m is None:
         return None
