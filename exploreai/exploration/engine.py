@@ -123,7 +123,7 @@ class Explorer:
         self._det_ids: dict[tuple, tuple[str, str]] = {}
         self._orbit_frames: list = []
         self._orbit_steps: list = []  # every orbit position's frame, for a group anchor's members
-        self._failed_spots: list[tuple[str, float, float]] = []
+        self._failed_spots: list[tuple[str, float, float, float]] = []
         known = tuple(getattr(self.detector, "classes", ()))
         task = self.brain.interpret(cfg.query, known)
         self._anchors = {cats[0] for _, cats in task.groups if cats} if cfg.grouped and task.grouped else set()
@@ -145,7 +145,7 @@ class Explorer:
         attempts: dict[str, int] = {}
         failures: dict[str, int] = {}
         skipped: set[tuple[str, str]] = set()
-        documented: list[tuple] = []  # (label, x, z[, how near counts as the same object])
+        documented: list[tuple[str, float, float, float]] = []  # (label, x, z, how near is the same object)
         completed_labels: list[str] = []
         scans = [self._sweep(driver, tracker, 0)]
         kb.add_scan(scans[-1])
@@ -205,7 +205,7 @@ class Explorer:
                 if cfg.grouped and task.grouped:
                     trace = self._group(trace, cand, task, tracker, documented, cycle, driver)
                     for m in trace.members:
-                        documented.append((m.category, m.position[0], m.position[2]))
+                        documented.append((m.category, m.position[0], m.position[2], 0.8))
                 kb.add_trace(trace)
                 if trace.status == "completed":
                     completed_labels.append(cand.label)
@@ -218,7 +218,7 @@ class Explorer:
                     # (a door jamb's depth, a far sign's background), not worth a second walk
                     weight = 2 if any(f.kind == "target_lost" for f in trace.failures) else 1
                     failures[cand.id] = failures.get(cand.id, 0) + weight
-                    self._failed_spots += [(cand.label, cand.position[0], cand.position[2])] * weight
+                    self._failed_spots += [(cand.label, cand.position[0], cand.position[2], 0.8)] * weight
                 yield Event("trace", {"trace": trace.id, "status": trace.status,
                                       "views": [v.angle for v in trace.views if v.confirmed]})
                 # back to the scan state nearest the target (after scouting, not always the last one)
@@ -256,8 +256,8 @@ class Explorer:
         radius = max(0.8, 0.5 * c.width_m)
 
         def near(spots) -> int:
-            return sum(s[0] == c.label and math.hypot(s[1] - c.position[0], s[2] - c.position[2])
-                       < max(radius, s[3] if len(s) > 3 else 0.0) for s in spots)
+            return sum(label == c.label and math.hypot(x - c.position[0], z - c.position[2]) < max(radius, same_m)
+                       for label, x, z, same_m in spots)
 
         # failures are remembered by place, not by candidate id: a rescan that re-creates the
         # same object under a new id must not make the planner walk into the same dead end
@@ -375,11 +375,10 @@ class Explorer:
         name, member_labels = group
         # the orbit's close-up frames show the small members a far sweep cannot (bottles on a
         # shelf): every orbit position's frame, not only the captured sides, since the oblique
-        # positions in between show members from their sides. Member detections join the tracker
-        # and the frames that hold them are kept as a near-view scan
-        # Only the captured sides' frames (squarely in front of each side) feed the tracker: an
-        # oblique frame's boxes of small members overlap their neighbours and would scatter the
-        # estimates into duplicates; there the members are only looked up, for their side views.
+        # positions in between show members from their sides. The frames holding members are kept
+        # as a near-view scan. Only the captured sides' frames (squarely in front of each side)
+        # feed the tracker: an oblique frame's boxes of small members overlap their neighbours and
+        # would scatter the estimates into duplicates; there the members are only looked up.
         shots = [(obs, path) for _, obs, _, path in self._orbit_frames] + [(obs, None) for obs in self._orbit_steps]
         squarely = len(self._orbit_frames)
         detections = []
@@ -412,7 +411,7 @@ class Explorer:
                 beyond = min(beyond, ON_TOP_REACH_M.get(label, beyond))
             return anchor.width_m / 2 + beyond
 
-        done = {(s[0], round(s[1], 1), round(s[2], 1)) for s in documented}
+        done = {(label, round(x, 1), round(z, 1)) for label, x, z, _ in documented}
         pool = [c for c in tracker.candidates if c.label in member_labels and c.id != anchor.id
                 and math.dist((c.position[0], c.position[2]), (anchor.position[0], anchor.position[2])) <= reach(c.label)
                 and (c.label, round(c.position[0], 1), round(c.position[2], 1)) not in done]
@@ -423,7 +422,7 @@ class Explorer:
         front_bearing = heading_to(trace.position[0], trace.position[2], front.x_m, front.z_m) if front else 0.0
         members = []
         for c in pool:
-            best: dict[str, tuple[float, View]] = {}
+            best: dict[str, tuple] = {}  # side -> (offset from the side's bearing, frame, detection)
             for obs, found in detections:
                 det = _projected(c, obs, found)
                 if det is None:
@@ -436,12 +435,14 @@ class Explorer:
                 off = abs(angle_diff(SIDES[side], rel))
                 if off > 35.0 or (side in best and best[side][0] <= off):
                     continue
+                best[side] = (off, obs, det)
+            views = []
+            for side in (a for a in SIDES if a in best):
+                _, obs, det = best[side]
                 # the heading along which the member was seen (the camera aims at the anchor)
                 seen_along = heading_to(obs.pose.x_m, obs.pose.z_m, c.position[0], c.position[2])
-                best[side] = (off, View(side, seen_along, time.perf_counter() - self._t0, True,
-                                        float(det.confidence), "", "",
-                                        tuple(float(v) for v in signature(crop(obs.rgb, det.box)))))
-            views = [best[s][1] for s in SIDES if s in best]
+                views.append(View(side, seen_along, time.perf_counter() - self._t0, True, float(det.confidence), "", "",
+                                  tuple(float(v) for v in signature(crop(obs.rgb, det.box)))))
             if not views:
                 continue  # not seen from the group's orbit: left for its own trace
             support = [self._det_ids[k] for k in ((s.frame, s.detection.label, s.detection.box)
@@ -556,13 +557,15 @@ def _projected(c: Candidate, obs, found):
     ahead = (c.position[0] - obs.pose.x_m) * math.sin(yaw) + (c.position[2] - obs.pose.z_m) * math.cos(yaw)
     best = None
     for d in found:
+        if d.label != c.label:
+            continue
         x0, _, x1, _ = d.box
         slack = 0.15 * (x1 - x0) + 4
         if obs.depth_m is not None:
             r = box_depth(obs, d.box)
             if r is not None and abs(r * math.cos(math.radians(obs.pose.pitch_deg)) - ahead) > max(0.25, c.width_m / 2):
                 continue
-        if d.label == c.label and x0 - slack <= u <= x1 + slack:
+        if x0 - slack <= u <= x1 + slack:
             if best is None or abs((x0 + x1) / 2 - u) < abs((best.box[0] + best.box[2]) / 2 - u):
                 best = d
     return best
