@@ -6,7 +6,8 @@ Held-out frames come from randomised layouts whose seeds no training or validati
 Reports mAP50 and mAP50-95 (COCO-style, 101-point, mean over classes present), recall at the
 operating point (conf 0.25, IoU 0.5) for boxes >= 0.002 of the frame and for the small ones
 down to 0.0004 (the model with per-class NMS; and as exploration runs it, with the surer label
-kept where two labels cover one box), inference ms per frame, and the median error of the estimated positions p̂ of
+kept where two labels cover one box), inference ms per frame (onnxruntime, the default backend,
+and torch on the same weights), and the median error of the estimated positions p̂ of
 detected targets in the six built-in scenes, RGB-only and with depth.
 Goals (issue 4): mAP50 >= 0.90, recall >= 0.95 on boxes >= 0.002, <= 30 ms per frame,
 median p̂ error <= 0.5 m.
@@ -126,6 +127,16 @@ def position_errors(detector: YoloDetector, scene: str, depth: bool) -> list[flo
     return [float(cost[i, j]) for i, j in zip(rows, cols) if cost[i, j] < 1e6]
 
 
+def inference_ms(detector: YoloDetector, frames: list) -> float:
+    """Median wall time of one ``detect_frame`` (whole frame in, boxes out), after 5 warm-up frames."""
+    times = []
+    for rgb, _ in frames[:65]:
+        t0 = time.perf_counter()
+        detector.detect_frame(rgb)
+        times.append((time.perf_counter() - t0) * 1000)
+    return round(statistics.median(times[5:]), 1)
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--weights", default=str(default_weights()))
@@ -141,12 +152,10 @@ def main() -> None:
     report = {"weights": args.weights, "sha256": detector.sha256(), "imgsz": args.imgsz, "frames": len(frames)}
     report.update(evaluate(frames, predictions))
     op = YoloDetector(args.weights, imgsz=args.imgsz, conf=0.25).load()
-    times = []
-    for rgb, _ in frames[:60]:
-        t0 = time.perf_counter()
-        op.detect_frame(rgb)
-        times.append((time.perf_counter() - t0) * 1000)
-    report["inference_ms"] = round(statistics.median(times[5:]), 1)
+    report["backend"] = op.backend
+    report["inference_ms"] = inference_ms(op, frames)
+    report["inference_ms_torch"] = inference_ms(YoloDetector(args.weights, imgsz=args.imgsz, conf=0.25,
+                                                             backend="torch").load(), frames)
     # recall of the detector as exploration runs it (conf 0.25, the surer label kept where two cover one box)
     runtime = evaluate(frames, [op.detect_frame(rgb) for rgb, _ in frames])
     report["runtime_recall_large"], report["runtime_recall_small"] = runtime["recall_large"], runtime["recall_small"]
@@ -170,7 +179,8 @@ def main() -> None:
           f"0.0004-0.002 {report['recall_small']:.3f} (n={report['boxes_small']})")
     print(f"as run (cross-label suppression): recall boxes >= 0.002 {report['runtime_recall_large']:.3f}, "
           f"0.0004-0.002 {report['runtime_recall_small']:.3f}")
-    print(f"inference {report['inference_ms']:.1f} ms/frame")
+    print(f"inference {report['inference_ms']:.1f} ms/frame ({report['backend']}; torch "
+          f"{report['inference_ms_torch']:.1f} ms)")
     for mode, p in pos.items():
         scenes = ", ".join(f"{s} {v['median_m']} ({v['matched']})" for s, v in p["scenes"].items())
         print(f"position p̂ {mode:>5}: median {p['median_m']} m over {p['matched']} targets — {scenes}")

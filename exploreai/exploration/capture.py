@@ -277,16 +277,41 @@ def _walk_arc(driver: Driver, target: Target, frm: float, to: float, r: float, r
     return True
 
 
+#: a sidestep keeps the target within this many degrees of the view centre, or the walker turns and walks
+STRAFE_OFF_AXIS_DEG = 25.0
+
+
 def _step_to(driver: Driver, target: Target, theta: float, r: float, result: CaptureResult) -> bool:
-    """Move to the orbit point at bearing ``theta`` and radius ``r`` from the target, facing it."""
+    """Move to the orbit point at bearing ``theta`` and radius ``r`` from the target, looking at it.
+
+    A tester circles an object sideways: turn so the chord to the next point lies square to the
+    left or right, then sidestep along it (2 inputs; the target stays within a few degrees of the
+    view centre, and the next capture centres it). Where a sidestep would look too far past the
+    target (a change of radius, a long chord), turn, walk and turn back to face it (3 inputs).
+    """
     a = math.radians(theta)
     px, pz = target.x_m + r * math.sin(a), target.z_m + r * math.cos(a)
     chord = math.dist(driver.pose.xz, (px, pz))
-    if chord > 1e-3:
-        driver.face_point(px, pz, "orbit")
+    if chord <= 1e-3:
+        driver.face_point(target.x_m, target.z_m, "orbit")
+        return True
+    along = heading_to(*driver.pose.xz, px, pz)
+    look_there = heading_to(px, pz, target.x_m, target.z_m)
+    look_here = heading_to(*driver.pose.xz, target.x_m, target.z_m)
+    # strafing right moves along heading + 90, strafing left along heading - 90
+    options = [((along - 90.0) % 360, Action.strafe_right), ((along + 90.0) % 360, Action.strafe_left)]
+    heading, move = min(options, key=lambda o: abs(angle_diff(o[0], look_there)))
+    sideways = chord <= 2.0 and max(abs(angle_diff(heading, look_there)), abs(angle_diff(heading, look_here))) \
+        <= STRAFE_OFF_AXIS_DEG
+    if sideways:
+        driver.face(heading, "orbit")
+        obs = driver.act(move(chord), "orbit")
+    else:
+        driver.face(along, "orbit")
         obs = driver.act(Action.forward(min(chord, 2.0)), "orbit")
-        if obs.blocked:
-            result.blocked_steps += 1
-            return False
-    driver.face_point(target.x_m, target.z_m, "orbit")
+    if obs.blocked:
+        result.blocked_steps += 1
+        return False
+    if not sideways:
+        driver.face_point(target.x_m, target.z_m, "orbit")
     return True

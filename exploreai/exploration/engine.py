@@ -289,9 +289,8 @@ class Explorer:
                 result = orbit_capture(driver, self.detector, target, self._sink(cand.id), steps=cfg.orbit_steps,
                                        on_step=self._orbit_steps.append if self._is_anchor(cand.label) else None)
                 views, reached = result.views, result.reached
-                back = [w for w in reversed(result.waypoints)]
-                for w in back[1:]:  # reverse the orbit path before returning
-                    driver.go_to(w.x_m, w.z_m, within_m=0.2, phase="return", max_replans=2)
+                # reverse the orbit path before returning
+                driver.retrace([(w.x_m, w.z_m) for w in reversed(result.waypoints)][1:], phase="return")
         else:
             failures.append(Failure("path_failure" if outcome == "failed" else "blocked",
                                     f"could not reach {goal[0]:.1f},{goal[1]:.1f}", driver.steps))
@@ -535,8 +534,7 @@ class Explorer:
         if outcome != "reached" or centre_on(driver, self.detector, target, phase="near") is None:
             return [], False
         result = orbit_capture(driver, self.detector, target, self._sink(f"{tid}_r"), steps=self.config.orbit_steps)
-        for w in list(reversed(result.waypoints))[1:]:
-            driver.go_to(w.x_m, w.z_m, within_m=0.2, phase="return", max_replans=2)
+        driver.retrace([(w.x_m, w.z_m) for w in reversed(result.waypoints)][1:], phase="return")
         added = [replace(v, recovered=True) for v in result.views if v.confirmed]
         policy = self.brain.capture_policy(trace.category, result.reached)
         ok = policy.required > 0 and len({v.angle for v in added} & set(policy.angles)) >= policy.required

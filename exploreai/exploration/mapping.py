@@ -52,6 +52,16 @@ class LocalMap:
         r, c = self.cell(x, z)
         return int(self.grid[r, c]) if self._inside(r, c) else BLOCKED
 
+    def known_clear(self, a: tuple[float, float], b: tuple[float, float]) -> bool:
+        """The straight way from ``a`` to ``b`` runs over cells known to be free (walked, or seen
+        free in depth) with the body's clearance from every known obstacle."""
+        cost = self.clearance_cost()
+        for x, z in _samples(a, b, self.res_m / 2):
+            r, c = self.cell(x, z)
+            if not self._inside(r, c) or self.grid[r, c] not in (FREE, WALKED) or not math.isfinite(cost[r, c]):
+                return False
+        return True
+
     # learning -------------------------------------------------------------------------------
     def mark_free(self, a: tuple[float, float], b: tuple[float, float]) -> None:
         """The body moved from ``a`` to ``b``: that strip is walkable."""

@@ -40,6 +40,7 @@ class Driver:
     map: LocalMap
     max_steps: int = 10_000
     step_m: float = 0.3
+    long_step_m: float = 1.2  # a stride where the way is known to be clear (walked, or seen free in depth)
     steps: int = 0
     waypoints: list[Waypoint] = field(default_factory=list)
     deadline_s: float | None = None  # time.perf_counter() value after which no input is sent
@@ -108,6 +109,17 @@ class Driver:
                 return "reached"
         return "reached" if math.dist(self.pose.xz, (x, z)) <= within_m else "failed"
 
+    def retrace(self, points: list[tuple[float, float]], phase: str, within_m: float = 0.2) -> None:
+        """Walk back through ``points`` (a path just walked, most recent first), cutting a corner
+        wherever the straight way to a later point is known to be clear."""
+        i = 0
+        while i < len(points):
+            j = i
+            while j + 1 < len(points) and self.map.known_clear(self.pose.xz, points[j + 1]):
+                j += 1
+            self.go_to(*points[j], within_m=within_m, phase=phase, max_replans=2)
+            i = j + 1
+
     def _follow(self, path: list[tuple[float, float]], goal: tuple[float, float], within_m: float, phase: str) -> bool:
         """Follow waypoints; False as soon as a move is refused (the caller replans)."""
         for wx, wz in path:
@@ -115,7 +127,8 @@ class Driver:
                 if math.dist(self.pose.xz, goal) <= within_m:
                     return True
                 self.face_point(wx, wz, phase)
-                dist = min(self.step_m, math.dist(self.pose.xz, (wx, wz)))
+                stride = self.long_step_m if self.map.known_clear(self.pose.xz, (wx, wz)) else self.step_m
+                dist = min(stride, math.dist(self.pose.xz, (wx, wz)))
                 obs = self.act(Action.forward(dist), phase)
                 if obs.blocked:
                     if dist > 0.1:  # find out how far is free before replanning

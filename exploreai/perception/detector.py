@@ -2,7 +2,10 @@
 
 ``YoloDetector`` runs ultralytics offline with weights trained by our own pipeline (shipped
 under ``data/detector/``) or a user's weights with a label mapping (e.g. COCO names for a
-real app). The model loads once, on first use. The oracle detector (an upper bound for
+real app). The model loads once, on first use; by default a ``.pt`` runs through its ONNX
+export under onnxruntime (2-3× faster on a CPU, the same detections; see
+:mod:`~exploreai.perception.export`), or under torch where onnxruntime is missing or
+``backend="torch"`` is asked for. The oracle detector (an upper bound for
 ablations) lives in :mod:`exploreai.evaluation.oracle_detector`, outside perception.
 """
 
@@ -49,8 +52,11 @@ class YoloDetector:
     def __init__(self, weights: str | Path | None = None, *, imgsz: int = 384, conf: float = 0.25,
                  iou: float = 0.6, min_area_ratio: float = MIN_AREA_RATIO,
                  label_map: Mapping[str, str | None] | None = None, device: str = "cpu",
-                 cross_label_iou: float | None = 0.7) -> None:
+                 cross_label_iou: float | None = 0.7, backend: str = "auto") -> None:
+        if backend not in ("auto", "onnx", "torch"):
+            raise DetectorError(f"backend must be auto, onnx or torch (got {backend!r})")
         self.weights = Path(weights) if weights is not None else default_weights()
+        self.backend = backend
         self.imgsz, self.conf, self.iou = imgsz, conf, iou
         # one object, two labels (a tv stand as "cabinet" and as "table"): keep the surer one
         self.cross_label_iou = cross_label_iou
@@ -68,10 +74,20 @@ class YoloDetector:
             raise DetectorError(f"{self.weights}: detector weights not found")
         from ultralytics import YOLO
 
+        from .export import onnx_available, onnx_weights, quiet_ultralytics
+
+        path = self.weights
+        if self.weights.suffix == ".pt" and self.backend != "torch":
+            if self.backend == "onnx" or onnx_available():
+                path = onnx_weights(self.weights)
+        elif self.weights.suffix == ".onnx" and self.backend == "torch":
+            raise DetectorError(f"{self.weights}: an ONNX file cannot run under torch; give the .pt")
         try:
-            self._model = YOLO(str(self.weights), task="detect")
+            with quiet_ultralytics():
+                self._model = YOLO(str(path), task="detect")
         except Exception as exc:  # ultralytics raises many types for a bad file
             raise DetectorError(f"{self.weights}: cannot load weights ({type(exc).__name__}: {exc})") from None
+        self.backend = "onnx" if path.suffix == ".onnx" else "torch"
         names = self._model.names
         unknown = set(self.label_map) - set(names.values())
         if unknown:

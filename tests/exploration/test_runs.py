@@ -81,7 +81,19 @@ def test_cli_explore_prints_a_json_summary(tmp_path):
 
 
 def test_a_spent_step_budget_is_its_own_failure_and_the_run_still_loads(tmp_path):
-    result = small(tmp_path / "b", step_budget=150, max_scan_cycles=5, video=False)
+    from exploreai.runner import prepare
+
+    # find the inputs during which the first target is being documented, then spend the budget there
+    run = prepare("living-room", out=tmp_path / "probe", detector="oracle", width=192, height=108,
+                  max_scan_cycles=1, video=False)
+    marks = {}
+    for event in run.explorer.steps():
+        if event.kind in ("select", "trace") and event.kind not in marks:
+            marks[event.kind] = run.explorer.driver.steps
+    run.close()
+    assert marks["trace"] - marks["select"] > 20
+    result = small(tmp_path / "b", step_budget=(marks["select"] + marks["trace"]) // 2, max_scan_cycles=5,
+                   video=False)
     kinds = set(result.ekb.query("PREFIX ekb: <urn:exploreai:ekb:> SELECT ?k WHERE { ?f ekb:kind ?k }")["k"])
     assert "budget_exhausted" in kinds
     recoveries = result.ekb.preset("recoveries")

@@ -50,3 +50,24 @@ def test_one_box_with_two_labels_keeps_the_surer_label():
     tv = Detection("tv", 0.7, (120.0, 60.0, 180.0, 100.0))  # on the stand: another object
     twin = Detection("cabinet", 0.5, (101.0, 101.0, 199.0, 161.0))  # same label: NMS's business, kept
     assert suppress_cross_label([confusion, stand, tv, twin], 0.7) == [stand, tv, twin]
+
+
+def test_onnx_runtime_gives_the_detections_of_the_trained_weights(detector):
+    """The default backend runs the .pt's ONNX export; torch on the .pt itself must agree."""
+    assert detector.backend == "onnx"
+    reference = YoloDetector(default_weights(), backend="torch").load()
+    assert reference.backend == "torch"
+    for scene, pose, _ in FRAMES:
+        rgb = WorldOracle(load_world(scene)).frame(pose).rgb
+        fast, slow = detector.detect_frame(rgb), reference.detect_frame(rgb)
+        assert len(fast) == len(slow) > 0
+        for d in slow:
+            assert any(f.label == d.label and iou(f.box, d.box) >= 0.98 and abs(f.confidence - d.confidence) < 0.02
+                       for f in fast), f"{scene}: {d} has no counterpart under onnxruntime"
+
+
+def test_an_unknown_backend_is_refused():
+    from exploreai.perception import DetectorError
+
+    with pytest.raises(DetectorError, match="backend must be"):
+        YoloDetector(default_weights(), backend="tensorrt")

@@ -10,7 +10,8 @@ from exploreai.training.train import TrainConfig, train_detector
 from exploreai.app import make
 
 
-def test_tiny_training_run_produces_loadable_weights(tmp_path):
+def test_tiny_training_run_produces_loadable_weights(tmp_path, monkeypatch):
+    monkeypatch.setenv("EXPLOREAI_CACHE", str(tmp_path / "cache"))  # where the ONNX export of the weights goes
     build_dataset(tmp_path / "ds", 10, seed=5, frames_per_layout=5, builtin_share=0.0, val_fraction=0.2)
     result = train_detector(tmp_path / "ds", tmp_path / "train",
                             TrainConfig(epochs=1, imgsz=64, batch=4, workers=0, cache=False))
@@ -19,6 +20,7 @@ def test_tiny_training_run_produces_loadable_weights(tmp_path):
     assert json.loads((tmp_path / "train" / "train.json").read_text())["config"]["imgsz"] == 64
     detector = YoloDetector(result.weights, imgsz=64, conf=0.0)
     assert "chair" in detector.classes and len(detector.classes) == 24
+    assert detector.backend == "onnx" and list((tmp_path / "cache" / "detector").glob("best-*.onnx"))
     with make("world:living-room", width=160, height=90) as app:
         dets = detector.detect(app.reset())
     assert all(d.label in detector.classes for d in dets)
