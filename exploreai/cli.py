@@ -223,6 +223,18 @@ def detector_train(
     typer.echo(f"{result.epochs_run} epochs: {summary} -> {result.weights}")
 
 
+@detector.command("export")
+def detector_export(
+    weights: Path = typer.Option(..., help="trained .pt weights"),
+    out: Optional[Path] = typer.Option(None, help="ONNX file to write (default: next to the weights)"),
+) -> None:
+    """Export weights to ONNX for onnxruntime (runs use an export cached by checksum on their own)."""
+    from .perception.export import export_onnx
+
+    path = export_onnx(weights, out or weights.with_suffix(".onnx"))
+    typer.echo(f"{weights} -> {path} ({path.stat().st_size / 1e6:.1f} MB)")
+
+
 manifest_cli = typer.Typer(no_args_is_help=True, help="Draft, freeze and check evaluation manifests.")
 app.add_typer(manifest_cli, name="manifest")
 

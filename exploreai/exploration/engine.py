@@ -48,7 +48,7 @@ class ExploreConfig:
     # complete exploration first sweeps from up to this many frontiers (doorways, unseen parts of
     # a hall), as a tester walks through every room before documenting: far rooms are not left
     # for cycles that never come
-    explore_sweeps: int = 4
+    explore_sweeps: int = 6
     run_id: str = "run"
 
 
@@ -216,7 +216,8 @@ class Explorer:
                 else:
                     # reached the place and found nothing there: the candidate was a false estimate
                     # (a door jamb's depth, a far sign's background), not worth a second walk
-                    weight = 2 if any(f.kind == "target_lost" for f in trace.failures) else 1
+                    # (counted as three failures: not worth one in a second look either)
+                    weight = 3 if any(f.kind == "target_lost" for f in trace.failures) else 1
                     failures[cand.id] = failures.get(cand.id, 0) + weight
                     self._failed_spots += [(cand.label, cand.position[0], cand.position[2], 0.8)] * weight
                 yield Event("trace", {"trace": trace.id, "status": trace.status,

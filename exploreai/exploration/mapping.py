@@ -52,15 +52,26 @@ class LocalMap:
         r, c = self.cell(x, z)
         return int(self.grid[r, c]) if self._inside(r, c) else BLOCKED
 
+    def cells_along(self, a: tuple[float, float], b: tuple[float, float]):
+        """Row and column indices of the cells the segment ``a``-``b`` passes (sampled every half
+        cell), or ``(None, None)`` when it leaves the map."""
+        n = max(1, int(math.ceil(math.dist(a, b) / (self.res_m / 2))))
+        t = np.arange(n + 1) / n
+        rows = ((a[1] + (b[1] - a[1]) * t - self.z0) / self.res_m).astype(np.int64)
+        cols = ((a[0] + (b[0] - a[0]) * t - self.x0) / self.res_m).astype(np.int64)
+        if rows.min() < 0 or cols.min() < 0 or rows.max() >= self.n or cols.max() >= self.n:
+            return None, None
+        return rows, cols
+
     def known_clear(self, a: tuple[float, float], b: tuple[float, float]) -> bool:
-        """The straight way from ``a`` to ``b`` runs over cells known to be free (walked, or seen
-        free in depth) with the body's clearance from every known obstacle."""
-        cost = self.clearance_cost()
-        for x, z in _samples(a, b, self.res_m / 2):
-            r, c = self.cell(x, z)
-            if not self._inside(r, c) or self.grid[r, c] not in (FREE, WALKED) or not math.isfinite(cost[r, c]):
-                return False
-        return True
+        """The straight way from ``a`` to ``b`` runs over cells the body has walked, or seen free in
+        depth with the body's clearance from every known obstacle."""
+        rows, cols = self.cells_along(a, b)
+        if rows is None:
+            return False
+        state = self.grid[rows, cols]
+        ok = (state == WALKED) | ((state == FREE) & np.isfinite(self.clearance_cost()[rows, cols]))
+        return bool(ok.all())
 
     # learning -------------------------------------------------------------------------------
     def mark_free(self, a: tuple[float, float], b: tuple[float, float]) -> None:
@@ -169,37 +180,11 @@ class LocalMap:
         near[~np.isfinite(near) & (self.grid[max(sr - k, 0):sr + k + 1, max(sc - k, 0):sc + k + 1] != BLOCKED)] = 8.0
         cost[sr, sc] = min(cost[sr, sc], 1.0)
         reach_m = max(goal_radius_m - 0.75 * self.res_m, 0.75 * self.res_m)  # a cell centre safely inside
-        steps = [(-1, 0, 1.0), (1, 0, 1.0), (0, -1, 1.0), (0, 1, 1.0),
-                 (-1, -1, 1.414), (-1, 1, 1.414), (1, -1, 1.414), (1, 1, 1.414)]
-        openq = [(0.0, 0.0, sr, sc)]
-        came: dict[tuple[int, int], tuple[int, int]] = {}
-        best = {(sr, sc): 0.0}
-        end = None
-        expansions = 0
-        n = self.n
-        while openq and expansions < max_expansions:
-            _, g, r, c = heapq.heappop(openq)
-            if g > best.get((r, c), math.inf):
-                continue
-            expansions += 1
-            if math.dist(self.centre(r, c), goal) <= reach_m:
-                end = (r, c)
-                break
-            for dr, dc, step in steps:
-                nr, nc = r + dr, c + dc
-                if not (0 <= nr < n and 0 <= nc < n) or not math.isfinite(cost[nr, nc]):
-                    continue
-                ng = g + step * cost[nr, nc]
-                if ng < best.get((nr, nc), math.inf):
-                    best[(nr, nc)] = ng
-                    came[(nr, nc)] = (r, c)
-                    heapq.heappush(openq, (ng + math.hypot(nr - gr, nc - gc), ng, nr, nc))
-        if end is None:
+        flat = _astar_kernel()(cost, sr, sc, gr, gc, (goal[0] - self.x0) / self.res_m,
+                               (goal[1] - self.z0) / self.res_m, reach_m / self.res_m, max_expansions)
+        if not len(flat):
             return None
-        cells = [end]
-        while cells[-1] != (sr, sc):
-            cells.append(came[cells[-1]])
-        cells.reverse()
+        cells = [(int(i) // self.n, int(i) % self.n) for i in flat]
         return _simplify([self.centre(r, c) for r, c in cells], self, base)
 
 
@@ -239,10 +224,14 @@ def frontiers(grid: LocalMap, here: tuple[float, float], visited: list[tuple[flo
     cost = grid.clearance_cost()
     count, labels, stats, _ = cv2.connectedComponentsWithStats(edge, connectivity=8)
     goals = []
+    all_r, all_c = np.nonzero(labels)
+    order_by_label = np.argsort(labels[all_r, all_c], kind="stable")
+    all_r, all_c = all_r[order_by_label], all_c[order_by_label]
+    bounds = np.concatenate([[0], np.cumsum(stats[1:, cv2.CC_STAT_AREA])])
     for k in range(1, count):
         if stats[k, cv2.CC_STAT_AREA] < min_cells:
             continue
-        rs, cs = np.nonzero(labels == k)
+        rs, cs = all_r[bounds[k - 1]:bounds[k]], all_c[bounds[k - 1]:bounds[k]]
         mid_r, mid_c = np.median(rs), np.median(cs)
         order = np.argsort((rs - mid_r) ** 2 + (cs - mid_c) ** 2)
         for i in order[:40]:
@@ -319,12 +308,11 @@ def _simplify(points: list[tuple[float, float]], grid: LocalMap, cost: np.ndarra
     if len(points) <= 2:
         return points[1:] if len(points) == 2 else points
 
-    def clear(a, b) -> bool:
-        for x, z in _samples(a, b, grid.res_m / 2):
-            r, c = grid.cell(x, z)
-            if not grid._inside(r, c) or not math.isfinite(cost[r, c]):
-                return False
-        return True
+    def clear(a, b) -> bool:  # passable: clear of known obstacles, or walked (the body fitted there)
+        rows, cols = grid.cells_along(a, b)
+        if rows is None:
+            return False
+        return bool((np.isfinite(cost[rows, cols]) | (grid.grid[rows, cols] == WALKED)).all())
 
     out, anchor = [], points[0]
     i = 1
@@ -335,4 +323,64 @@ def _simplify(points: list[tuple[float, float]], grid: LocalMap, cost: np.ndarra
         out.append(points[j])
         anchor = points[j]
         i = j + 1
+    return out
+
+
+_ASTAR = None
+
+
+def _astar_kernel():
+    """The A* search compiled with numba on first use (cached on disk)."""
+    global _ASTAR
+    if _ASTAR is None:
+        import numba
+
+        _ASTAR = numba.njit(cache=True, nogil=True)(_astar)
+    return _ASTAR
+
+
+def _astar(cost, sr, sc, gr, gc, goal_c, goal_r, reach_cells, max_expansions):  # pragma: no cover - compiled
+    """8-connected A* over ``cost`` (inf = impassable) from cell ``(sr, sc)`` until a cell centre lies
+    within ``reach_cells`` of the goal point (in fractional cells); the heuristic is the straight
+    distance to the goal cell ``(gr, gc)``. Returns the flat cell indices from start to end, or none."""
+    n = cost.shape[0]
+    best = np.full(n * n, np.inf)
+    came = np.full(n * n, -1, np.int64)
+    drs = (-1, 1, 0, 0, -1, -1, 1, 1)
+    dcs = (0, 0, -1, 1, -1, 1, -1, 1)
+    steps = (1.0, 1.0, 1.0, 1.0, 1.414, 1.414, 1.414, 1.414)
+    start = sr * n + sc
+    best[start] = 0.0
+    heap = [(0.0, 0.0, sr, sc)]
+    end = -1
+    expansions = 0
+    while len(heap) > 0 and expansions < max_expansions:
+        f, g, r, c = heapq.heappop(heap)
+        if g > best[r * n + c]:
+            continue
+        expansions += 1
+        if math.hypot(c + 0.5 - goal_c, r + 0.5 - goal_r) <= reach_cells:
+            end = r * n + c
+            break
+        for k in range(8):
+            nr = r + drs[k]
+            nc = c + dcs[k]
+            if nr < 0 or nr >= n or nc < 0 or nc >= n:
+                continue
+            step_cost = cost[nr, nc]
+            if not math.isfinite(step_cost):
+                continue
+            ng = g + steps[k] * step_cost
+            if ng < best[nr * n + nc]:
+                best[nr * n + nc] = ng
+                came[nr * n + nc] = r * n + c
+                heapq.heappush(heap, (ng + math.hypot(nr - gr, nc - gc), ng, nr, nc))
+    if end < 0:
+        return np.empty(0, np.int64)
+    path = [end]
+    while path[-1] != start:
+        path.append(came[path[-1]])
+    out = np.empty(len(path), np.int64)
+    for i in range(len(path)):
+        out[i] = path[len(path) - 1 - i]
     return out

@@ -88,6 +88,8 @@ class YoloDetector:
         except Exception as exc:  # ultralytics raises many types for a bad file
             raise DetectorError(f"{self.weights}: cannot load weights ({type(exc).__name__}: {exc})") from None
         self.backend = "onnx" if path.suffix == ".onnx" else "torch"
+        with quiet_ultralytics():  # the first prediction builds the runtime session, and logs it
+            self._model.predict(np.zeros((64, 64, 3), np.uint8), imgsz=self.imgsz, device=self.device, verbose=False)
         names = self._model.names
         unknown = set(self.label_map) - set(names.values())
         if unknown:

@@ -29,6 +29,28 @@ def test_four_views_of_a_free_standing_table():
     assert confirmed == {"front", "right", "back", "left"}
     assert all(len(v.signature) == 56 for v in result.views)
     assert {w.phase for w in result.waypoints} == {"orbit", "near"} or {w.phase for w in result.waypoints} == {"orbit"}
+    # in the open the walker circles sideways (a turn and a sidestep per 10° position), not by
+    # turning away, walking and turning back; the four captures add a few centring inputs each
+    positions = 35
+    assert len(result.waypoints) <= 2 * positions + 4 * 4, len(result.waypoints)
+
+
+def test_retracing_an_orbit_cuts_corners_over_known_ground():
+    with make("world:living-room", width=320, height=180, depth=True) as app:
+        detector = OracleDetector(oracle_for(app))
+        driver = Driver.start(app)
+        assert driver.go_to(3.5, 4.9, within_m=0.25, phase="far") == "reached"
+        table = Target("table", 3.5, 3.8, width_m=1.0, height_m=0.75)
+        centre_on(driver, detector, table)
+        start = driver.pose.xz
+        result = orbit_capture(driver, detector, table, sink)
+        before = driver.steps
+        driver.retrace([(w.x_m, w.z_m) for w in reversed(result.waypoints)][1:], phase="return")
+        back = [w for w in driver.waypoints if w.step > before]
+    assert math.dist(driver.pose.xz, start) <= 0.3
+    moved = [b for a, b in zip([result.waypoints[-1]] + back, back) if math.dist((a.x_m, a.z_m), (b.x_m, b.z_m)) > 0.01]
+    assert moved and all(math.dist((w.x_m, w.z_m), (3.5, 3.8)) > 0.6 for w in back)  # around the table, not through it
+    assert len(back) < len(result.waypoints) / 2, (len(back), len(result.waypoints))
 
 
 def test_a_shelf_against_the_wall_gives_its_reachable_sides():

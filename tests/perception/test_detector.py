@@ -71,3 +71,21 @@ def test_an_unknown_backend_is_refused():
 
     with pytest.raises(DetectorError, match="backend must be"):
         YoloDetector(default_weights(), backend="tensorrt")
+
+
+def test_cli_exports_weights_that_load_as_a_detector(tmp_path, detector):
+    import subprocess
+    import sys
+
+    out = tmp_path / "model.onnx"
+    done = subprocess.run([sys.executable, "-m", "exploreai", "detector", "export", "--weights", str(default_weights()),
+                           "--out", str(out)], capture_output=True, text=True)
+    assert done.returncode == 0, done.stderr
+    exported = YoloDetector(out).load()
+    assert exported.backend == "onnx" and exported.classes == detector.classes
+    scene, pose, _ = FRAMES[0]
+    rgb = WorldOracle(load_world(scene)).frame(pose).rgb
+    assert [d.label for d in exported.detect_frame(rgb)] == [d.label for d in detector.detect_frame(rgb)]
+    missing = subprocess.run([sys.executable, "-m", "exploreai", "detector", "export", "--weights",
+                              str(tmp_path / "none.pt")], capture_output=True, text=True)
+    assert missing.returncode != 0 and "none.pt: detector weights not found" in missing.stderr
