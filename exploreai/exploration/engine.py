@@ -24,7 +24,7 @@ from ..ekb import (CoveragePoint, DetectionRec, ExpectedViews, Failure, FrameRec
 from ..ekb.records import View
 from ..perception import Detector, Tracker, signature
 from ..perception.signature import crop
-from ..perception.tracking import HEIGHT_PRIOR_M, Candidate, box_depth
+from ..perception.tracking import HEIGHT_PRIOR_M, SURFACE_TO_CENTRE_M, Candidate, box_depth
 from .capture import SIDES, Target, centre_on, orbit_capture
 from .mapping import approach_goals, frontiers, unswept
 from .motion import BudgetExhausted, Driver, angle_diff, heading_to
@@ -210,7 +210,7 @@ class Explorer:
                 if trace.status == "completed":
                     completed_labels.append(cand.label)
                 if trace.views:  # completed or partial: RecoverMissingTrace finishes a partial trace
-                    same_m = max(0.8, 0.5 * cand.width_m)  # a car's estimates from two sides differ
+                    same_m = same_object_m(cand)  # a car's estimates from two sides differ
                     documented.append((cand.label, cand.position[0], cand.position[2], same_m))
                     documented.append((cand.label, trace.position[0], trace.position[2], same_m))
                 else:
@@ -253,8 +253,7 @@ class Explorer:
 
     # ---------------------------------------------------------------- one target
     def _info(self, c: Candidate, driver: Driver, attempts, failures, documented) -> CandidateInfo:
-        # the same object: same label within 0.8 m, or within half its width for a big one (a bed)
-        radius = max(0.8, 0.5 * c.width_m)
+        radius = same_object_m(c)
 
         def near(spots) -> int:
             return sum(label == c.label and math.hypot(x - c.position[0], z - c.position[2]) < max(radius, same_m)
@@ -540,6 +539,13 @@ class Explorer:
         policy = self.brain.capture_policy(trace.category, result.reached)
         ok = policy.required > 0 and len({v.angle for v in added} & set(policy.angles)) >= policy.required
         return added, ok
+
+
+def same_object_m(c: Candidate) -> float:
+    """How near another estimate of the same label must lie to be this object again: 0.8 m, or half
+    its seen width for a big one (a bed), or a quarter of its typical length and width (a bus's
+    estimates from its end and from its side lie metres apart; neighbouring buses stand farther)."""
+    return max(0.8, 0.5 * c.width_m, SURFACE_TO_CENTRE_M.get(c.label, 0.0))
 
 
 def _projected(c: Candidate, obs, found):

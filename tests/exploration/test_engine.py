@@ -45,3 +45,14 @@ def test_a_shelf_orbit_documents_its_bottles_from_their_sides(tmp_path):
     assert sum(len(s) >= 2 for s in sides) >= 2, sides  # the bottles at the shelf's ends, seen along the wall
     scans = [str(s) for s in kb.graph.subjects(RDF.type, EKB.Scan)]
     assert any("/scan/g" in s for s in scans)  # the near-view scan holding them
+
+
+def test_the_same_object_radius_grows_with_the_category_and_the_seen_width():
+    from exploreai.exploration.engine import same_object_m
+    from exploreai.perception.tracking import Candidate
+
+    assert same_object_m(Candidate("c0", "chair")) == 0.8
+    # a car's estimates from its end and from its side lie more than a metre apart
+    assert same_object_m(Candidate("c1", "car")) == 1.5 and same_object_m(Candidate("c2", "bus")) > 3.0
+    # neighbouring parked cars (about 2.5 m apart, centre to centre) stay two objects
+    assert same_object_m(Candidate("c3", "car")) < 2.5
