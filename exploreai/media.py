@@ -23,29 +23,68 @@ def write_png(path: str | Path, rgb: np.ndarray) -> Path:
 
 
 class VideoWriter:
-    """An MP4 (``mp4v``) written frame by frame, so a long run never holds its frames in memory."""
+    """An MP4 (``mp4v``) written frame by frame, so a long run never holds its frames in memory.
 
-    def __init__(self, path: str | Path, fps: float = 5.0) -> None:
+    Encoding runs on a background thread (opencv releases the GIL while it encodes), so a run
+    renders its next frame while the last one is written; at most ``queue_frames`` wait. An
+    encoder error is raised by the next ``write`` or by ``close``.
+    """
+
+    def __init__(self, path: str | Path, fps: float = 5.0, queue_frames: int = 32) -> None:
+        import queue
+
         self.path, self.fps = Path(path), fps
         self.frames = 0
         self._writer = None
+        self._queue: "queue.Queue[np.ndarray | None]" = queue.Queue(maxsize=queue_frames)
+        self._thread = None
+        self._error: BaseException | None = None
 
-    def write(self, rgb: np.ndarray) -> None:
+    def _open(self, rgb: np.ndarray) -> None:
+        import threading
+
         import cv2
 
+        self.path.parent.mkdir(parents=True, exist_ok=True)
+        h, w = rgb.shape[:2]
+        self._writer = cv2.VideoWriter(str(self.path), cv2.VideoWriter_fourcc(*"mp4v"), self.fps, (w, h))
+        if not self._writer.isOpened():
+            self._writer = None
+            raise ExploreAIError(f"{self.path}: opencv could not open a video writer")
+        self._thread = threading.Thread(target=self._encode, name="exploreai-video", daemon=True)
+        self._thread.start()
+
+    def _encode(self) -> None:
+        while True:
+            rgb = self._queue.get()
+            if rgb is None:
+                return
+            if self._error is None:
+                try:
+                    self._writer.write(np.ascontiguousarray(rgb[..., ::-1]))
+                except BaseException as exc:  # surfaced by the next write or close
+                    self._error = exc
+
+    def _raise(self) -> None:
+        if self._error is not None:
+            exc, self._error = self._error, None
+            raise ExploreAIError(f"{self.path}: video encoding failed ({type(exc).__name__}: {exc})")
+
+    def write(self, rgb: np.ndarray) -> None:
         if self._writer is None:
-            self.path.parent.mkdir(parents=True, exist_ok=True)
-            h, w = rgb.shape[:2]
-            self._writer = cv2.VideoWriter(str(self.path), cv2.VideoWriter_fourcc(*"mp4v"), self.fps, (w, h))
-            if not self._writer.isOpened():
-                raise ExploreAIError(f"{self.path}: opencv could not open a video writer")
-        self._writer.write(np.ascontiguousarray(rgb[..., ::-1]))
+            self._open(rgb)
+        self._raise()
+        # an Observation's frame is read-only; a caller's own buffer may change after the call
+        self._queue.put(rgb.copy() if rgb.flags.writeable else rgb)
         self.frames += 1
 
     def close(self) -> Path:
         if self._writer is not None:
+            self._queue.put(None)
+            self._thread.join()
             self._writer.release()
             self._writer = None
+            self._raise()
         return self.path
 
     def __enter__(self) -> "VideoWriter":
