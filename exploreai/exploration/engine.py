@@ -97,6 +97,9 @@ class Explorer:
 
     def _sweep(self, driver: Driver, tracker: Tracker, cycle: int) -> Scan:
         frames, dets = [], []
+        # look level first: a capture may have left the view tilted (down at a hydrant, up at a
+        # sign), and a tilted sweep sees far objects only at the frame's edge
+        driver.pitch_to(0.0, "scan")
         for k in range(self.config.sweep_steps):
             obs = driver.obs
             found = self.detector.detect(obs)

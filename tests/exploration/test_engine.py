@@ -24,6 +24,12 @@ def test_a_short_run_writes_a_scorable_ekb(tmp_path):
     assert s.targets == 10 and s.traces == len(traces)
     assert len(ekb.metrics("coverage")) == 3
     assert list((tmp_path / "run" / "scans").glob("*.png"))
+    # every sweep looks level, whatever tilt the capture before it left (a tilted sweep sees far
+    # objects only at the frame's edge); near-view scans of group members keep their tilt
+    pitches = ekb.query("""PREFIX ekb: <urn:exploreai:ekb:>
+        SELECT ?s ?p WHERE { ?scan ekb:hasFrame ?f . ?f ekb:pitch ?p . BIND(STR(?scan) AS ?s) }""")
+    sweeps = pitches[pitches["s"].str.contains("/scan/s")]
+    assert len(sweeps) >= 3 * 12 and (sweeps["p"].astype(float) == 0.0).all()
 
 
 def test_a_shelf_orbit_documents_its_bottles_from_their_sides(tmp_path):
