@@ -332,9 +332,13 @@ class Explorer:
         fit = HEIGHT_PRIOR_M.get(target.label, 0.8) / 2 / math.tan(vfov / 2)
         return max(target.width_m / 2 + self.config.approach_margin_m, min(fit, 5.0))
 
-    def _move_to_frontier(self, driver: Driver, scan_states, tried, tries: int = 6) -> bool:
+    def _move_to_frontier(self, driver: Driver, scan_states, tried, tries: int = 12) -> bool:
         """Walk to the nearest frontier (or, when depth has already seen past every frontier, the
-        nearest free place far from every sweep) not tried before; False when none is left."""
+        nearest free place far from every sweep) not tried before; False when none is left.
+
+        A frontier may lie beyond what the walker can pass (open ground seen past a scene's
+        invisible bounds, a yard through a fence): a walk there gives up after a few replans, and
+        more frontiers are tried, so a run does not end while reachable ones remain."""
         for _ in range(tries):
             visited = scan_states + tried
             goals = frontiers(driver.map, driver.pose.xz, visited) or unswept(driver.map, driver.pose.xz, visited)
@@ -342,7 +346,7 @@ class Explorer:
                 return False
             goal = goals[0]
             tried.append(goal)
-            if driver.go_to(*goal, within_m=0.5, phase="far") == "reached":
+            if driver.go_to(*goal, within_m=0.5, phase="far", max_replans=4) == "reached":
                 return True
         return False
 
