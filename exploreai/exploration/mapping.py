@@ -55,10 +55,9 @@ class LocalMap:
     def cells_along(self, a: tuple[float, float], b: tuple[float, float]):
         """Row and column indices of the cells the segment ``a``-``b`` passes (sampled every half
         cell), or ``(None, None)`` when it leaves the map."""
-        n = max(1, int(math.ceil(math.dist(a, b) / (self.res_m / 2))))
-        t = np.arange(n + 1) / n
-        rows = ((a[1] + (b[1] - a[1]) * t - self.z0) / self.res_m).astype(np.int64)
-        cols = ((a[0] + (b[0] - a[0]) * t - self.x0) / self.res_m).astype(np.int64)
+        xs, zs = _sample_xz(a, b, self.res_m / 2)
+        rows = ((zs - self.z0) / self.res_m).astype(np.int64)
+        cols = ((xs - self.x0) / self.res_m).astype(np.int64)
         if rows.min() < 0 or cols.min() < 0 or rows.max() >= self.n or cols.max() >= self.n:
             return None, None
         return rows, cols
@@ -297,10 +296,16 @@ def approach_goals(grid: LocalMap, target_xz: tuple[float, float], radius_m: flo
     return [p for _, _, p in scored]
 
 
-def _samples(a: tuple[float, float], b: tuple[float, float], step: float):
+def _sample_xz(a: tuple[float, float], b: tuple[float, float], step: float) -> tuple[np.ndarray, np.ndarray]:
+    """Points along the segment ``a``-``b`` at most ``step`` apart, both ends included."""
     n = max(1, int(math.ceil(math.dist(a, b) / step)))
-    for i in range(n + 1):
-        yield a[0] + (b[0] - a[0]) * i / n, a[1] + (b[1] - a[1]) * i / n
+    i = np.arange(n + 1)
+    return a[0] + (b[0] - a[0]) * i / n, a[1] + (b[1] - a[1]) * i / n
+
+
+def _samples(a: tuple[float, float], b: tuple[float, float], step: float):
+    xs, zs = _sample_xz(a, b, step)
+    return zip(xs.tolist(), zs.tolist())
 
 
 def _simplify(points: list[tuple[float, float]], grid: LocalMap, cost: np.ndarray) -> list[tuple[float, float]]:

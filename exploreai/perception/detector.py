@@ -82,14 +82,13 @@ class YoloDetector:
                 path = onnx_weights(self.weights)
         elif self.weights.suffix == ".onnx" and self.backend == "torch":
             raise DetectorError(f"{self.weights}: an ONNX file cannot run under torch; give the .pt")
-        try:
-            with quiet_ultralytics():
+        with quiet_ultralytics():  # loading, and the first prediction that builds the session, log at INFO
+            try:
                 self._model = YOLO(str(path), task="detect")
-        except Exception as exc:  # ultralytics raises many types for a bad file
-            raise DetectorError(f"{self.weights}: cannot load weights ({type(exc).__name__}: {exc})") from None
-        self.backend = "onnx" if path.suffix == ".onnx" else "torch"
-        with quiet_ultralytics():  # the first prediction builds the runtime session, and logs it
+            except Exception as exc:  # ultralytics raises many types for a bad file
+                raise DetectorError(f"{self.weights}: cannot load weights ({type(exc).__name__}: {exc})") from None
             self._model.predict(np.zeros((64, 64, 3), np.uint8), imgsz=self.imgsz, device=self.device, verbose=False)
+        self.backend = "onnx" if path.suffix == ".onnx" else "torch"
         names = self._model.names
         unknown = set(self.label_map) - set(names.values())
         if unknown:
