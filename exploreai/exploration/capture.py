@@ -15,7 +15,7 @@ Afterwards the orbit path is reversed back to where capture began.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Callable
 
 import numpy as np
@@ -47,6 +47,9 @@ class CaptureResult:
     reached: dict[str, bool] = field(default_factory=dict)  # side -> an orbit position there was reached
     waypoints: list[Waypoint] = field(default_factory=list)
     blocked_steps: int = 0
+    axis_deg: float = 0.0  # the front's bearing from the target (squared up to its face)
+    centre: tuple[float, float] | None = None  # the target's centre as the orbit's views placed it
+    frames: list[tuple[Observation, list[Detection]]] = field(default_factory=list)  # every position's frame
 
 
 def _match(dets: list[Detection], label: str, obs: Observation, target: "Target | None" = None) -> Detection | None:
@@ -135,13 +138,8 @@ def _side_of(bearing0: float, bearing: float) -> str | None:
     return None
 
 
-def face_bearing(obs: Observation, det: Detection, rng_seed: int = 0) -> float | None:
-    """Compass bearing of the outward normal of the target's most visible face, from depth.
-
-    Back-projects the box's middle rows into the ground plane and fits a line with RANSAC; the
-    normal is turned to point at the camera. None without depth or without a clear planar face.
-    """
-
+def _surface_points(obs: Observation, det: Detection) -> np.ndarray | None:
+    """Ground-plane points (x, z) of the box's middle rows, from depth: the target's visible surface."""
     if obs.depth_m is None:
         return None
     w, h = obs.size
@@ -161,7 +159,29 @@ def face_bearing(obs: Observation, det: Detection, rng_seed: int = 0) -> float |
         return None
     p = np.array(pts)
     near = p[p[:, 2] <= np.percentile(p[:, 2], 60) + 0.3][:, :2]  # the object, not the wall behind it
-    if len(near) < 15:
+    return near if len(near) >= 15 else None
+
+
+#: categories often set at an angle to the walls (a car parked askew, an armchair turned into a
+#: corner), where the corner fit is worth its risk; the rest are squared to the walls in built
+#: scenes, and a box of theirs often holds other things (a table's chairs, a bed's nightstand)
+#: that would line up at a false angle, so for them the Manhattan prior is the better guess
+ANGLED = frozenset({"car", "truck", "bus", "chair", "sofa", "bench"})
+
+
+def face_bearing(obs: Observation, det: Detection, rng_seed: int = 0, corner: bool = True) -> float | None:
+    """Compass bearing of the outward normal of one of the target's faces, from depth.
+
+    Back-projects the box's middle rows into the ground plane. One face dominating the view
+    (a shelf's front, a car's side seen square on) is fitted with a line by RANSAC. Where none
+    dominates (a car seen at its corner shows two faces) and ``corner`` is set, the surface is
+    searched for the pair of perpendicular directions its points line up along
+    (:func:`square_axis`). The normal returned
+    points at the camera. None without depth, or where neither finds a clear answer (a chair's
+    legs, a plant, a round bin).
+    """
+    near = _surface_points(obs, det)
+    if near is None:
         return None
     rng = np.random.default_rng(rng_seed)
     best, best_n = None, 0
@@ -175,86 +195,139 @@ def face_bearing(obs: Observation, det: Detection, rng_seed: int = 0) -> float |
         inliers = np.abs((near - near[i]) @ normal) < 0.03
         if inliers.sum() > best_n:
             best_n, best = int(inliers.sum()), inliers
-    if best is None or best_n < max(20, 0.5 * len(near)):
-        return None  # no face dominates the view (a chair's legs, a plant): no clear answer
-    pts_in = near[best]
-    centre = pts_in.mean(axis=0)
-    _, _, vt = np.linalg.svd(pts_in - centre)
-    direction = vt[0]
-    if np.ptp((pts_in - centre) @ direction) < 0.3:
-        return None  # too short a stretch of surface to trust its direction
-    normal = np.array([-direction[1], direction[0]])
-    if normal @ (np.array(obs.pose.xz) - centre) < 0:
-        normal = -normal
-    return math.degrees(math.atan2(normal[0], normal[1])) % 360
+    camera = np.array(obs.pose.xz)
+    if best is not None and best_n >= max(20, 0.5 * len(near)):
+        pts_in = near[best]
+        centre = pts_in.mean(axis=0)
+        _, _, vt = np.linalg.svd(pts_in - centre)
+        direction = vt[0]
+        if np.ptp((pts_in - centre) @ direction) >= 0.3:  # a long enough stretch of surface to trust
+            normal = np.array([-direction[1], direction[0]])
+            if normal @ (camera - centre) < 0:
+                normal = -normal
+            return math.degrees(math.atan2(normal[0], normal[1])) % 360
+    axis = square_axis(near) if corner else None
+    if axis is None:
+        return None
+    # of the four normals of that pair of directions, the one facing the camera
+    towards = heading_to(*near.mean(axis=0), *camera)
+    return min(((axis + 90.0 * k) % 360 for k in range(4)), key=lambda a: abs(angle_diff(a, towards)))
+
+
+#: how much more sharply the points line up along the best pair of directions than along a typical one
+SQUARE_AXIS_CONTRAST = 1.5
+
+
+def square_axis(points: np.ndarray, bin_m: float = 0.04) -> float | None:
+    """The bearing (mod 90°) along which ground points line up with their perpendicular: the
+    orientation of an object's box-like footprint seen as one face or as an L of two.
+
+    For every candidate bearing the points are projected on it and on its perpendicular and
+    binned at ``bin_m``; points along the object's faces fall in a few bins (a high sum of squared
+    counts). None where no bearing stands out (a round object: every bearing looks alike).
+    """
+    if len(points) < 15 or np.ptp(points, axis=0).max() < 0.3:
+        return None
+    angles = np.radians(np.arange(90.0))
+    scores = np.empty(len(angles))
+    for k, b in enumerate(angles):
+        total = 0.0
+        for ax in ((math.sin(b), math.cos(b)), (math.cos(b), -math.sin(b))):
+            r = points @ np.array(ax)
+            counts = np.bincount(((r - r.min()) / bin_m).astype(int))
+            total += float((counts.astype(float) ** 2).sum())
+        scores[k] = total
+    best = int(np.argmax(scores))
+    if scores[best] < SQUARE_AXIS_CONTRAST * float(np.median(scores)):
+        return None
+    return float(best)
 
 
 def orbit_capture(driver: Driver, detector: Detector, target: Target, sink: ViewSink,
                   wanted: tuple[str, ...] = tuple(SIDES), steps: int = 36, radius_m: float | None = None,
-                  align: bool = True, on_step: Callable[[Observation], None] | None = None) -> CaptureResult:
+                  align: bool = True) -> CaptureResult:
     """Orbit the target and capture the ``wanted`` sides; see the module docstring.
 
-    ``on_step`` sees the frame of every orbit position (facing the target), not only the
-    captured sides: what the orbit passes at oblique angles (a shelf's bottles from the side).
+    The sides lie at the squared-up bearings (the face normal nearest the start, then quarter
+    turns), and the orbit's 10° positions fall on them even where the walk to square up was
+    blocked. Every position's frame is looked at: the rays through the target's box centre are
+    crossed to re-centre the circle on the object (the scans' estimate of a car's centre may be
+    half a metre out, which skews every view after the first), and the frames with their
+    detections are kept in ``result.frames`` (what the orbit passed at oblique angles: a shelf's
+    bottles from the side).
     """
     result = CaptureResult()
     start = driver.pose.xz
     bearing0 = heading_to(target.x_m, target.z_m, *start)
     dist = math.dist(start, (target.x_m, target.z_m))
+    axis = bearing0  # without aligning, the sides are relative to where we stand
     if align:
         det = _match(detector.detect(driver.obs), target.label, driver.obs, target)
-        face = face_bearing(driver.obs, det) if det is not None else None
+        face = face_bearing(driver.obs, det, corner=target.label in ANGLED) if det is not None else None
         if face is None:
             face = 0.0  # no clear face: built scenes square their furniture to the walls (a Manhattan prior)
-        if align:  # square up: the face normal (or a quarter turn of it) nearest to us
-            squared = (face + 90.0 * round(angle_diff(face, bearing0) / 90.0)) % 360
-            if abs(angle_diff(bearing0, squared)) > 4.0 and _walk_arc(driver, target, bearing0, squared, dist, result):
-                bearing0, start = squared, driver.pose.xz
+        axis = (face + 90.0 * round(angle_diff(face, bearing0) / 90.0)) % 360  # the face normal nearest to us
+        if abs(angle_diff(bearing0, axis)) > 4.0 and _walk_arc(driver, target, bearing0, axis, dist, result):
+            bearing0, start = axis, driver.pose.xz
+    result.axis_deg = axis
     base_r = radius_m or min(max(dist, 0.75 + target.width_m / 2), 2.5 + target.width_m / 2)
     done: set[str] = set()
     first_wp = len(driver.waypoints)
+    centre = _Centre(target)
+
+    def look() -> None:
+        obs = driver.obs
+        found = detector.detect(obs)
+        result.frames.append((obs, found))
+        centre.add(obs, _match(found, target.label, obs, centre.target))
 
     def capture_here(side: str) -> None:
-        det = centre_on(driver, detector, target, phase="orbit")
+        det = centre_on(driver, detector, centre.target, phase="orbit")
         obs = driver.obs
         crop_path, frame_path, signature = sink(side, obs, det)
         result.views.append(View(side, obs.pose.yaw_deg, float(driver.steps), det is not None,
                                  det.confidence if det else 0.0, crop_path, frame_path, signature))
         done.add(side)
 
-    if "front" in wanted:
+    look()
+    rel0 = angle_diff(axis, bearing0)  # where we stand, relative to the front's bearing
+    if abs(rel0) <= 5.0 and "front" in wanted:
         result.reached["front"] = True
         capture_here("front")
     for direction in (1.0, -1.0):  # clockwise first, then the other way round for what was missed
         missing = [s for s in wanted if s not in done]
         if not missing:
             break
-        if direction < 0:  # back to the start of the orbit before trying the other way
-            driver.go_to(*start, within_m=0.2, phase="orbit")
+        if direction < 0:  # back to the start of the orbit the way it came, then the other way round
+            driver.retrace([(w.x_m, w.z_m) for w in reversed(driver.waypoints[first_wp:])] + [start], phase="orbit")
         r = base_r
         last = bearing0
-        for k in range(1, steps):
-            theta = (bearing0 + direction * 10.0 * k) % 360
-            side = _side_of(bearing0, theta)
-            if not _step_to(driver, target, theta, r, result):
+        # the 10° positions relative to the front, beyond where we stand, once round at most
+        first = math.floor(rel0 / 10.0) + 1 if direction > 0 else math.ceil(rel0 / 10.0) - 1
+        for k in range(steps):
+            rel = 10.0 * (first + direction * k)
+            if abs(rel - rel0) >= 360.0 - 1e-6:
+                break
+            theta = (axis + rel) % 360
+            side = next((s for s, off in SIDES.items() if abs(angle_diff((axis + off) % 360, theta)) < 1.0), None)
+            tgt = centre.target
+            if not _step_to(driver, tgt, theta, r, result):
                 # adaptive radius: a tighter circle, then a wider one
                 for factor in (0.8, 1.3):
-                    if _step_to(driver, target, theta, r * factor, result):
+                    if _step_to(driver, tgt, theta, r * factor, result):
                         r = r * factor
                         break
                 else:
                     # this way round is blocked: a side within 40° of where we stand is still seen
                     # from that side (at an angle, as along a wall), so capture it here
                     for s, offset in SIDES.items():
-                        if s in wanted and s not in done and s != "front" and \
-                                abs(angle_diff(last, (bearing0 + offset) % 360)) <= 40.0:
+                        if s in wanted and s not in done and abs(angle_diff(last, (axis + offset) % 360)) <= 40.0:
                             result.reached[s] = True
                             capture_here(s)
                     break
             last = theta
-            if on_step is not None:
-                on_step(driver.obs)
-            if side is not None and side not in done and abs(angle_diff(theta, (bearing0 + SIDES[side]) % 360)) < 5:
+            look()
+            if side is not None and side not in done:
                 result.reached[side] = True
                 if side in wanted:
                     capture_here(side)
@@ -263,7 +336,53 @@ def orbit_capture(driver: Driver, detector: Detector, target: Target, sink: View
     for side in SIDES:
         result.reached.setdefault(side, False)
     result.waypoints = driver.waypoints[first_wp:]
+    result.centre = (centre.target.x_m, centre.target.z_m)
     return result
+
+
+class _Centre:
+    """The orbit's centre, re-estimated from the rays through the target's box in the frames so far.
+
+    Rays from bearings at least 30° apart are crossed (least squares). A crossing far from the
+    estimate the orbit began with (more than half the target's width, at least 0.5 m) is not
+    trusted: the boxes may belong to a neighbour of the same label. The circle moves only for a
+    correction of ``MOVE_M`` or more (a box's centre is not exactly the object's: the crossing
+    wanders by centimetres)."""
+
+    MOVE_M = 0.15
+
+    def __init__(self, target: Target) -> None:
+        self.start = self.target = target
+        self.rays: list[tuple[np.ndarray, np.ndarray, float]] = []
+
+    def add(self, obs: Observation, det: Detection | None) -> None:
+        if det is None:
+            return
+        w, h = obs.size
+        d = pixel_ray(obs.pose, det.centre[0], det.centre[1], w, h, obs.hfov_deg)
+        v = np.array([d[0], d[2]])
+        n = float(np.linalg.norm(v))
+        if n < 1e-6:
+            return
+        self.rays.append((np.array(obs.pose.xz), v / n, obs.pose.yaw_deg))
+        if len(self.rays) < 3:
+            return
+        yaws = [r[2] for r in self.rays]
+        if max(abs(angle_diff(yaws[0], y)) for y in yaws) < 30.0:
+            return
+        a, b = np.zeros((2, 2)), np.zeros(2)
+        for c, u, _ in self.rays:
+            m = np.eye(2) - np.outer(u, u)
+            a += m
+            b += m @ c
+        try:
+            x, z = np.linalg.solve(a, b)
+        except np.linalg.LinAlgError:
+            return
+        if math.dist((x, z), (self.start.x_m, self.start.z_m)) > max(0.5, self.start.width_m / 2):
+            return
+        if math.dist((x, z), (self.target.x_m, self.target.z_m)) >= self.MOVE_M:
+            self.target = replace(self.start, x_m=float(x), z_m=float(z))
 
 
 def _walk_arc(driver: Driver, target: Target, frm: float, to: float, r: float, result: CaptureResult) -> bool:

@@ -125,7 +125,7 @@ class Explorer:
         self._t0 = time.perf_counter()
         self._det_ids: dict[tuple, tuple[str, str]] = {}
         self._orbit_frames: list = []
-        self._orbit_steps: list = []  # every orbit position's frame, for a group anchor's members
+        self._orbit_steps: list = []  # every orbit position's frame and detections, for a group anchor's members
         self._failed_spots: list[tuple[str, float, float, float]] = []
         known = tuple(getattr(self.detector, "classes", ()))
         task = self.brain.interpret(cfg.query, known)
@@ -196,7 +196,7 @@ class Explorer:
                 yield Event("select", {"candidate": cand.id, "label": cand.label, "score": chosen.score,
                                        "reason": chosen.reason, "terms": dict(chosen.terms)})
                 attempts[cand.id] = attempts.get(cand.id, 0) + 1
-                self._orbit_frames, self._orbit_steps = [], []
+                self._orbit_frames, self._orbit_steps, self._orbit_axis = [], [], 0.0
                 try:
                     trace = self._document(driver, cand, chosen, scans, cycle)
                 except BudgetExhausted as exc:  # the target in hand is recorded, not dropped
@@ -289,9 +289,10 @@ class Explorer:
             if det is None:
                 failures.append(Failure("target_lost", "no detection of the target after the approach", driver.steps))
             else:
-                result = orbit_capture(driver, self.detector, target, self._sink(cand.id), steps=cfg.orbit_steps,
-                                       on_step=self._orbit_steps.append if self._is_anchor(cand.label) else None)
+                result = orbit_capture(driver, self.detector, target, self._sink(cand.id), steps=cfg.orbit_steps)
                 views, reached = result.views, result.reached
+                if self._is_anchor(cand.label):
+                    self._orbit_steps, self._orbit_axis = result.frames, result.axis_deg
                 # reverse the orbit path before returning
                 driver.retrace([(w.x_m, w.z_m) for w in reversed(result.waypoints)][1:], phase="return")
         else:
@@ -385,12 +386,14 @@ class Explorer:
         # as a near-view scan. Only the captured sides' frames (squarely in front of each side)
         # feed the tracker: an oblique frame's boxes of small members overlap their neighbours and
         # would scatter the estimates into duplicates; there the members are only looked up.
-        shots = [(obs, path) for _, obs, _, path in self._orbit_frames] + [(obs, None) for obs in self._orbit_steps]
+        shots = [(obs, path, None) for _, obs, _, path in self._orbit_frames] + \
+            [(obs, None, found) for obs, found in self._orbit_steps]
         squarely = len(self._orbit_frames)
         detections = []
         frames, dets = [], []
-        for k, (obs, path) in enumerate(shots):
-            members_here = [d for d in self.detector.detect(obs) if d.label in member_labels]
+        for k, (obs, path, found) in enumerate(shots):
+            found = self.detector.detect(obs) if found is None else found  # the orbit looked at its positions
+            members_here = [d for d in found if d.label in member_labels]
             detections.append((obs, members_here))
             if not members_here:
                 continue
@@ -424,22 +427,23 @@ class Explorer:
         if not pool:
             return replace(trace, group=name)
         # sides are relative to the anchor's front (where its orbit began, squared up to its face)
-        front = next((obs.pose for side, obs, _, _ in self._orbit_frames if side == "front"), None)
-        front_bearing = heading_to(trace.position[0], trace.position[2], front.x_m, front.z_m) if front else 0.0
+        front_bearing = self._orbit_axis
         members = []
         for c in pool:
             best: dict[str, tuple] = {}  # side -> (offset from the side's bearing, frame, detection)
+            passed: set[str] = set()  # the member's sides the orbit stood on, whether it was made out or not
             for obs, found in detections:
-                det = _projected(c, obs, found)
-                if det is None:
-                    continue
                 # the side of the member the camera stood on: within 35° of that side's bearing,
                 # as the manifest counts a side (the orbit passes the members at every angle)
                 from_bearing = heading_to(c.position[0], c.position[2], obs.pose.x_m, obs.pose.z_m)
                 rel = angle_diff(front_bearing, from_bearing)
                 side = min(SIDES, key=lambda a: abs(angle_diff(SIDES[a], rel)))
                 off = abs(angle_diff(SIDES[side], rel))
-                if off > 35.0 or (side in best and best[side][0] <= off):
+                if off > 35.0:
+                    continue
+                passed.add(side)
+                det = _projected(c, obs, found)
+                if det is None or (side in best and best[side][0] <= off):
                     continue
                 best[side] = (off, obs, det)
             views = []
@@ -453,11 +457,19 @@ class Explorer:
                 continue  # not seen from the group's orbit: left for its own trace
             support = [self._det_ids[k] for k in ((s.frame, s.detection.label, s.detection.box)
                                                   for s in c.sightings) if k in self._det_ids]
+            # the member's own capture policy, from the sides the group's orbit stood on: a member
+            # short of its views is partial, and RecoverMissingTrace visits its missing sides
+            policy = self.brain.capture_policy(c.label, {a: a in passed for a in SIDES})
+            have = {v.angle for v in views} & set(policy.angles)
+            complete = len(have) >= max(policy.required, 1)
+            missing = [a for a in policy.angles if a not in have]
             members.append(ObjectTrace(
-                f"{trace.id}-m{len(members)}-{c.id}", c.label, c.position, "completed",
+                f"{trace.id}-m{len(members)}-{c.id}", c.label, c.position, "completed" if complete else "partial",
                 (max(c.width_m, 0.1), 0.0, max(c.width_m, 0.1)), group=name,
                 detections=tuple(dict.fromkeys(i[0] for i in support)),
                 scans=tuple(dict.fromkeys(i[1] for i in support)), views=tuple(views),
+                expected=ExpectedViews(policy.angles, policy.required, policy.reason),
+                failures=() if complete else (Failure("missing_view", f"missing {', '.join(missing)}", driver.steps),),
                 rationale=self.brain.record(c.label, {"support": len(c.frames), "confidence": c.confidence,
                                                       "group": name, "views": [v.angle for v in views]})))
         return replace(trace, group=name, members=tuple(members))

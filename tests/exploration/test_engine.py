@@ -51,6 +51,14 @@ def test_a_shelf_orbit_documents_its_bottles_from_their_sides(tmp_path):
     assert sum(len(s) >= 2 for s in sides) >= 2, sides  # the bottles at the shelf's ends, seen along the wall
     scans = [str(s) for s in kb.graph.subjects(RDF.type, EKB.Scan)]
     assert any("/scan/g" in s for s in scans)  # the near-view scan holding them
+    # each member has its own capture policy (from the sides the shelf's orbit stood on); one
+    # short of it is partial, left for RecoverMissingTrace, not called complete
+    for m in bottles:
+        assert m.expected is not None and m.expected.required in (2, 4), m.expected
+        assert not m.expected.angles or set(m.expected.angles) <= {"front", "right", "back", "left"}
+        enough = len({v.angle for v in m.views} & set(m.expected.angles)) >= m.expected.required
+        assert m.status == ("completed" if enough else "partial"), (m.id, m.status, m.views, m.expected)
+    assert any(m.status == "partial" for m in bottles) or all(len(s) >= 2 for s in sides)
 
 
 def test_the_same_object_radius_grows_with_the_category_and_the_seen_width():
