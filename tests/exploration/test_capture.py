@@ -111,3 +111,51 @@ def test_a_same_label_object_elsewhere_confirms_nothing():
     assert _match([det], "cabinet", nearer, Target("cabinet", 0.0, 3.0, 0.6)) == det  # something in front hides part
     no_depth = Observation(rgb=obs.rgb, pose=obs.pose, hfov_deg=90.0)
     assert _match([det], "cabinet", no_depth, Target("cabinet", 0.0, 2.0, 0.6)) == det
+
+
+def test_square_axis_finds_an_l_of_two_faces_and_nothing_on_a_round_object():
+    """A car seen at its corner shows two faces at right angles; a round bin shows no direction."""
+    import numpy as np
+
+    from exploreai.exploration.capture import square_axis
+    from exploreai.exploration.motion import angle_diff
+
+    rng = np.random.default_rng(0)
+    for yaw in (0.0, 30.0, 62.0):
+        b = math.radians(yaw)
+        along, across = np.array([math.sin(b), math.cos(b)]), np.array([math.cos(b), -math.sin(b)])
+        side = [t * along for t in np.linspace(0.0, 2.0, 60)]  # 2 m of one face, 1 m of the other
+        end = [t * across for t in np.linspace(0.0, 1.0, 30)]
+        pts = np.array(side + end) + rng.normal(0.0, 0.01, (90, 2)) + np.array([5.0, 3.0])
+        got = square_axis(pts)
+        assert got is not None and min(abs(angle_diff(got, yaw + 90 * k)) for k in range(4)) < 3.0, (yaw, got)
+    a = np.linspace(0, math.pi, 80)  # the visible half of a 0.3 m bin
+    arc = np.c_[0.3 * np.cos(a), 0.3 * np.sin(a)] + rng.normal(0.0, 0.005, (80, 2))
+    assert square_axis(arc) is None
+
+
+def test_the_orbit_centre_moves_to_where_the_box_rays_cross():
+    """The scans' estimate is off by 0.4 m; three views' box centres pull the circle onto the object."""
+    import numpy as np
+
+    from exploreai.app.types import Observation, Pose
+    from exploreai.exploration.capture import _Centre
+    from exploreai.perception import Detection
+
+    truth = (2.0, 5.0)
+    centre = _Centre(Target("car", 2.4, 5.0, width_m=1.8))
+    w, h = 320, 180
+    for bearing in (0.0, 40.0, 80.0):  # camera 4 m out on that bearing, looking at the truth
+        b = math.radians(bearing)
+        x, z = truth[0] + 4 * math.sin(b), truth[1] + 4 * math.cos(b)
+        yaw = math.degrees(math.atan2(truth[0] - x, truth[1] - z)) % 360
+        obs = Observation(rgb=np.zeros((h, w, 3), np.uint8), pose=Pose(x, 1.6, z, yaw), hfov_deg=90.0)
+        centre.add(obs, Detection("car", 0.9, (140.0, 80.0, 180.0, 100.0)))  # the box straight ahead
+    assert math.dist((centre.target.x_m, centre.target.z_m), truth) < 0.05
+    far = _Centre(Target("car", 4.0, 5.0, width_m=1.8))  # 2 m out: a neighbour's boxes, not trusted
+    for obs_pose in ((2.0, 9.0), (4.57, 8.06), (5.94, 5.69)):
+        x, z = obs_pose
+        yaw = math.degrees(math.atan2(truth[0] - x, truth[1] - z)) % 360
+        obs = Observation(rgb=np.zeros((h, w, 3), np.uint8), pose=Pose(x, 1.6, z, yaw), hfov_deg=90.0)
+        far.add(obs, Detection("car", 0.9, (140.0, 80.0, 180.0, 100.0)))
+    assert (far.target.x_m, far.target.z_m) == (4.0, 5.0)
