@@ -283,6 +283,12 @@ def orbit_capture(driver: Driver, detector: Detector, target: Target, sink: View
 
     def capture_here(side: str) -> None:
         det = centre_on(driver, detector, centre.target, phase="orbit")
+        if det is None:
+            # not made out from here (a bus's side filling the frame, a car seen past its
+            # bumper): step back along the line of sight and look again, as a tester would
+            driver.face_point(centre.target.x_m, centre.target.z_m, "orbit")
+            if not driver.act(Action.back(min(2.0, max(0.8, 0.4 * target.width_m))), "orbit").blocked:
+                det = centre_on(driver, detector, centre.target, phase="orbit")
         obs = driver.obs
         crop_path, frame_path, signature = sink(side, obs, det)
         result.views.append(View(side, obs.pose.yaw_deg, float(driver.steps), det is not None,
@@ -333,11 +339,40 @@ def orbit_capture(driver: Driver, detector: Detector, target: Target, sink: View
                     capture_here(side)
             if all(s in done for s in wanted):
                 break
+    _fill_from_frames(result, target.label, centre.target, wanted, sink, float(driver.steps))
     for side in SIDES:
         result.reached.setdefault(side, False)
     result.waypoints = driver.waypoints[first_wp:]
     result.centre = (centre.target.x_m, centre.target.z_m)
     return result
+
+
+#: how far from a side's bearing an orbit position's frame may stand to show that side instead
+FILL_DEG = 25.0
+
+
+def _fill_from_frames(result: CaptureResult, label: str, target: Target, wanted, sink: ViewSink,
+                      step: float) -> None:
+    """A side with no confirmed view (the target not made out at its exact bearing, or the way
+    there blocked) takes the orbit position's frame nearest that bearing, within ``FILL_DEG``, in
+    which the detector did make the target out: the side seen at a slight angle."""
+    confirmed = {v.angle for v in result.views if v.confirmed}
+    for side in (s for s in wanted if s not in confirmed):
+        bearing = (result.axis_deg + SIDES[side]) % 360
+        best = None
+        for obs, found in result.frames:
+            off = abs(angle_diff(bearing, heading_to(target.x_m, target.z_m, *obs.pose.xz)))
+            if off <= FILL_DEG and (best is None or off < best[0]):
+                det = _match(found, label, obs, target)
+                if det is not None:
+                    best = (off, obs, det)
+        if best is None:
+            continue
+        _, obs, det = best
+        crop_path, frame_path, signature = sink(side, obs, det)
+        view = View(side, obs.pose.yaw_deg, step, True, det.confidence, crop_path, frame_path, signature)
+        result.views = [v for v in result.views if v.angle != side] + [view]
+        result.reached[side] = True
 
 
 class _Centre:
