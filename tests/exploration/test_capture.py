@@ -45,7 +45,7 @@ def test_retracing_an_orbit_cuts_corners_over_known_ground():
         start = driver.pose.xz
         result = orbit_capture(driver, detector, table, sink)
         before = driver.steps
-        driver.retrace([(w.x_m, w.z_m) for w in reversed(result.waypoints)][1:], phase="return")
+        driver.retrace(result.way_back, phase="return")
         back = [w for w in driver.waypoints if w.step > before]
     assert math.dist(driver.pose.xz, start) <= 0.3
     moved = [b for a, b in zip([result.waypoints[-1]] + back, back) if math.dist((a.x_m, a.z_m), (b.x_m, b.z_m)) > 0.01]
@@ -159,3 +159,33 @@ def test_the_orbit_centre_moves_to_where_the_box_rays_cross():
         obs = Observation(rgb=np.zeros((h, w, 3), np.uint8), pose=Pose(x, 1.6, z, yaw), hfov_deg=90.0)
         far.add(obs, Detection("car", 0.9, (140.0, 80.0, 180.0, 100.0)))
     assert (far.target.x_m, far.target.z_m) == (4.0, 5.0)
+
+
+def test_a_missing_or_skewed_side_takes_the_orbit_frame_nearest_its_bearing():
+    import numpy as np
+
+    from exploreai.app.types import Observation, Pose
+    from exploreai.ekb.records import View
+    from exploreai.exploration.capture import CaptureResult, _fill_from_frames
+    from exploreai.perception import Detection
+
+    target = Target("chair", 0.0, 0.0, width_m=0.5)
+
+    def frame(bearing):  # a frame 2 m out on that bearing, looking at the target
+        b = math.radians(bearing)
+        pose = Pose(2 * math.sin(b), 1.6, 2 * math.cos(b), (bearing + 180.0) % 360)
+        obs = Observation(rgb=np.zeros((90, 160, 3), np.uint8), pose=pose, hfov_deg=90.0)
+        return obs, [Detection("chair", 0.8, (70.0, 30.0, 90.0, 60.0))]
+
+    result = CaptureResult(axis_deg=0.0)
+    result.frames = [frame(b) for b in (8.0, 40.0, 95.0, 150.0)]
+    # front never confirmed; right captured from where a blocked way ended, 40° short of its bearing
+    result.views = [View("front", 180.0, 1.0, False), View("right", (50.0 + 180.0) % 360, 2.0, True, 0.9)]
+    saved = []
+    _fill_from_frames(result, "chair", target, ("front", "right", "back"), lambda s, o, d: saved.append(s) or ("", "", ()),
+                      9.0)
+    views = {v.angle: v for v in result.views}
+    assert views["front"].confirmed and abs(views["front"].yaw_deg - 188.0) < 1e-6  # the frame 8° off
+    assert abs(views["right"].yaw_deg - 275.0) < 1e-6  # the frame 5° off replaces the one 40° off
+    assert "back" not in views  # no frame within 25° of the back
+    assert sorted(saved) == ["front", "right"]
