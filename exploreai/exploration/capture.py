@@ -50,7 +50,6 @@ class CaptureResult:
     axis_deg: float = 0.0  # the front's bearing from the target (squared up to its face)
     centre: tuple[float, float] | None = None  # the target's centre as the orbit's views placed it
     frames: list[tuple[Observation, list[Detection]]] = field(default_factory=list)  # every position's frame
-    way_back: list[tuple[float, float]] = field(default_factory=list)  # from the last position to the start
 
 
 def _match(dets: list[Detection], label: str, obs: Observation, target: "Target | None" = None) -> Detection | None:
@@ -260,15 +259,12 @@ def orbit_capture(driver: Driver, detector: Detector, target: Target, sink: View
         if face is None:
             face = 0.0  # no clear face: built scenes square their furniture to the walls (a Manhattan prior)
         axis = (face + 90.0 * round(angle_diff(face, bearing0) / 90.0)) % 360  # the face normal nearest to us
-        if abs(angle_diff(bearing0, axis)) > 4.0:
-            _walk_arc(driver, target, bearing0, axis, dist, result)
-            # where the walk ended (all the way round, or part way where it was blocked)
-            start = driver.pose.xz
-            bearing0 = heading_to(target.x_m, target.z_m, *start)
+        if abs(angle_diff(bearing0, axis)) > 4.0 and _walk_arc(driver, target, bearing0, axis, dist, result):
+            bearing0, start = axis, driver.pose.xz
     result.axis_deg = axis
     base_r = radius_m or min(max(dist, 0.75 + target.width_m / 2), 2.5 + target.width_m / 2)
     done: set[str] = set()
-    first_wp = pass_wp = len(driver.waypoints)
+    first_wp = len(driver.waypoints)
     centre = _Centre(target)
 
     def look() -> None:
@@ -302,7 +298,6 @@ def orbit_capture(driver: Driver, detector: Detector, target: Target, sink: View
             break
         if direction < 0:  # back to the start of the orbit the way it came, then the other way round
             driver.retrace([(w.x_m, w.z_m) for w in reversed(driver.waypoints[first_wp:])] + [start], phase="orbit")
-        pass_wp = len(driver.waypoints)
         r = base_r
         last = bearing0
         # the 10° positions relative to the front, beyond where we stand, once round at most
@@ -340,8 +335,6 @@ def orbit_capture(driver: Driver, detector: Detector, target: Target, sink: View
     for side in SIDES:
         result.reached.setdefault(side, False)
     result.waypoints = driver.waypoints[first_wp:]
-    # the walk back to where the orbit began: the last pass reversed (an earlier pass was retraced already)
-    result.way_back = [(w.x_m, w.z_m) for w in reversed(driver.waypoints[pass_wp:])] + [start]
     result.centre = (centre.target.x_m, centre.target.z_m)
     return result
 
@@ -353,18 +346,15 @@ FILL_DEG = 25.0
 def _fill_from_frames(result: CaptureResult, label: str, target: Target, wanted, sink: ViewSink,
                       step: float) -> None:
     """A side with no confirmed view (the target not made out at its exact bearing, or the way
-    there blocked), or one captured well off its bearing (from where a blocked way ended), takes
-    the orbit position's frame nearest that bearing, within ``FILL_DEG``, in which the detector
-    made the target out: the side seen at a slight angle."""
-    for side in wanted:
+    there blocked) takes the orbit position's frame nearest that bearing, within ``FILL_DEG``, in
+    which the detector did make the target out: the side seen at a slight angle."""
+    confirmed = {v.angle for v in result.views if v.confirmed}
+    for side in (s for s in wanted if s not in confirmed):
         bearing = (result.axis_deg + SIDES[side]) % 360
-        have = [v for v in result.views if v.angle == side and v.confirmed]
-        # a confirmed view is kept unless a frame shows the side from 10° nearer its bearing
-        off_now = min((abs(angle_diff(bearing, (v.yaw_deg + 180.0) % 360)) for v in have), default=math.inf)
         best = None
         for obs, found in result.frames:
             off = abs(angle_diff(bearing, heading_to(target.x_m, target.z_m, *obs.pose.xz)))
-            if off <= FILL_DEG and off + 10.0 < off_now and (best is None or off < best[0]):
+            if off <= FILL_DEG and (best is None or off < best[0]):
                 det = _match(found, label, obs, target)
                 if det is not None:
                     best = (off, obs, det)

@@ -296,10 +296,8 @@ class Explorer:
                 views, reached = result.views, result.reached
                 if self._is_anchor(cand.label):
                     self._orbit_steps, self._orbit_axis = result.frames, result.axis_deg
-                # a side captured again from a better frame keeps only its last capture
-                self._orbit_frames = list({side: (side, o, d, f) for side, o, d, f in self._orbit_frames}.values())
                 # reverse the orbit path before returning
-                driver.retrace(result.way_back, phase="return")
+                driver.retrace([(w.x_m, w.z_m) for w in reversed(result.waypoints)][1:], phase="return")
         else:
             failures.append(Failure("path_failure" if outcome == "failed" else "blocked",
                                     f"could not reach {goal[0]:.1f},{goal[1]:.1f}", driver.steps))
@@ -558,7 +556,7 @@ class Explorer:
         if outcome != "reached" or centre_on(driver, self.detector, target, phase="near") is None:
             return [], False
         result = orbit_capture(driver, self.detector, target, self._sink(f"{tid}_r"), steps=self.config.orbit_steps)
-        driver.retrace(result.way_back, phase="return")
+        driver.retrace([(w.x_m, w.z_m) for w in reversed(result.waypoints)][1:], phase="return")
         added = [replace(v, recovered=True) for v in result.views if v.confirmed]
         policy = self.brain.capture_policy(trace.category, result.reached)
         ok = policy.required > 0 and len({v.angle for v in added} & set(policy.angles)) >= policy.required

@@ -45,7 +45,7 @@ def test_retracing_an_orbit_cuts_corners_over_known_ground():
         start = driver.pose.xz
         result = orbit_capture(driver, detector, table, sink)
         before = driver.steps
-        driver.retrace(result.way_back, phase="return")
+        driver.retrace([(w.x_m, w.z_m) for w in reversed(result.waypoints)][1:], phase="return")
         back = [w for w in driver.waypoints if w.step > before]
     assert math.dist(driver.pose.xz, start) <= 0.3
     moved = [b for a, b in zip([result.waypoints[-1]] + back, back) if math.dist((a.x_m, a.z_m), (b.x_m, b.z_m)) > 0.01]
@@ -161,7 +161,7 @@ def test_the_orbit_centre_moves_to_where_the_box_rays_cross():
     assert (far.target.x_m, far.target.z_m) == (4.0, 5.0)
 
 
-def test_a_missing_or_skewed_side_takes_the_orbit_frame_nearest_its_bearing():
+def test_a_side_never_confirmed_takes_the_orbit_frame_nearest_its_bearing():
     import numpy as np
 
     from exploreai.app.types import Observation, Pose
@@ -179,13 +179,13 @@ def test_a_missing_or_skewed_side_takes_the_orbit_frame_nearest_its_bearing():
 
     result = CaptureResult(axis_deg=0.0)
     result.frames = [frame(b) for b in (8.0, 40.0, 95.0, 150.0)]
-    # front never confirmed; right captured from where a blocked way ended, 40° short of its bearing
-    result.views = [View("front", 180.0, 1.0, False), View("right", (50.0 + 180.0) % 360, 2.0, True, 0.9)]
+    # front captured but not confirmed; right confirmed; back never reached
+    result.views = [View("front", 180.0, 1.0, False), View("right", 270.0, 2.0, True, 0.9)]
     saved = []
-    _fill_from_frames(result, "chair", target, ("front", "right", "back"), lambda s, o, d: saved.append(s) or ("", "", ()),
-                      9.0)
+    _fill_from_frames(result, "chair", target, ("front", "right", "back"),
+                      lambda s, o, d: saved.append(s) or ("", "", ()), 9.0)
     views = {v.angle: v for v in result.views}
     assert views["front"].confirmed and abs(views["front"].yaw_deg - 188.0) < 1e-6  # the frame 8° off
-    assert abs(views["right"].yaw_deg - 275.0) < 1e-6  # the frame 5° off replaces the one 40° off
+    assert views["right"].yaw_deg == 270.0  # a confirmed view is kept
     assert "back" not in views  # no frame within 25° of the back
-    assert sorted(saved) == ["front", "right"]
+    assert saved == ["front"] and result.reached["front"]
