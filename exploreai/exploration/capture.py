@@ -26,7 +26,8 @@ from ..perception import Detection, Detector
 from ..perception.tracking import pixel_ray
 from .motion import Driver, angle_diff, heading_to
 
-__all__ = ["Target", "CaptureResult", "centre_on", "face_bearing", "orbit_capture", "SIDES"]
+__all__ = ["Target", "CaptureResult", "centre_on", "cross_rays", "face_bearing", "orbit_capture", "square_axis",
+           "SIDES"]
 
 SIDES = {"front": 0.0, "right": 90.0, "back": 180.0, "left": 270.0}
 ViewSink = Callable[[str, Observation, Detection | None], tuple[str, str, tuple[float, ...]]]
@@ -367,6 +368,21 @@ def _fill_from_frames(result: CaptureResult, label: str, target: Target, wanted,
         result.reached[side] = True
 
 
+def cross_rays(rays: list[tuple[np.ndarray, np.ndarray]]) -> tuple[float, float] | None:
+    """The ground point nearest (least squares) to rays given as (origin, unit direction) in x, z;
+    None where they are parallel."""
+    a, b = np.zeros((2, 2)), np.zeros(2)
+    for c, u in rays:
+        m = np.eye(2) - np.outer(u, u)
+        a += m
+        b += m @ c
+    try:
+        x, z = np.linalg.solve(a, b)
+    except np.linalg.LinAlgError:
+        return None
+    return float(x), float(z)
+
+
 class _Centre:
     """The orbit's centre, re-estimated from the rays through the target's box in the frames so far.
 
@@ -397,15 +413,10 @@ class _Centre:
         yaws = [r[2] for r in self.rays]
         if max(abs(angle_diff(yaws[0], y)) for y in yaws) < 30.0:
             return
-        a, b = np.zeros((2, 2)), np.zeros(2)
-        for c, u, _ in self.rays:
-            m = np.eye(2) - np.outer(u, u)
-            a += m
-            b += m @ c
-        try:
-            x, z = np.linalg.solve(a, b)
-        except np.linalg.LinAlgError:
+        crossing = cross_rays([(c, u) for c, u, _ in self.rays])
+        if crossing is None:
             return
+        x, z = crossing
         if math.dist((x, z), (self.start.x_m, self.start.z_m)) > max(0.5, self.start.width_m / 2):
             return
         if math.dist((x, z), (self.target.x_m, self.target.z_m)) >= self.MOVE_M:

@@ -25,7 +25,7 @@ from ..ekb.records import View
 from ..perception import Detector, Tracker, signature
 from ..perception.signature import crop
 from ..perception.tracking import HEIGHT_PRIOR_M, SURFACE_TO_CENTRE_M, Candidate, box_depth
-from .capture import SIDES, Target, centre_on, orbit_capture
+from .capture import SIDES, Target, centre_on, cross_rays, orbit_capture
 from .mapping import approach_goals, frontiers, unswept
 from .motion import BudgetExhausted, Driver, angle_diff, heading_to
 
@@ -622,14 +622,4 @@ def _triangulate(frames) -> tuple[float, float] | None:
     spread = max(abs(angle_diff(a, b)) for a in yaws for b in yaws)
     if spread < 30.0:
         return None
-    a = np.zeros((2, 2))
-    b = np.zeros(2)
-    for c, v, _ in rays:
-        m = np.eye(2) - np.outer(v, v)
-        a += m
-        b += m @ c
-    try:
-        x, z = np.linalg.solve(a, b)
-    except np.linalg.LinAlgError:
-        return None
-    return (float(x), float(z))
+    return cross_rays([(c, v) for c, v, _ in rays])
