@@ -49,7 +49,6 @@ class CaptureResult:
     waypoints: list[Waypoint] = field(default_factory=list)
     blocked_steps: int = 0
     axis_deg: float = 0.0  # the front's bearing from the target (squared up to its face)
-    centre: tuple[float, float] | None = None  # the target's centre as the orbit's views placed it
     frames: list[tuple[Observation, list[Detection]]] = field(default_factory=list)  # every position's frame
 
 
@@ -336,7 +335,6 @@ def orbit_capture(driver: Driver, detector: Detector, target: Target, sink: View
     for side in SIDES:
         result.reached.setdefault(side, False)
     result.waypoints = driver.waypoints[first_wp:]
-    result.centre = (centre.target.x_m, centre.target.z_m)
     return result
 
 

@@ -78,9 +78,6 @@ class Explorer:
         self.driver: Driver | None = None
         self.tracker: Tracker | None = None
         self.ranked: list = []
-        self._orbit_frames: list = []  # (side, frame, detection, path) of the current orbit's captures
-        self._orbit_steps: list = []
-        self._orbit_axis = 0.0
 
     # ---------------------------------------------------------------- helpers
     def _sink(self, trace_id: str):
