@@ -17,7 +17,7 @@ def write_png(path: str | Path, rgb: np.ndarray) -> Path:
 
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
-    if not cv2.imwrite(str(path), np.ascontiguousarray(rgb[..., ::-1])):
+    if not cv2.imwrite(str(path), cv2.cvtColor(rgb, cv2.COLOR_RGB2BGR)):
         raise ExploreAIError(f"{path}: could not write the image")
     return path
 
@@ -55,13 +55,15 @@ class VideoWriter:
         self._thread.start()
 
     def _encode(self) -> None:
+        import cv2
+
         while True:
             rgb = self._queue.get()
             if rgb is None:
                 return
             if self._error is None:
                 try:
-                    self._writer.write(np.ascontiguousarray(rgb[..., ::-1]))
+                    self._writer.write(cv2.cvtColor(rgb, cv2.COLOR_RGB2BGR))
                 except BaseException as exc:  # surfaced by the next write or close
                     self._error = exc
 

@@ -175,6 +175,12 @@ class RulesBrain:
         if not review.missing_angles and review.failure not in ("target_lost", "path_failure", "blocked",
                                                                 "no_confirmation"):
             return VerifyDecision(False, "", "nothing missing")
+        if not review.missing_angles and review.failure in ("path_failure", "blocked"):
+            # the walk there found no way (kept bumping, or the map walled it off): in the six
+            # scenes' YOLO runs 1 such retry in 56 reached its target (most are far false
+            # estimates past the walkable ground), each costing a long walk
+            return VerifyDecision(False, "", f"{review.failure.replace('_', ' ')}: no way there was found; "
+                                             "not retried")
         open_sides = [a for a in review.missing_angles if a not in review.blocked_angles]
         if open_sides:
             return VerifyDecision(True, open_sides[0], f"{open_sides[0]} view missing and not known to be blocked")

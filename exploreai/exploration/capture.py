@@ -108,6 +108,9 @@ def centre_on(driver: Driver, detector: Detector, target: Target, phase: str = "
                 if det is not None:
                     break
             else:
+                # look back at the target's height: the orbit's next frames (and their
+                # detections) would otherwise stare at the ground or the sky
+                _aim_pitch(driver, target, phase)
                 return None
         w, h = obs.size
         err_u = det.centre[0] - w / 2
@@ -198,11 +201,11 @@ def face_bearing(obs: Observation, det: Detection, rng_seed: int = 0, corner: bo
             if normal @ (camera - centre) < 0:
                 normal = -normal
             return math.degrees(math.atan2(normal[0], normal[1])) % 360
-    axis = square_axis(near) if corner else None
+    towards = heading_to(*near.mean(axis=0), *camera)
+    axis = square_axis(near, sight_deg=towards) if corner else None
     if axis is None:
         return None
     # of the four normals of that pair of directions, the one facing the camera
-    towards = heading_to(*near.mean(axis=0), *camera)
     return min(((axis + 90.0 * k) % 360 for k in range(4)), key=lambda a: abs(angle_diff(a, towards)))
 
 
@@ -210,13 +213,22 @@ def face_bearing(obs: Observation, det: Detection, rng_seed: int = 0, corner: bo
 SQUARE_AXIS_CONTRAST = 1.5
 
 
-def square_axis(points: np.ndarray, bin_m: float = 0.04) -> float | None:
+#: bearings this near the line of sight (mod 90°) are no candidates for the corner fit
+SIGHT_MASK_DEG = 8.0
+
+
+def square_axis(points: np.ndarray, bin_m: float = 0.04, sight_deg: float | None = None) -> float | None:
     """The bearing (mod 90°) along which ground points line up with their perpendicular: the
     orientation of an object's box-like footprint seen as one face or as an L of two.
 
     For every candidate bearing the points are projected on it and on its perpendicular and
     binned at ``bin_m``; points along the object's faces fall in a few bins (a high sum of squared
     counts). None where no bearing stands out (a round object: every bearing looks alike).
+
+    With ``sight_deg`` (the bearing of the line of sight), bearings within ``SIGHT_MASK_DEG`` of it
+    (mod 90°) are not candidates: the points one pixel column measures on a slatted or open
+    object (a bench's seat and backrest, a chair's legs) lie along the camera's ray, and line up
+    along it whatever the object's orientation. A peak there is the camera's, not the object's.
     """
     if len(points) < 15 or np.ptp(points, axis=0).max() < 0.3:
         return None
@@ -229,8 +241,12 @@ def square_axis(points: np.ndarray, bin_m: float = 0.04) -> float | None:
             counts = np.bincount(((r - r.min()) / bin_m).astype(int))
             total += float((counts.astype(float) ** 2).sum())
         scores[k] = total
-    best = int(np.argmax(scores))
-    if scores[best] < SQUARE_AXIS_CONTRAST * float(np.median(scores)):
+    allowed = scores.copy()
+    if sight_deg is not None:
+        off = np.abs((np.arange(90.0) - sight_deg + 45.0) % 90.0 - 45.0)
+        allowed[off <= SIGHT_MASK_DEG] = -np.inf
+    best = int(np.argmax(allowed))
+    if allowed[best] < SQUARE_AXIS_CONTRAST * float(np.median(scores)):
         return None
     return float(best)
 
@@ -264,6 +280,7 @@ def orbit_capture(driver: Driver, detector: Detector, target: Target, sink: View
     result.axis_deg = axis
     base_r = radius_m or min(max(dist, 0.75 + target.width_m / 2), 2.5 + target.width_m / 2)
     done: set[str] = set()
+    oblique: set[str] = set()  # sides captured from up to 40° off their bearing, where the way was blocked
     first_wp = len(driver.waypoints)
     centre = _Centre(target)
 
@@ -282,6 +299,12 @@ def orbit_capture(driver: Driver, detector: Detector, target: Target, sink: View
             if not driver.act(Action.back(min(2.0, max(0.8, 0.4 * target.width_m))), "orbit").blocked:
                 det = centre_on(driver, detector, centre.target, phase="orbit")
         obs = driver.obs
+        if side in oblique:  # the other way round reached the side's own bearing
+            oblique.discard(side)
+            old = next(v for v in result.views if v.angle == side)
+            if det is None and old.confirmed:
+                return  # the view at an angle stays: it is confirmed, this one is not
+            result.views.remove(old)
         crop_path, frame_path, signature = sink(side, obs, det)
         result.views.append(View(side, obs.pose.yaw_deg, float(driver.steps), det is not None,
                                  det.confidence if det else 0.0, crop_path, frame_path, signature))
@@ -292,8 +315,11 @@ def orbit_capture(driver: Driver, detector: Detector, target: Target, sink: View
     if abs(rel0) <= 5.0 and "front" in wanted:
         result.reached["front"] = True
         capture_here("front")
+    def open_sides() -> list[str]:
+        return [s for s in wanted if s not in done or s in oblique]
+
     for direction in (1.0, -1.0):  # clockwise first, then the other way round for what was missed
-        missing = [s for s in wanted if s not in done]
+        missing = open_sides()
         if not missing:
             break
         if direction < 0:  # back to the start of the orbit the way it came, then the other way round
@@ -311,25 +337,29 @@ def orbit_capture(driver: Driver, detector: Detector, target: Target, sink: View
             tgt = centre.target
             if not _step_to(driver, tgt, theta, r, result):
                 # adaptive radius: a tighter circle, then a wider one
-                for factor in (0.8, 1.3):
+                for factor in (0.8, 1.3, 1.7):  # (1.7: round a car's end, or a neighbour's corner)
                     if _step_to(driver, tgt, theta, r * factor, result):
                         r = r * factor
                         break
                 else:
                     # this way round is blocked: a side within 40° of where we stand is still seen
-                    # from that side (at an angle, as along a wall), so capture it here
+                    # from that side (at an angle, as along a wall), so capture it here; the
+                    # other way round may still reach its own bearing, and then takes it there
                     for s, offset in SIDES.items():
-                        if s in wanted and s not in done and abs(angle_diff(last, (axis + offset) % 360)) <= 40.0:
+                        off = abs(angle_diff(last, (axis + offset) % 360))
+                        if s in wanted and s not in done and off <= 40.0:
                             result.reached[s] = True
                             capture_here(s)
+                            if off > 5.0:
+                                oblique.add(s)
                     break
             last = theta
             look()
-            if side is not None and side not in done:
+            if side is not None and (side not in done or side in oblique):
                 result.reached[side] = True
                 if side in wanted:
                     capture_here(side)
-            if all(s in done for s in wanted):
+            if not open_sides():
                 break
     _fill_from_frames(result, target.label, centre.target, wanted, sink, float(driver.steps))
     for side in SIDES:

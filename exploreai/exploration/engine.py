@@ -217,14 +217,25 @@ class Explorer:
                     documented.append((cand.label, cand.position[0], cand.position[2], same_m))
                     documented.append((cand.label, trace.position[0], trace.position[2], same_m))
                 else:
-                    # reached the place and found nothing there: the candidate was a false estimate
-                    # (a door jamb's depth, a far sign's background), not worth a second walk
-                    # (counted as three failures: not worth one in a second look either)
-                    weight = 3 if any(f.kind == "target_lost" for f in trace.failures) else 1
+                    # reached the place and found nothing there (the candidate was a false estimate:
+                    # a door jamb's depth, a far sign's background), or found no way there (an
+                    # estimate beyond the walkable ground, a room with no known door): neither is
+                    # worth a second walk from the main loop, nor one in a second look (counted as
+                    # three failures); self-verification tries it once more from another side. In
+                    # the six scenes' YOLO runs no retry of a failed walk ever reached its target,
+                    # and road's and city's retries of far false signs cost a third of their steps
+                    weight = 3
                     failures[cand.id] = failures.get(cand.id, 0) + weight
                     self._failed_spots += [(cand.label, cand.position[0], cand.position[2], 0.8)] * weight
                 yield Event("trace", {"trace": trace.id, "status": trace.status,
                                       "views": [v.angle for v in trace.views if v.confirmed]})
+                if not trace.views:
+                    # Algorithm 1: navigation failed or detector support was lost, so the failed
+                    # trace is appended and the loop goes on to the next candidate from here,
+                    # with no capture path to reverse and no rescan (no scan cycle is spent)
+                    if writer is not None:
+                        writer.checkpoint(kb)
+                    continue
                 # back to the scan state nearest the target (after scouting, not always the last one)
                 home_xz = min(scan_states, key=lambda p: math.dist(p, driver.pose.xz))
                 driver.go_to(*home_xz, within_m=0.3, phase="return")
@@ -276,7 +287,10 @@ class Explorer:
                         HEIGHT_PRIOR_M.get(cand.label, 0.8) / 2 + (cand.position[1] if cand.method == "depth" else 0))
         first_wp = len(driver.waypoints)
         radius = self._approach_radius(driver, target)
-        outcome, goal = self._approach(driver, target, radius)
+        # from the side it was seen from (the sighting nearest where we stand): the near side of
+        # a wall is not always the side the object stands on (a painting on the next room's wall)
+        seen_from = min((s.pose.xz for s in cand.sightings), key=lambda p: math.dist(p, driver.pose.xz), default=None)
+        outcome, goal = self._approach(driver, target, radius, towards=seen_from)
         failures: list[Failure] = []
         views: list[View] = []
         reached = {s: False for s in SIDES}
@@ -357,7 +371,7 @@ class Explorer:
         the side ``towards``, by default where we stand, and within ``within_deg`` of it); if that
         way fails, the next point."""
         towards = towards or driver.pose.xz
-        goals = approach_goals(driver.map, (target.x_m, target.z_m), radius, towards)
+        goals = approach_goals(driver.map, (target.x_m, target.z_m), radius, towards, body_m=target.width_m / 2)
         aim = heading_to(target.x_m, target.z_m, *towards)
         goals = [g for g in goals if abs(angle_diff(aim, heading_to(target.x_m, target.z_m, *g))) <= within_deg]
         if not goals:
@@ -424,6 +438,7 @@ class Explorer:
         pool = [c for c in tracker.candidates if c.label in member_labels and c.id != anchor.id
                 and math.dist((c.position[0], c.position[2]), (anchor.position[0], anchor.position[2])) <= reach(c.label)
                 and (c.label, round(c.position[0], 1), round(c.position[2], 1)) not in done]
+        pool = _distinct(pool)
         if not pool:
             return replace(trace, group=name)
         # sides are relative to the anchor's front (where its orbit began, squared up to its face)
@@ -481,6 +496,12 @@ class Explorer:
         kb = self.kb
         for tid, trace in list(kb.traces.items()):
             if trace.status == "completed":
+                continue
+            twin = _documented_twin(trace, kb.traces.values())
+            if twin is not None:  # the same object, completed by another trace (a member of two groups)
+                reason = f"the same {trace.category} is completed by {twin.id}"
+                kb.add_recovery(tid, Recovery(False, "not_attempted", "", (), reason))
+                yield Event("recover", {"trace": tid, "retry": False, "reason": reason})
                 continue
             exp = trace.expected
             confirmed = {v.angle for v in trace.views if v.confirmed}
@@ -558,6 +579,36 @@ class Explorer:
         policy = self.brain.capture_policy(trace.category, result.reached)
         ok = policy.required > 0 and len({v.angle for v in added} & set(policy.angles)) >= policy.required
         return added, ok
+
+
+def _documented_twin(trace: ObjectTrace, traces) -> ObjectTrace | None:
+    """A completed trace (or member trace) of the same label whose estimate lies within half
+    the smaller's width of ``trace``'s: the same object, already documented."""
+    def every(ts):
+        for t in ts:
+            yield t
+            yield from t.members
+
+    for t in every(traces):
+        done = t.status == "completed" or (t.recovery is not None and t.recovery.result == "recovered")
+        if t.id != trace.id and t.category == trace.category and done and \
+                math.dist(t.position[::2], trace.position[::2]) < 0.5 * min(max(t.extent_m[0], 0.05),
+                                                                             max(trace.extent_m[0], 0.05)):
+            return t
+    return None
+
+
+def _distinct(cands: list[Candidate]) -> list[Candidate]:
+    """One candidate per object: estimates of one label nearer each other than half the smaller's
+    seen width overlap by more than half, and are the same stool seen twice (the tracker splits a
+    small object's sightings from different angles); the best-supported one is kept. Neighbours
+    (a counter's stools 0.56 m apart, 0.4 m wide) stay apart."""
+    kept: list[Candidate] = []
+    for c in sorted(cands, key=lambda c: (-len(c.sightings), c.id)):
+        if not any(k.label == c.label and math.dist(k.position[::2], c.position[::2])
+                   < 0.5 * min(max(k.width_m, 0.05), max(c.width_m, 0.05)) for k in kept):
+            kept.append(c)
+    return sorted(kept, key=lambda c: c.id)
 
 
 def same_object_m(c: Candidate) -> float:

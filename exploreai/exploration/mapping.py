@@ -62,6 +62,17 @@ class LocalMap:
             return None, None
         return rows, cols
 
+    def sight_blocked(self, eye: tuple[float, float], target: tuple[float, float], body_m: float) -> bool:
+        """True when a known obstacle lies on the line from ``eye`` to ``target``, short of the
+        target's own body (``body_m`` around it, plus a cell)."""
+        d = math.dist(eye, target)
+        stop = d - body_m - 2 * self.res_m
+        if stop <= 0:
+            return False
+        end = (eye[0] + (target[0] - eye[0]) * stop / d, eye[1] + (target[1] - eye[1]) * stop / d)
+        rows, cols = self.cells_along(eye, end)
+        return rows is not None and bool((self.grid[rows, cols] == BLOCKED).any())
+
     def known_clear(self, a: tuple[float, float], b: tuple[float, float]) -> bool:
         """The straight way from ``a`` to ``b`` runs over cells the body has walked, or seen free in
         depth with the body's clearance from every known obstacle."""
@@ -272,12 +283,15 @@ def unswept(grid: LocalMap, here: tuple[float, float], visited: list[tuple[float
 
 
 def approach_goals(grid: LocalMap, target_xz: tuple[float, float], radius_m: float, from_xz: tuple[float, float],
-                   bearings: int = 16) -> list[tuple[float, float]]:
+                   bearings: int = 16, body_m: float | None = None) -> list[tuple[float, float]]:
     """Points on the circle of ``radius_m`` around a target where the body fits, best first.
 
-    Known-free points come before unknown ones; within each, the bearing closest to where the
-    tester stands comes first (the shortest walk, and the side it already saw the target from).
-    A point inside an obstacle's clearance zone, or in a wall, is never proposed.
+    With ``body_m`` (the target's half width), a point whose line of sight to the target crosses
+    a known obstacle short of the target's own body (a wall: the plant in the next room's corner
+    is 1.4 m away through it) comes after every point with a clear view. Then known-free points
+    come before unknown ones; within each, the bearing closest to where the tester stands comes
+    first (the shortest walk, and the side it already saw the target from). A point inside an
+    obstacle's clearance zone, or in a wall, is never proposed.
     """
     cost = grid.clearance_cost()
     tx, tz = target_xz
@@ -291,9 +305,10 @@ def approach_goals(grid: LocalMap, target_xz: tuple[float, float], radius_m: flo
             continue
         unknown = grid.grid[r, c] == UNKNOWN
         turn = abs((2 * math.pi * k / bearings + math.pi) % (2 * math.pi) - math.pi)
-        scored.append((unknown, turn, (x, z)))
-    scored.sort(key=lambda s: (s[0], s[1]))
-    return [p for _, _, p in scored]
+        hidden = body_m is not None and grid.sight_blocked((x, z), target_xz, body_m)
+        scored.append((hidden, unknown, turn, (x, z)))
+    scored.sort(key=lambda s: s[:3])
+    return [p for *_, p in scored]
 
 
 def _sample_xz(a: tuple[float, float], b: tuple[float, float], step: float) -> tuple[np.ndarray, np.ndarray]:

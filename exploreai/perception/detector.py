@@ -111,7 +111,10 @@ class YoloDetector:
         """Detections in one RGB frame (H×W×3 uint8), small boxes dropped."""
         self.load()
         h, w = rgb.shape[:2]
-        result = self._model.predict(np.ascontiguousarray(rgb[..., ::-1]), imgsz=self.imgsz, conf=self.conf,
+        import cv2
+
+        # ultralytics takes BGR; cvtColor is ~25x faster than copying a reversed-stride view
+        result = self._model.predict(cv2.cvtColor(rgb, cv2.COLOR_RGB2BGR), imgsz=self.imgsz, conf=self.conf,
                                      iou=self.iou, device=self.device, verbose=False)[0]
         out = []
         boxes = result.boxes

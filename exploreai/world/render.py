@@ -71,7 +71,6 @@ class Renderer:
             norm = np.sqrt(self._cols[None, :] ** 2 + self._rows[:, None] ** 2 + 1.0)
             self._inv_norm = (1.0 / norm).astype(np.float32)
             self._rays = np.empty((h, w, 6), np.float32)
-            self._origin: tuple[float, float, float] | None = None
             self._inv_scale = (1.0 / self.geometry.tex_scale).astype(np.float32)
         return self._scene
 
@@ -83,16 +82,11 @@ class Renderer:
         """
         self._ensure()
         right, up, fwd = camera_basis(pose)
-        rays = self._rays
-        row_part = self._rows[:, None] * up + fwd  # (H, 3)
-        col_part = self._cols[:, None] * right  # (W, 3)
-        origin = (pose.x_m, pose.y_m, pose.z_m)
-        for c in range(3):  # per channel: long inner loops over the row, not length-3 ones
-            if self._origin != origin:
-                rays[:, :, c] = origin[c]
-            np.add(row_part[:, c][:, None], col_part[:, c][None, :], out=rays[:, :, 3 + c])
-        self._origin = origin
-        return rays
+        row_part = (self._rows[:, None] * up + fwd).astype(np.float32)  # (H, 3)
+        col_part = (self._cols[:, None] * right).astype(np.float32)  # (W, 3)
+        origin = np.float32([pose.x_m, pose.y_m, pose.z_m])
+        _rays_kernel()(row_part, col_part, origin, self._rays)
+        return self._rays
 
     def cast(self, rays: np.ndarray) -> dict:
         scene = self._ensure()
@@ -123,7 +117,29 @@ class Renderer:
 
 
 _KERNEL = None
+_RAYS = None
 prange = range  # numba.prange once the kernel is compiled
+
+
+def _rays_kernel():
+    """The ray-tensor fill, compiled with numba on first use (cached on disk): a parallel loop
+    writes the 6 floats of a pixel in one pass, where numpy took 8 strided passes (5 ms a frame)."""
+    global _RAYS, prange
+    if _RAYS is None:
+        import numba
+
+        prange = numba.prange
+        _RAYS = numba.njit(parallel=True, cache=True, nogil=True)(_fill_rays)
+    return _RAYS
+
+
+def _fill_rays(row_part, col_part, origin, rays):  # pragma: no cover - runs compiled
+    h, w = rays.shape[0], rays.shape[1]
+    for i in prange(h):
+        for j in range(w):
+            for c in range(3):
+                rays[i, j, c] = origin[c]
+                rays[i, j, 3 + c] = row_part[i, c] + col_part[j, c]
 
 
 def _shade_kernel():

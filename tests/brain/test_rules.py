@@ -114,6 +114,8 @@ def test_verification_decisions(brain):
     assert not brain.verify(review(attempts=2)).retry
     assert not brain.verify(review(missing_angles=(), status="completed")).retry
     assert brain.verify(review(missing_angles=(), failure="target_lost")).retry
+    no_way = brain.verify(review(missing_angles=(), status="failed", failure="path_failure"))
+    assert not no_way.retry and "no way" in no_way.reason
 
 
 def test_ablations_switch_off_one_hook_each(brain):

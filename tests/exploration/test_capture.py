@@ -189,3 +189,4 @@ def test_a_side_never_confirmed_takes_the_orbit_frame_nearest_its_bearing():
     assert views["right"].yaw_deg == 270.0  # a confirmed view is kept
     assert "back" not in views  # no frame within 25° of the back
     assert saved == ["front"] and result.reached["front"]
+

@@ -70,3 +70,41 @@ def test_the_same_object_radius_grows_with_the_category_and_the_seen_width():
     assert same_object_m(Candidate("c1", "car")) == 1.5 and same_object_m(Candidate("c2", "bus")) > 3.0
     # neighbouring parked cars (about 2.5 m apart, centre to centre) stay two objects
     assert same_object_m(Candidate("c3", "car")) < 2.5
+
+
+def _cand(cid, label, x, z, width, n):
+    from exploreai.app.types import Pose
+    from exploreai.perception import Detection
+    from exploreai.perception.tracking import Candidate, Sighting
+
+    s = Sighting(0, Pose(0, 1.6, 0, 0, 0), Detection(label, 0.9, (0, 0, 10, 10)), (0.0, 1.0), None, width, "depth",
+                 (640, 360))
+    return Candidate(cid, label, [s] * n, (x, 0.4, z), "depth")
+
+
+def test_group_members_seen_twice_are_one_member_and_neighbours_stay_two():
+    from exploreai.exploration.engine import _distinct
+
+    # a counter's stools 0.56 m apart; stool_6 split by the tracker into three estimates 0.1-0.2 m apart
+    pool = [_cand("c030", "stool", 8.32, 6.43, 0.4, 5), _cand("c049", "stool", 8.39, 6.43, 0.4, 9),
+            _cand("c052", "stool", 8.28, 6.44, 0.4, 2), _cand("c053", "stool", 7.81, 6.45, 0.4, 4),
+            _cand("c071", "glass", 8.20, 7.20, 0.09, 3), _cand("c087", "glass", 8.20, 7.19, 0.09, 1),
+            _cand("c073", "glass", 7.40, 7.20, 0.09, 3)]
+    kept = [c.id for c in _distinct(pool)]
+    assert kept == ["c049", "c053", "c071", "c073"]  # the best supported of each object, in id order
+
+
+def test_recovery_skips_a_partial_trace_whose_object_another_trace_completed():
+    from exploreai.ekb.records import ObjectTrace, Recovery
+    from exploreai.exploration.engine import _documented_twin
+
+    partial = ObjectTrace("t008-m2", "stool", (8.39, 0.4, 6.43), "partial", (0.4, 0.0, 0.4))
+    done = ObjectTrace("t102-m8", "stool", (8.30, 0.4, 6.40), "completed", (0.4, 0.0, 0.4))
+    neighbour = ObjectTrace("t102-m4", "stool", (7.81, 0.4, 6.45), "completed", (0.4, 0.0, 0.4))
+    group = ObjectTrace("t102", "bar_counter", (7.0, 0.5, 7.3), "completed", (3.2, 0.0, 3.2), members=(done,))
+    assert _documented_twin(partial, [group]) == done  # found among the group's members
+    assert _documented_twin(partial, [neighbour, partial]) is None  # a neighbour is not the same stool
+    recovered = ObjectTrace("t200", "stool", (8.35, 0.4, 6.45), "partial", (0.4, 0.0, 0.4),
+                            recovery=Recovery(True, "recovered"))
+    assert _documented_twin(partial, [recovered]) == recovered
+    assert _documented_twin(partial, [ObjectTrace("t3", "chair", (8.39, 0.4, 6.43), "completed", (0.4, 0, 0.4))]) is None

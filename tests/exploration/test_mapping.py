@@ -76,3 +76,18 @@ def test_the_cached_clearance_cost_equals_a_fresh_one():
         h, w = rng.integers(1, 30, 2)
         m.grid[r:r + h, c:c + w] = rng.choice([BLOCKED, FREE, UNKNOWN])
         assert np.array_equal(m.clearance_cost(), _clearance(m.grid, k))
+
+
+def test_approach_goals_with_a_view_of_the_target_come_before_those_behind_a_wall():
+    from exploreai.exploration.mapping import approach_goals
+
+    m = LocalMap((0.0, 0.0), size_m=20)
+    m.grid[:] = FREE
+    for z in [i * 0.05 for i in range(-60, 61)]:  # a wall along x = 1.0, the target 0.6 m west of it
+        m.grid[m.cell(1.0, z)] = BLOCKED
+    target = (0.4, 0.0)
+    assert m.sight_blocked((1.6, 0.0), target, 0.2) and not m.sight_blocked((-0.8, 0.0), target, 0.2)
+    # standing east of the wall, the nearest point (east, through the wall) no longer comes first
+    goals = approach_goals(m, target, 1.2, (3.0, 0.0), body_m=0.2)
+    assert goals[0][0] < 1.0 and not m.sight_blocked(goals[0], target, 0.2)
+    assert approach_goals(m, target, 1.2, (3.0, 0.0))[0][0] > 1.0  # without body_m: the old order
