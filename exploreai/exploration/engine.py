@@ -221,7 +221,8 @@ class Explorer:
                     # a door jamb's depth, a far sign's background), or found no way there (an
                     # estimate beyond the walkable ground, a room with no known door): neither is
                     # worth a second walk from the main loop, nor one in a second look (counted as
-                    # three failures); self-verification tries it once more from another side. In
+                    # three failures); self-verification tries a lost target once more from the far
+                    # side (the rules brain does not retry a trace that found no way there). In
                     # the six scenes' YOLO runs no retry of a failed walk ever reached its target,
                     # and road's and city's retries of far false signs cost a third of their steps
                     weight = 3
@@ -582,8 +583,8 @@ class Explorer:
 
 
 def _documented_twin(trace: ObjectTrace, traces) -> ObjectTrace | None:
-    """A completed trace (or member trace) of the same label whose estimate lies within half
-    the smaller's width of ``trace``'s: the same object, already documented."""
+    """A completed (or recovered) trace or member trace of the same object as ``trace``
+    (:func:`_overlap`): already documented."""
     def every(ts):
         for t in ts:
             yield t
@@ -592,21 +593,26 @@ def _documented_twin(trace: ObjectTrace, traces) -> ObjectTrace | None:
     for t in every(traces):
         done = t.status == "completed" or (t.recovery is not None and t.recovery.result == "recovered")
         if t.id != trace.id and t.category == trace.category and done and \
-                math.dist(t.position[::2], trace.position[::2]) < 0.5 * min(max(t.extent_m[0], 0.05),
-                                                                             max(trace.extent_m[0], 0.05)):
+                _overlap(t.position, t.extent_m[0], trace.position, trace.extent_m[0]):
             return t
     return None
 
 
+def _overlap(a_xyz, a_width_m: float, b_xyz, b_width_m: float) -> bool:
+    """Two estimates of one label nearer each other (in 3-D: a shelf's bottles stand one above
+    the other) than half the smaller's width: they overlap by more than half, so they are one
+    object."""
+    return math.dist(a_xyz, b_xyz) < 0.5 * min(max(a_width_m, 0.05), max(b_width_m, 0.05))
+
+
 def _distinct(cands: list[Candidate]) -> list[Candidate]:
-    """One candidate per object: estimates of one label nearer each other than half the smaller's
-    seen width overlap by more than half, and are the same stool seen twice (the tracker splits a
-    small object's sightings from different angles); the best-supported one is kept. Neighbours
-    (a counter's stools 0.56 m apart, 0.4 m wide) stay apart."""
+    """One candidate per object (:func:`_overlap`): the tracker splits a small object's
+    sightings from different angles into several estimates; the best-supported one is kept.
+    Neighbours (a counter's stools 0.56 m apart, 0.4 m wide) stay apart."""
     kept: list[Candidate] = []
     for c in sorted(cands, key=lambda c: (-len(c.sightings), c.id)):
-        if not any(k.label == c.label and math.dist(k.position[::2], c.position[::2])
-                   < 0.5 * min(max(k.width_m, 0.05), max(c.width_m, 0.05)) for k in kept):
+        if not any(k.label == c.label and _overlap(k.position, k.width_m, c.position, c.width_m)
+                   for k in kept):
             kept.append(c)
     return sorted(kept, key=lambda c: c.id)
 

@@ -72,14 +72,14 @@ def test_the_same_object_radius_grows_with_the_category_and_the_seen_width():
     assert same_object_m(Candidate("c3", "car")) < 2.5
 
 
-def _cand(cid, label, x, z, width, n):
+def _cand(cid, label, x, z, width, n, y=0.4):
     from exploreai.app.types import Pose
     from exploreai.perception import Detection
     from exploreai.perception.tracking import Candidate, Sighting
 
     s = Sighting(0, Pose(0, 1.6, 0, 0, 0), Detection(label, 0.9, (0, 0, 10, 10)), (0.0, 1.0), None, width, "depth",
                  (640, 360))
-    return Candidate(cid, label, [s] * n, (x, 0.4, z), "depth")
+    return Candidate(cid, label, [s] * n, (x, y, z), "depth")
 
 
 def test_group_members_seen_twice_are_one_member_and_neighbours_stay_two():
@@ -92,6 +92,9 @@ def test_group_members_seen_twice_are_one_member_and_neighbours_stay_two():
             _cand("c073", "glass", 7.40, 7.20, 0.09, 3)]
     kept = [c.id for c in _distinct(pool)]
     assert kept == ["c049", "c053", "c071", "c073"]  # the best supported of each object, in id order
+    # a shelf's bottles stand one above the other: the same x, z, 0.6 m apart in height
+    low, high = _cand("c1", "bottle", 2.7, 9.69, 0.3, 4), _cand("c2", "bottle", 2.7, 9.69, 0.3, 2, y=1.24)
+    assert [c.id for c in _distinct([low, high])] == ["c1", "c2"]
 
 
 def test_recovery_skips_a_partial_trace_whose_object_another_trace_completed():
