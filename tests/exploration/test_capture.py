@@ -134,6 +134,24 @@ def test_square_axis_finds_an_l_of_two_faces_and_nothing_on_a_round_object():
     assert square_axis(arc) is None
 
 
+def test_the_corner_fit_ignores_points_lined_up_along_the_line_of_sight():
+    """City's stone bench (yaw 180) seen from 40° off its back, as a YOLO run's orbit began: the
+    points each pixel column measures through its slats and backrest line up along the camera's
+    ray, and the fit without the line of sight squares the bench 50° off; with it, no corner
+    answer (the orbit then takes the scene's axes, which are right)."""
+    from exploreai.app import Action, Pose
+    from exploreai.exploration.capture import _surface_points, face_bearing, square_axis
+
+    with make("world:city", width=320, height=180, depth=True) as app:
+        detector = OracleDetector(oracle_for(app))
+        app.reset()
+        app._pose = Pose(24.55, 1.6, 28.15, 140.0, -22.0)  # test set-up: where the run stood
+        obs = app.act(Action.turn(0.0))
+        bench = next(d for d in detector.detect(obs) if d.label == "bench")
+    assert square_axis(_surface_points(obs, bench)) == 50.0  # the ray's bearing (mod 90), not the bench's
+    face = face_bearing(obs, bench, corner=True)
+    assert face is None or abs((face + 45.0) % 90.0 - 45.0) < 8.0, face
+
 def test_the_orbit_centre_moves_to_where_the_box_rays_cross():
     """The scans' estimate is off by 0.4 m; three views' box centres pull the circle onto the object."""
     import numpy as np
