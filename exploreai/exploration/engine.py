@@ -230,10 +230,12 @@ class Explorer:
                     self._failed_spots += [(cand.label, cand.position[0], cand.position[2], 0.8)] * weight
                 yield Event("trace", {"trace": trace.id, "status": trace.status,
                                       "views": [v.angle for v in trace.views if v.confirmed]})
-                if not trace.views:
+                if not trace.views and attempts[cand.id] == 1:
                     # Algorithm 1: navigation failed or detector support was lost, so the failed
                     # trace is appended and the loop goes on to the next candidate from here,
-                    # with no capture path to reverse and no rescan (no scan cycle is spent)
+                    # with no capture path to reverse and no rescan (no scan cycle is spent). A
+                    # candidate failing again (a ranking that ignores failures, as the planning
+                    # ablation's does) spends its cycle as any trace does, so the loop still ends
                     if writer is not None:
                         writer.checkpoint(kb)
                     continue
