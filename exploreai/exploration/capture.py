@@ -315,6 +315,7 @@ def orbit_capture(driver: Driver, detector: Detector, target: Target, sink: View
     if abs(rel0) <= 5.0 and "front" in wanted:
         result.reached["front"] = True
         capture_here("front")
+
     def open_sides() -> list[str]:
         return [s for s in wanted if s not in done or s in oblique]
 
