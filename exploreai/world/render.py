@@ -116,21 +116,25 @@ class Renderer:
         return RenderResult(rgb, depth_m, inst if instances else None)
 
 
-_KERNEL = None
-_RAYS = None
-prange = range  # numba.prange once the kernel is compiled
+_KERNELS: dict = {}
+prange = range  # numba.prange once a kernel is compiled
 
 
-def _rays_kernel():
-    """The ray-tensor fill, compiled with numba on first use (cached on disk): a parallel loop
-    writes the 6 floats of a pixel in one pass, where numpy took 8 strided passes (5 ms a frame)."""
-    global _RAYS, prange
-    if _RAYS is None:
+def _compiled(fn, **options):
+    """``fn`` compiled with numba (parallel, cached on disk) on first use, once per process."""
+    global prange
+    if fn not in _KERNELS:
         import numba
 
         prange = numba.prange
-        _RAYS = numba.njit(parallel=True, cache=True, nogil=True)(_fill_rays)
-    return _RAYS
+        _KERNELS[fn] = numba.njit(parallel=True, cache=True, nogil=True, **options)(fn)
+    return _KERNELS[fn]
+
+
+def _rays_kernel():
+    """The ray-tensor fill: a parallel loop writes the 6 floats of a pixel in one pass (1.2 ms a
+    frame here, where numpy's 8 strided passes took 2.9 ms)."""
+    return _compiled(_fill_rays)
 
 
 def _fill_rays(row_part, col_part, origin, rays):  # pragma: no cover - runs compiled
@@ -143,14 +147,8 @@ def _fill_rays(row_part, col_part, origin, rays):  # pragma: no cover - runs com
 
 
 def _shade_kernel():
-    """The per-pixel shading loop, compiled with numba on first use (cached on disk)."""
-    global _KERNEL, prange
-    if _KERNEL is None:
-        import numba
-
-        prange = numba.prange
-        _KERNEL = numba.njit(parallel=True, cache=True, fastmath=True, nogil=True)(_shade)
-    return _KERNEL
+    """The per-pixel shading loop."""
+    return _compiled(_shade, fastmath=True)
 
 
 def _shade(t, prim, normals, rays, inv_norm, tri_material, tri_instance, texture, inv_scale, tiles, lut, sun,
