@@ -1,11 +1,12 @@
-"""Render cost of the embedded world vs the bare Embree ray cast for the same rays.
+"""Render cost of the embedded world: both hit backends against the bare Embree ray cast.
 
     python benchmarks/render.py [--scene bar] [--frames 24] [--json]
 
 For each resolution it renders ``--frames`` poses spread over the scene (several positions,
-eight headings each), timing the full ``Renderer.render`` and, interleaved with it, open3d's
-``cast_rays`` on the identical ray tensor. Medians in ms per frame and their ratio are printed.
-Goal (issue 2): render <= 2x the bare cast.
+eight headings each), timing, interleaved, open3d's bare ``cast_rays`` on the renderer's ray
+tensor, the full ``Renderer.render`` with the Embree backend, and with the default rasteriser.
+Medians in ms per frame. Goal (issue 2): render <= 2x the bare cast; the rasteriser (session 7)
+should beat the bare cast itself.
 """
 
 from __future__ import annotations
@@ -38,25 +39,31 @@ def poses(scene: str, n: int) -> list[Pose]:
 
 def bench(scene: str, width: int, height: int, frames: int, repeats: int) -> dict:
     world = load_world(scene)
-    renderer = Renderer(world.geometry, width, height)
+    embree = Renderer(world.geometry, width, height, backend="embree")
+    raster = Renderer(world.geometry, width, height)
     ps = poses(scene, frames)
-    renderer.render(ps[0])  # build the BVH and buffers outside the timing
-    o3d = renderer._o3d
-    cast_ms, render_ms = [], []
+    embree.render(ps[0])  # build the BVH, compile the kernels and buffers outside the timing
+    raster.render(ps[0])
+    o3d = embree._o3d
+    cast_ms, embree_ms, raster_ms = [], [], []
     for _ in range(repeats):
         for pose in ps:
-            tensor = o3d.core.Tensor(renderer.rays(pose).copy())
+            tensor = o3d.core.Tensor(embree.rays(pose).copy())
             t0 = time.perf_counter()
-            renderer._scene.cast_rays(tensor)
+            embree._scene.cast_rays(tensor)
             t1 = time.perf_counter()
-            renderer.render(pose)
+            embree.render(pose)
             t2 = time.perf_counter()
+            raster.render(pose)
+            t3 = time.perf_counter()
             cast_ms.append((t1 - t0) * 1000)
-            render_ms.append((t2 - t1) * 1000)
-    cast, render = statistics.median(cast_ms), statistics.median(render_ms)
-    return {"scene": scene, "width": width, "height": height, "frames": len(render_ms),
+            embree_ms.append((t2 - t1) * 1000)
+            raster_ms.append((t3 - t2) * 1000)
+    cast, emb, ras = (statistics.median(v) for v in (cast_ms, embree_ms, raster_ms))
+    return {"scene": scene, "width": width, "height": height, "frames": len(raster_ms),
             "triangles": int(len(world.geometry.triangles)), "cast_ms": round(cast, 2),
-            "render_ms": round(render, 2), "ratio": round(render / cast, 2)}
+            "embree_render_ms": round(emb, 2), "raster_render_ms": round(ras, 2),
+            "embree_ratio": round(emb / cast, 2), "raster_ratio": round(ras / cast, 2)}
 
 
 def main() -> None:
@@ -71,10 +78,11 @@ def main() -> None:
         print(json.dumps(rows, indent=2))
         return
     print(f"scene {args.scene}: {rows[0]['triangles']} triangles, median of {rows[0]['frames']} frames")
-    print(f"{'resolution':>11} {'cast_rays ms':>13} {'render ms':>10} {'ratio':>6}  goal <= 2.0")
+    print(f"{'resolution':>11} {'cast_rays ms':>13} {'embree render':>14} {'raster render':>14} "
+          f"{'ratios to cast':>15}  goal <= 2.0")
     for r in rows:
-        print(f"{r['width']:>5}x{r['height']:<5} {r['cast_ms']:>13.2f} {r['render_ms']:>10.2f} {r['ratio']:>6.2f}")
-
+        print(f"{r['width']:>5}x{r['height']:<5} {r['cast_ms']:>13.2f} {r['embree_render_ms']:>14.2f} "
+              f"{r['raster_render_ms']:>14.2f} {r['embree_ratio']:>7.2f} {r['raster_ratio']:>7.2f}")
 
 if __name__ == "__main__":
     main()

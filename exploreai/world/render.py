@@ -1,9 +1,11 @@
-"""CPU rendering: open3d's Embree ray caster plus our own shading.
+"""CPU rendering: the nearest hit per pixel, then our own shading.
 
-One primary ray per pixel; Lambert sun light, ambient, a soft head-light term so indoor
-rooms stay legible, procedural textures (floor tiles, wood, lanes, noise, facades)
-evaluated at the hit point, sky or ceiling for misses. The shading loop is compiled with
-numba so a frame costs little more than its ray cast. The same cast yields planar depth
+One primary ray per pixel through its centre. The hits come from our z-buffer rasteriser
+(:mod:`.raster`, the default) or from open3d's Embree ray caster (``backend="embree"``, the
+reference the rasteriser is tested against); both give the triangle and planar depth per pixel.
+Shading: Lambert sun light, ambient, a soft head-light term so indoor rooms stay legible,
+procedural textures (floor tiles, wood, lanes, noise, facades) evaluated at the hit point, sky
+or ceiling for misses. The shading loop is compiled with numba. The same hits yield planar depth
 and per-pixel instance ids (the latter only for the oracle).
 """
 
@@ -16,10 +18,14 @@ import numpy as np
 
 from .._env import load_open3d
 from ..app.types import Pose
+from ..errors import AppError
 from .compile import SceneGeometry
 from .materials import TEXTURES
+from .raster import face_normals, rasterise
 
-__all__ = ["Renderer", "RenderResult", "camera_basis"]
+__all__ = ["Renderer", "RenderResult", "camera_basis", "BACKENDS"]
+
+BACKENDS = ("raster", "embree")
 
 _SKY_HORIZON = np.float32([0.80, 0.85, 0.90])
 _SKY_ZENITH = np.float32([0.42, 0.60, 0.85])
@@ -44,25 +50,28 @@ def camera_basis(pose: Pose) -> np.ndarray:
 
 
 class Renderer:
-    """Renders a :class:`SceneGeometry` from a pose. Builds the ray-cast scene on first use."""
+    """Renders a :class:`SceneGeometry` from a pose.
 
-    def __init__(self, geometry: SceneGeometry, width: int = 640, height: int = 360, hfov_deg: float = 90.0) -> None:
+    ``backend`` finds the hits: ``"raster"`` (default) or ``"embree"`` (builds open3d's
+    ray-cast scene on first use).
+    """
+
+    def __init__(self, geometry: SceneGeometry, width: int = 640, height: int = 360, hfov_deg: float = 90.0,
+                 backend: str = "raster") -> None:
+        if backend not in BACKENDS:
+            raise AppError(f"render backend must be one of {', '.join(BACKENDS)} (got {backend!r})")
         self.geometry = geometry
         self.width = width
         self.height = height
         self.hfov_deg = hfov_deg
+        self.backend = backend
         self._scene = None
+        self._normals: np.ndarray | None = None
         self._cols: np.ndarray | None = None
         self._lut: np.ndarray | None = None
 
-    def _ensure(self):
-        if self._scene is None:
-            o3d = load_open3d()
-            scene = o3d.t.geometry.RaycastingScene()
-            g = self.geometry
-            scene.add_triangles(o3d.core.Tensor(g.vertices), o3d.core.Tensor(g.triangles))
-            self._scene = scene
-            self._o3d = o3d
+    def _buffers(self) -> None:
+        """Per-resolution constants: pixel-centre ray slopes and their norms, texture scales."""
         if self._cols is None:
             w, h = self.width, self.height
             t = math.tan(math.radians(self.hfov_deg) / 2)
@@ -70,9 +79,31 @@ class Renderer:
             self._rows = -((np.arange(h, dtype=np.float32) + 0.5) - h / 2) / (w / 2) * t
             norm = np.sqrt(self._cols[None, :] ** 2 + self._rows[:, None] ** 2 + 1.0)
             self._inv_norm = (1.0 / norm).astype(np.float32)
-            self._rays = np.empty((h, w, 6), np.float32)
             self._inv_scale = (1.0 / self.geometry.tex_scale).astype(np.float32)
+            g = self.geometry
+            self._normals = face_normals(g.vertices, g.triangles)
+            self._tri64 = g.triangles.astype(np.int64)
+
+    def _ensure(self):
+        """open3d's ray-cast scene (the ``embree`` backend and :meth:`cast`)."""
+        self._buffers()
+        if self._scene is None:
+            o3d = load_open3d()
+            scene = o3d.t.geometry.RaycastingScene()
+            g = self.geometry
+            scene.add_triangles(o3d.core.Tensor(g.vertices), o3d.core.Tensor(g.triangles))
+            self._scene = scene
+            self._o3d = o3d
+            self._rays = np.empty((self.height, self.width, 6), np.float32)
         return self._scene
+
+    def _ray_parts(self, pose: Pose) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Pixel (i, j)'s ray: origin, direction ``row_part[i] + col_part[j]`` (forward part 1)."""
+        self._buffers()
+        right, up, fwd = camera_basis(pose)
+        row_part = (self._rows[:, None] * up + fwd).astype(np.float32)  # (H, 3)
+        col_part = (self._cols[:, None] * right).astype(np.float32)  # (W, 3)
+        return np.float32([pose.x_m, pose.y_m, pose.z_m]), row_part, col_part
 
     def rays(self, pose: Pose) -> np.ndarray:
         """The (H, W, 6) ray tensor for ``pose``: origin and a direction whose forward part is 1.
@@ -81,17 +112,28 @@ class Renderer:
         ``self._inv_norm`` turns it into a distance. The buffer is reused between frames.
         """
         self._ensure()
-        right, up, fwd = camera_basis(pose)
-        row_part = (self._rows[:, None] * up + fwd).astype(np.float32)  # (H, 3)
-        col_part = (self._cols[:, None] * right).astype(np.float32)  # (W, 3)
-        origin = np.float32([pose.x_m, pose.y_m, pose.z_m])
+        origin, row_part, col_part = self._ray_parts(pose)
         _rays_kernel()(row_part, col_part, origin, self._rays)
         return self._rays
 
     def cast(self, rays: np.ndarray) -> dict:
+        """Embree's answer for a ray tensor: ``t_hit`` and ``primitive_ids`` per ray."""
         scene = self._ensure()
         ans = scene.cast_rays(self._o3d.core.Tensor.from_numpy(rays))
-        return {k: ans[k].numpy() for k in ("t_hit", "primitive_ids", "primitive_normals")}
+        return {k: ans[k].numpy() for k in ("t_hit", "primitive_ids")}
+
+    def hits(self, pose: Pose) -> tuple[np.ndarray, np.ndarray]:
+        """``(t_hit, primitive_ids)`` per pixel for ``pose`` from the chosen backend."""
+        if self.backend == "embree":
+            ans = self.cast(self.rays(pose))
+            return ans["t_hit"], ans["primitive_ids"]
+        self._buffers()
+        g = self.geometry
+        t_hit = np.empty((self.height, self.width), np.float32)
+        prim = np.empty((self.height, self.width), np.uint32)
+        rasterise(g.vertices, self._tri64, self._normals, camera_basis(pose),
+                  np.float32([pose.x_m, pose.y_m, pose.z_m]), self.width, self.height, self.hfov_deg, t_hit, prim)
+        return t_hit, prim
 
     def _palette(self) -> np.ndarray:
         """``(K * 256, 3)`` uint8: each material's colour at 256 shade levels over 0..2."""
@@ -102,17 +144,17 @@ class Renderer:
         return self._lut
 
     def render(self, pose: Pose, *, depth: bool = False, instances: bool = False) -> RenderResult:
-        rays = self.rays(pose)
-        hit_info = self.cast(rays)
+        t_hit, prim = self.hits(pose)
+        origin, row_part, col_part = self._ray_parts(pose)
         g = self.geometry
         rgb = np.empty((self.height, self.width, 3), np.uint8)
         inst = np.empty((self.height, self.width) if instances else (0, 0), np.int32)
         _shade_kernel()(
-            hit_info["t_hit"], hit_info["primitive_ids"], hit_info["primitive_normals"], rays, self._inv_norm,
+            t_hit, prim, self._normals, origin, row_part, col_part, self._inv_norm,
             g.tri_material, g.tri_instance, g.texture, self._inv_scale, _tiles(), self._palette(), g.sun,
             np.float32(g.ambient), g.outdoor, _SKY_HORIZON, _SKY_ZENITH, rgb, inst, instances,
         )
-        depth_m = hit_info["t_hit"].copy() if depth else None  # unnormalised rays: t is planar depth
+        depth_m = t_hit if depth else None  # unnormalised rays: t is planar depth
         return RenderResult(rgb, depth_m, inst if instances else None)
 
 
@@ -122,11 +164,10 @@ prange = range  # numba.prange once a kernel is compiled
 
 def _compiled(fn, **options):
     """``fn`` compiled with numba (parallel, cached on disk) on first use, once per process."""
-    global prange
     if fn not in _KERNELS:
         import numba
 
-        prange = numba.prange
+        fn.__globals__["prange"] = numba.prange  # the loop's module: its parallel loops
         _KERNELS[fn] = numba.njit(parallel=True, cache=True, nogil=True, **options)(fn)
     return _KERNELS[fn]
 
@@ -151,7 +192,7 @@ def _shade_kernel():
     return _compiled(_shade, fastmath=True)
 
 
-def _shade(t, prim, normals, rays, inv_norm, tri_material, tri_instance, texture, inv_scale, tiles, lut, sun,
+def _shade(t, prim, normals, origin, row_part, col_part, inv_norm, tri_material, tri_instance, texture, inv_scale, tiles, lut, sun,
            ambient, outdoor, sky_h, sky_z, rgb, inst, want_inst):  # pragma: no cover - runs compiled
     """shade = ambient + two-sided Lambert sun + soft head-light, times the texture tile factor.
 
@@ -163,7 +204,9 @@ def _shade(t, prim, normals, rays, inv_norm, tri_material, tri_instance, texture
     for i in prange(h):
         for j in range(w):
             p = prim[i, j]
-            dx, dy, dz = rays[i, j, 3], rays[i, j, 4], rays[i, j, 5]
+            dx = row_part[i, 0] + col_part[j, 0]
+            dy = row_part[i, 1] + col_part[j, 1]
+            dz = row_part[i, 2] + col_part[j, 2]
             if p == 0xFFFFFFFF:
                 if outdoor:
                     up = min(max(dy * inv_norm[i, j] * 2.5, 0.0), 1.0)
@@ -176,7 +219,7 @@ def _shade(t, prim, normals, rays, inv_norm, tri_material, tri_instance, texture
                     inst[i, j] = 0
                 continue
             m = tri_material[p]
-            nx, ny, nz = normals[i, j, 0], normals[i, j, 1], normals[i, j, 2]
+            nx, ny, nz = normals[p, 0], normals[p, 1], normals[p, 2]
             ndotd = nx * dx + ny * dy + nz * dz
             ndotl = nx * sun[0] + ny * sun[1] + nz * sun[2]
             if ndotd > 0:  # two-sided: flip the normal towards the camera
@@ -185,9 +228,9 @@ def _shade(t, prim, normals, rays, inv_norm, tri_material, tri_instance, texture
             tt = t[i, j]
             code = texture[m]
             if code != 0:
-                px = rays[i, j, 0] + dx * tt
-                py = rays[i, j, 1] + dy * tt
-                pz = rays[i, j, 2] + dz * tt
+                px = origin[0] + dx * tt
+                py = origin[1] + dy * tt
+                pz = origin[2] + dz * tt
                 ax, az = abs(nx), abs(nz)
                 if abs(ny) > 0.7:
                     u, v = px, pz
