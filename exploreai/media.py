@@ -9,7 +9,7 @@ import numpy as np
 
 from .errors import ExploreAIError
 
-__all__ = ["VideoWriter", "write_png", "write_video"]
+__all__ = ["ImageWriter", "VideoWriter", "write_png", "write_video"]
 
 
 def write_png(path: str | Path, rgb: np.ndarray) -> Path:
@@ -20,6 +20,76 @@ def write_png(path: str | Path, rgb: np.ndarray) -> Path:
     if not cv2.imwrite(str(path), cv2.cvtColor(rgb, cv2.COLOR_RGB2BGR)):
         raise ExploreAIError(f"{path}: could not write the image")
     return path
+
+
+class ImageWriter:
+    """PNG files written on a background thread (opencv's encoder releases the GIL), so a run's
+    views and scan frames cost it little more than the copy. :meth:`flush` waits until every
+    queued image is on disk and raises the first error, naming the file; a run flushes before
+    each checkpoint, so the graph never refers to an image that is not written."""
+
+    def __init__(self, queue_images: int = 64) -> None:
+        import queue
+
+        self._queue: "queue.Queue[tuple[Path, np.ndarray] | None]" = queue.Queue(maxsize=queue_images)
+        self._thread = None
+        self._error: str | None = None
+        self.images = 0
+
+    def _work(self) -> None:
+        import cv2
+
+        while True:
+            item = self._queue.get()
+            try:
+                if item is None:
+                    return
+                path, bgr = item
+                if self._error is None:
+                    try:
+                        path.parent.mkdir(parents=True, exist_ok=True)
+                        if not cv2.imwrite(str(path), bgr):
+                            self._error = f"{path}: could not write the image"
+                    except Exception as exc:  # surfaced by flush
+                        self._error = f"{path}: could not write the image ({type(exc).__name__}: {exc})"
+            finally:
+                self._queue.task_done()
+
+    def write(self, path: str | Path, rgb: np.ndarray) -> Path:
+        import threading
+
+        import cv2
+
+        self._raise()
+        if self._thread is None:
+            self._thread = threading.Thread(target=self._work, name="exploreai-png", daemon=True)
+            self._thread.start()
+        self._queue.put((Path(path), cv2.cvtColor(rgb, cv2.COLOR_RGB2BGR)))  # the conversion is a private copy
+        self.images += 1
+        return Path(path)
+
+    def _raise(self) -> None:
+        if self._error is not None:
+            message, self._error = self._error, None
+            raise ExploreAIError(message)
+
+    def flush(self) -> None:
+        if self._thread is not None:
+            self._queue.join()
+        self._raise()
+
+    def close(self) -> None:
+        if self._thread is not None:
+            self._queue.put(None)
+            self._thread.join()
+            self._thread = None
+        self._raise()
+
+    def __enter__(self) -> "ImageWriter":
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.close()
 
 
 class VideoWriter:

@@ -36,3 +36,24 @@ def test_a_video_holds_every_frame_in_order(tmp_path):
 def test_an_empty_video_is_an_error(tmp_path):
     with pytest.raises(ExploreAIError, match="no frames"):
         write_video(tmp_path / "none.mp4", [])
+
+
+def test_image_writer_writes_in_the_background_and_names_a_failed_file(tmp_path):
+    import cv2
+
+    from exploreai.media import ImageWriter
+
+    rgb = np.zeros((20, 30, 3), np.uint8)
+    rgb[..., 0] = 200  # red, to check the channel order on disk
+    with ImageWriter() as images:
+        for k in range(5):
+            images.write(tmp_path / "views" / f"v{k}.png", rgb)
+        images.flush()
+        assert sorted(p.name for p in (tmp_path / "views").iterdir()) == [f"v{k}.png" for k in range(5)]
+    assert cv2.imread(str(tmp_path / "views" / "v0.png"))[0, 0].tolist() == [0, 0, 200]  # BGR on disk
+    (tmp_path / "file").write_text("not a folder")
+    images = ImageWriter()
+    images.write(tmp_path / "file" / "x.png", rgb)
+    with pytest.raises(ExploreAIError, match="file/x.png"):
+        images.flush()
+    images.close()

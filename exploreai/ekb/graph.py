@@ -11,7 +11,11 @@ from __future__ import annotations
 from dataclasses import replace
 from typing import Iterable
 
+import pyoxigraph as ox
+from oxrdflib._converter import from_ox, to_ox
 from rdflib import RDF, XSD, Graph, Literal, URIRef
+
+from .oxterms import OxTerms
 
 from .records import (CoveragePoint, ModelCall, ObjectTrace, Recovery, RunInfo, Scan, Skip, View)
 from .vocab import EKB, PREFIXES, run_iri, thing_iri
@@ -32,14 +36,17 @@ def new_graph() -> Graph:
     return g
 
 
-def _lit(value) -> Literal:
+def _lit(value, terms: OxTerms) -> ox.Literal:
+    """A record field's value as a typed literal (an rdflib ``Literal`` keeps its own type)."""
+    if isinstance(value, Literal):
+        return terms.term(value)
     if isinstance(value, bool):
-        return Literal(value, datatype=XSD.boolean)
+        return ox.Literal("true" if value else "false", datatype=terms.iri(str(XSD.boolean)))
     if isinstance(value, int):
-        return Literal(value, datatype=XSD.integer)
+        return ox.Literal(str(value), datatype=terms.iri(str(XSD.integer)))
     if isinstance(value, float):
-        return Literal(value, datatype=XSD.double)
-    return Literal(str(value))
+        return ox.Literal(str(value), datatype=terms.iri(str(XSD.double)))  # rdflib's lexical form too
+    return ox.Literal(str(value))
 
 
 def _shortfall(trace: ObjectTrace) -> tuple[str, ...]:
@@ -66,7 +73,11 @@ class KnowledgeBase:
         self.coverage: list[CoveragePoint] = []
         self.model_calls: list[ModelCall] = []
         self.finished = False
-        self._pending: list[Triple] = []
+        self._pending: list[ox.Triple] = []
+        self._ox = OxTerms()
+        store = getattr(self.graph.store, "_inner", None)  # oxrdflib's pyoxigraph store
+        self._ox_store = store if isinstance(store, ox.Store) else None
+        self._ox_graph = to_ox(self.graph) if self._ox_store is not None else None
         self._emit(self._run_triples())
 
     # ------------------------------------------------------------------ plumbing
@@ -78,12 +89,20 @@ class KnowledgeBase:
         return thing_iri(self.run.run_id, *parts)
 
     def _emit(self, triples: Iterable[Triple]) -> None:
-        batch = [(s, p, o if isinstance(o, URIRef) else _lit(o)) for s, p, o in triples if o is not None and o != ""]
-        self.graph.addN((s, p, o, self.graph) for s, p, o in batch)
+        """Add record triples (objects may be IRIs, literals or plain values; empty ones are
+        skipped), as pyoxigraph terms built directly: rdflib's per-term conversion cost more than
+        the rest of the write path."""
+        terms = self._ox
+        batch = [ox.Triple(terms.term(s), terms.term(p), terms.term(o) if isinstance(o, URIRef) else _lit(o, terms))
+                 for s, p, o in triples if o is not None and o != ""]
+        if self._ox_store is not None:  # straight into oxrdflib's store
+            self._ox_store.extend([ox.Quad(t.subject, t.predicate, t.object, self._ox_graph) for t in batch])
+        else:
+            self.graph.addN((from_ox(t.subject), from_ox(t.predicate), from_ox(t.object), self.graph) for t in batch)
         self._pending.extend(batch)
 
-    def pending(self) -> list[Triple]:
-        """Triples added since the last :meth:`mark_flushed`."""
+    def pending(self) -> list[ox.Triple]:
+        """Triples (pyoxigraph terms) added since the last :meth:`mark_flushed`."""
         return list(self._pending)
 
     def mark_flushed(self) -> None:

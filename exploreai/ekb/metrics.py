@@ -2,13 +2,14 @@
 
 from __future__ import annotations
 
+import threading
 from pathlib import Path
 
 import pandas as pd
 
 from .graph import KnowledgeBase
 
-__all__ = ["TABLES", "target_rows", "write_metrics", "read_metrics"]
+__all__ = ["TABLES", "metric_frames", "target_rows", "write_metrics", "write_metric_frames", "read_metrics"]
 
 TABLES = ("targets", "coverage")
 _TARGET_COLUMNS = ["trace_id", "category", "group_label", "parent", "status", "final_status", "views_confirmed",
@@ -41,12 +42,30 @@ def target_rows(kb: KnowledgeBase) -> pd.DataFrame:
     return pd.DataFrame(rows, columns=_TARGET_COLUMNS)
 
 
+def metric_frames(kb: KnowledgeBase) -> tuple[pd.DataFrame, pd.DataFrame]:
+    """The ``targets`` and ``coverage`` tables of ``kb`` as they stand (a snapshot)."""
+    return target_rows(kb), pd.DataFrame([vars(p) for p in kb.coverage], columns=_COVERAGE_COLUMNS)
+
+
 def write_metrics(path: Path, kb: KnowledgeBase) -> None:
     """Replace ``targets`` and append new ``coverage`` rows, in one transaction."""
+    write_metric_frames(path, *metric_frames(kb))
+
+
+#: one DuckDB connection at a time in this process: a run's metrics are written on a thread
+#: (see ``RunWriter``), and DuckDB refuses a read-only connection to a file open for writing
+_FILE_LOCK = threading.Lock()
+
+
+def write_metric_frames(path: Path, targets: pd.DataFrame, coverage: pd.DataFrame) -> None:
+    """:func:`write_metrics` for tables already taken (:func:`metric_frames`)."""
+    with _FILE_LOCK:
+        _write(path, targets, coverage)
+
+
+def _write(path: Path, targets: pd.DataFrame, coverage: pd.DataFrame) -> None:
     import duckdb
 
-    targets = target_rows(kb)
-    coverage = pd.DataFrame([vars(p) for p in kb.coverage], columns=_COVERAGE_COLUMNS)
     con = duckdb.connect(str(path))
     try:
         con.execute("BEGIN")
@@ -64,12 +83,19 @@ def write_metrics(path: Path, kb: KnowledgeBase) -> None:
 
 
 def read_metrics(path: Path, table: str) -> pd.DataFrame:
-    import duckdb
-
     from ..errors import RunFolderError
 
     if table not in TABLES:
         raise RunFolderError(str(path), f"no metrics table {table!r}; tables: {', '.join(TABLES)}")
+    with _FILE_LOCK:
+        return _read(path, table)
+
+
+def _read(path: Path, table: str) -> pd.DataFrame:
+    import duckdb
+
+    from ..errors import RunFolderError
+
     if not path.exists():
         raise RunFolderError(str(path), "missing metrics file")
     try:

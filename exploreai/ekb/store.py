@@ -23,7 +23,9 @@ from rdflib import Graph
 
 from ..errors import RunFolderError
 from .graph import KnowledgeBase, new_graph
-from .metrics import write_metrics
+from .metrics import metric_frames, write_metric_frames
+from .oxterms import OxTerms, serialize_turtle
+from .vocab import PREFIXES
 
 __all__ = ["FORMAT", "RunWriter", "read_graph", "read_run_json", "write_graph_chunk"]
 
@@ -50,24 +52,37 @@ def _atomic_write(path: Path, text: str) -> None:
 
 
 def write_graph_chunk(folder: Path, triples: list) -> Path | None:
-    """Append one Turtle chunk with ``triples`` (none written when empty)."""
+    """Append one Turtle chunk with ``triples`` (rdflib terms; none written when empty)."""
+    terms = OxTerms()
+    return _write_chunk(folder, [terms.triple(*t) for t in triples])
+
+
+def _write_chunk(folder: Path, triples: list) -> Path | None:
+    """Append one Turtle chunk with pyoxigraph ``triples``."""
     if not triples:
         return None
     gdir = folder / "graph"
     gdir.mkdir(parents=True, exist_ok=True)
     index = len(list(gdir.glob("*.ttl"))) + 1
-    chunk = new_graph()
-    chunk.addN((s, p, o, chunk) for s, p, o in triples)
     path = gdir / f"{index:04d}.ttl"
-    _atomic_write(path, chunk.serialize(format="ox-turtle"))
+    _atomic_write(path, serialize_turtle(triples, PREFIXES).decode())
     return path
 
 
 class RunWriter:
-    """Writes a :class:`KnowledgeBase` into a run folder at checkpoints (append-only)."""
+    """Writes a :class:`KnowledgeBase` into a run folder at checkpoints (append-only).
 
-    def __init__(self, folder: str | Path) -> None:
+    With ``background=True`` (a run's writer) the DuckDB metrics of a checkpoint are written on
+    a thread while the run goes on (opening and closing the file costs tens of milliseconds); the
+    next checkpoint first waits for them, so the metrics lag the graph by at most one checkpoint,
+    and :meth:`close` waits for the last. A failed write is raised by the next call.
+    """
+
+    def __init__(self, folder: str | Path, background: bool = False) -> None:
         self.folder = Path(folder)
+        self.background = background
+        self._thread = None
+        self._error: BaseException | None = None
 
     def checkpoint(self, kb: KnowledgeBase) -> Path:
         self.folder.mkdir(parents=True, exist_ok=True)
@@ -79,9 +94,37 @@ class RunWriter:
                 "task_mode": r.task_mode, "query": r.query, "started_at": r.started_at,
                 "graph": "graph/*.ttl", "metrics": "metrics.duckdb"}, indent=2) + "\n")
             _atomic_write(self.folder / "README.md", _README)
-        write_graph_chunk(self.folder, kb.pending())
+        _write_chunk(self.folder, kb.pending())
         kb.mark_flushed()
-        write_metrics(self.folder / "metrics.duckdb", kb)
+        self._wait()
+        frames = metric_frames(kb)  # taken now: the run changes kb while the thread writes
+        if not self.background:
+            write_metric_frames(self.folder / "metrics.duckdb", *frames)
+            return self.folder
+        import threading
+
+        self._thread = threading.Thread(target=self._write, args=frames, name="exploreai-metrics", daemon=True)
+        self._thread.start()
+        return self.folder
+
+    def _write(self, targets, coverage) -> None:
+        try:
+            write_metric_frames(self.folder / "metrics.duckdb", targets, coverage)
+        except BaseException as exc:  # raised by the next checkpoint or close
+            self._error = exc
+
+    def _wait(self) -> None:
+        if self._thread is not None:
+            self._thread.join()
+            self._thread = None
+        if self._error is not None:
+            exc, self._error = self._error, None
+            raise RunFolderError(str(self.folder / "metrics.duckdb"),
+                                 f"metrics write failed ({type(exc).__name__}: {exc})") from exc
+
+    def close(self) -> Path:
+        """Wait for a metrics write in flight (and raise its error)."""
+        self._wait()
         return self.folder
 
 

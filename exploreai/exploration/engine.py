@@ -64,6 +64,24 @@ class Event:
     detail: dict
 
 
+class _Writer:
+    """The run folder's writer and the images queued for it: a checkpoint waits until every
+    image queued before it is on disk, so the graph never names a missing file."""
+
+    def __init__(self, folder: Path) -> None:
+        from ..media import ImageWriter
+
+        self.run, self.images = RunWriter(folder, background=True), ImageWriter()
+
+    def checkpoint(self, kb: KnowledgeBase) -> None:
+        self.images.flush()
+        self.run.checkpoint(kb)
+
+    def close(self) -> None:
+        self.images.close()
+        self.run.close()
+
+
 class Explorer:
     """One exploration run; writes an EKB run folder when ``out`` is given."""
 
@@ -85,11 +103,9 @@ class Explorer:
             sig = tuple(float(v) for v in signature(crop(obs.rgb, det.box))) if det else ()
             crop_path, frame_path = f"views/{trace_id}_{side}.jpg", f"views/{trace_id}_{side}_frame.jpg"
             if self.out is not None:
-                from ..media import write_png
-
                 if det is not None:
-                    write_png(self.out / crop_path.replace(".jpg", ".png"), crop(obs.rgb, det.box))
-                write_png(self.out / frame_path.replace(".jpg", ".png"), obs.rgb)
+                    self._images.write(self.out / crop_path.replace(".jpg", ".png"), crop(obs.rgb, det.box))
+                self._images.write(self.out / frame_path.replace(".jpg", ".png"), obs.rgb)
                 crop_path, frame_path = crop_path.replace(".jpg", ".png"), frame_path.replace(".jpg", ".png")
             self._orbit_frames.append((side, obs, det, frame_path))
             return (crop_path if det else ""), frame_path, sig
@@ -109,9 +125,7 @@ class Explorer:
             tracker.update(obs, found)
             path = f"scans/{fid}.png"
             if self.out is not None:
-                from ..media import write_png
-
-                write_png(self.out / path, obs.rgb)
+                self._images.write(self.out / path, obs.rgb)
             p = obs.pose
             frames.append(FrameRec(fid, path, p.x_m, p.y_m, p.z_m, p.yaw_deg, p.pitch_deg, driver.steps,
                                    time.perf_counter() - self._t0))
@@ -137,7 +151,8 @@ class Explorer:
             task.categories, cfg.grouped and task.grouped, self.brain.name, detector=getattr(self.detector, "name", ""),
             score_weights=cfg.weights.as_tuple(), max_scan_cycles=cfg.max_scan_cycles, step_budget=cfg.step_budget,
             seed=cfg.seed, started_at=time.strftime("%Y-%m-%dT%H:%M:%S"), risk_notes=task.risk_notes))
-        writer = RunWriter(self.out) if self.out is not None else None
+        writer = _Writer(self.out) if self.out is not None else None
+        self._images = writer.images if writer is not None else None
         driver = self.driver = Driver.start(self.app, seed=cfg.seed, max_steps=cfg.step_budget)
         if cfg.max_wall_s is not None:
             driver.deadline_s = self._t0 + cfg.max_wall_s
@@ -261,6 +276,7 @@ class Explorer:
         kb.finish(time.strftime("%Y-%m-%dT%H:%M:%S"), time.perf_counter() - self._t0)
         if writer is not None:
             writer.checkpoint(kb)
+            writer.close()
         yield Event("done", {"traces": len(kb.traces), "steps": driver.steps})
 
     def run(self) -> KnowledgeBase:
@@ -418,9 +434,7 @@ class Explorer:
             if path is None:
                 path = f"scans/{fid}.png"
                 if self.out is not None:
-                    from ..media import write_png
-
-                    write_png(self.out / path, obs.rgb)
+                    self._images.write(self.out / path, obs.rgb)
             if k < squarely:
                 for i, d in enumerate(members_here):
                     self._det_ids[(tracker.frames, d.label, d.box)] = (f"{fid}d{i}", f"g{cycle}")

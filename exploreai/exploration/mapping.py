@@ -35,6 +35,8 @@ class LocalMap:
         self.bumped = np.zeros((self.n, self.n), bool)
         self._cost: np.ndarray | None = None  # clearance_cost's cache and the grid it was computed from
         self._seen: np.ndarray | None = None
+        self._search: tuple | None = None  # A*'s reusable tables (see plan)
+        self._samples: tuple | None = None  # integrate_depth's sampled pixels for the last frame size
         self.body_radius_m = body_radius_m
         self.body_band_m = body_band_m
 
@@ -122,34 +124,21 @@ class LocalMap:
 
         w, h = obs.size
         pose = obs.pose
-        vs = np.linspace(h * 0.35, h * 0.95, rows).astype(int)
-        us = np.linspace(0, w - 1, cols).astype(int)
-        corners = [pixel_ray(pose, u, v, w, h, obs.hfov_deg) for v, u in ((vs[0], us[0]), (vs[0], us[-1]),
-                                                                           (vs[-1], us[0]))]
-        # rays are affine in (u, v): interpolate instead of one call per pixel
-        fu = (us - us[0]) / max(us[-1] - us[0], 1)
-        fv = (vs - vs[0]) / max(vs[-1] - vs[0], 1)
-        rays = (corners[0][None, None, :] + fu[None, :, None] * (corners[1] - corners[0])[None, None, :]
-                + fv[:, None, None] * (corners[2] - corners[0])[None, None, :])
-        d = obs.depth_m[vs[:, None], us[None, :]].astype(np.float64)
-        end = np.where(np.isfinite(d), np.minimum(d, max_m), max_m)
-        origin = np.array([pose.x_m, pose.y_m, pose.z_m])
-        t = np.linspace(0.0, 0.95, 24)[None, None, :, None]
-        free = origin + rays[:, :, None, :] * (end[:, :, None, None] * t)
-        r = ((free[..., 2] - self.z0) / self.res_m).astype(int).ravel()
-        c = ((free[..., 0] - self.x0) / self.res_m).astype(int).ravel()
-        ok = (r >= 0) & (r < self.n) & (c >= 0) & (c < self.n)
-        cells = self.grid[r[ok], c[ok]]
-        self.grid[r[ok], c[ok]] = np.where(cells == UNKNOWN, FREE, cells)
-        hit = origin + rays * end[..., None]
+        key = (w, h, rows, cols)
+        if self._samples is None or self._samples[0] != key:  # the sampled pixels, per frame size
+            vs = np.linspace(h * 0.35, h * 0.95, rows).astype(int)
+            us = np.linspace(0, w - 1, cols).astype(int)
+            fu = (us - us[0]) / max(us[-1] - us[0], 1)
+            fv = (vs - vs[0]) / max(vs[-1] - vs[0], 1)
+            self._samples = (key, vs, us, fu, fv)
+        _, vs, us, fu, fv = self._samples
+        c0, c1, c2 = (pixel_ray(pose, u, v, w, h, obs.hfov_deg) for v, u in ((vs[0], us[0]), (vs[0], us[-1]),
+                                                                             (vs[-1], us[0])))
+        # rays are affine in (u, v): the kernel interpolates them from three corners
         lo, hi = self.body_band_m
-        solid = np.isfinite(d) & (d <= max_m) & (hit[..., 1] >= lo) & (hit[..., 1] <= hi)
-        r = ((hit[..., 2][solid] - self.z0) / self.res_m).astype(int)
-        c = ((hit[..., 0][solid] - self.x0) / self.res_m).astype(int)
-        ok = (r >= 0) & (r < self.n) & (c >= 0) & (c < self.n)
-        cells = self.grid[r[ok], c[ok]]
-        self.grid[r[ok], c[ok]] = np.where(cells == WALKED, WALKED, BLOCKED)
-        self.bumped[r[ok], c[ok]] = False
+        _integrate_kernel()(self.grid, self.bumped, obs.depth_m, vs, us, fu, fv, c0, c1 - c0, c2 - c0,
+                            np.array([pose.x_m, pose.y_m, pose.z_m]), _FREE_RUN, self.x0, self.z0, self.res_m,
+                            max_m, lo, hi)
 
     # planning -------------------------------------------------------------------------------
     def clearance_cost(self) -> np.ndarray:
@@ -179,23 +168,33 @@ class LocalMap:
     def plan(self, start: tuple[float, float], goal: tuple[float, float], goal_radius_m: float = 0.0,
              max_expansions: int = 200_000) -> list[tuple[float, float]] | None:
         """A* from ``start`` to within ``goal_radius_m`` of ``goal``; waypoints every few cells."""
-        base = self.clearance_cost()
-        cost = base.copy()  # A* gets an escape zone around the start; simplifying does not
+        cost = self.clearance_cost()
         sr, sc = self.cell(*start)
         gr, gc = self.cell(*goal)
-        # the body is where it is: let it leave a zone it is already inside (at a price)
-        # (wide enough to get out of a corner the orbit squeezed into: behind a sofa, beside a bed)
+        # the body is where it is: let it leave a zone it is already inside (at a price), wide
+        # enough to get out of a corner the orbit squeezed into (behind a sofa, beside a bed).
+        # A* gets this escape zone, simplifying does not: it is written into the cached cost and
+        # put back afterwards (copying the whole map cost more than the search)
         k = int(math.ceil((3 * self.body_radius_m + 0.1) / self.res_m))
-        near = cost[max(sr - k, 0):sr + k + 1, max(sc - k, 0):sc + k + 1]
-        near[~np.isfinite(near) & (self.grid[max(sr - k, 0):sr + k + 1, max(sc - k, 0):sc + k + 1] != BLOCKED)] = 8.0
+        window = (slice(max(sr - k, 0), sr + k + 1), slice(max(sc - k, 0), sc + k + 1))
+        saved = cost[window].copy()
+        near = cost[window]
+        near[~np.isfinite(near) & (self.grid[window] != BLOCKED)] = 8.0
         cost[sr, sc] = min(cost[sr, sc], 1.0)
         reach_m = max(goal_radius_m - 0.75 * self.res_m, 0.75 * self.res_m)  # a cell centre safely inside
-        flat = _astar_kernel()(cost, sr, sc, gr, gc, (goal[0] - self.x0) / self.res_m,
-                               (goal[1] - self.z0) / self.res_m, reach_m / self.res_m, max_expansions)
+        if self._search is None:  # the search's per-cell tables, kept between plans (reset as used)
+            self._search = (np.full(self.n * self.n, np.inf), np.full(self.n * self.n, -1, np.int64),
+                            np.empty(self.n * self.n, np.int64))
+        try:
+            flat = _astar_kernel()(cost, sr, sc, gr, gc, (goal[0] - self.x0) / self.res_m,
+                                   (goal[1] - self.z0) / self.res_m, reach_m / self.res_m, max_expansions,
+                                   *self._search)
+        finally:
+            cost[window] = saved
         if not len(flat):
             return None
         cells = [(int(i) // self.n, int(i) % self.n) for i in flat]
-        return _simplify([self.centre(r, c) for r, c in cells], self, base)
+        return _simplify([self.centre(r, c) for r, c in cells], self, cost)
 
 
 def _clearance(grid: np.ndarray, k: int) -> np.ndarray:
@@ -220,7 +219,17 @@ def frontiers(grid: LocalMap, here: tuple[float, float], visited: list[tuple[flo
     """
     import cv2
 
-    g = grid.grid
+    full = grid.grid
+    free_rows = np.flatnonzero(((full == FREE) | (full == WALKED)).any(axis=1))
+    if not len(free_rows):
+        return []
+    # the known part of the map (a 120 m map is mostly unknown): its free cells' box and a
+    # margin of one cell, so each free cell keeps its four neighbours; components and their
+    # labels come out as on the whole map, shifted by the box's corner
+    free_cols = np.flatnonzero(((full[free_rows[0]:free_rows[-1] + 1] == FREE)
+                                | (full[free_rows[0]:free_rows[-1] + 1] == WALKED)).any(axis=0))
+    r0, c0 = max(free_rows[0] - 1, 0), max(free_cols[0] - 1, 0)
+    g = full[r0:free_rows[-1] + 2, c0:free_cols[-1] + 2]
     free = (g == FREE) | (g == WALKED)
     unknown = g == UNKNOWN
     near_unknown = np.zeros_like(unknown)
@@ -231,7 +240,7 @@ def frontiers(grid: LocalMap, here: tuple[float, float], visited: list[tuple[flo
     edge = (free & near_unknown).astype(np.uint8)
     if not edge.any():
         return []
-    cost = grid.clearance_cost()
+    cost = grid.clearance_cost()[r0:r0 + g.shape[0], c0:c0 + g.shape[1]]
     count, labels, stats, _ = cv2.connectedComponentsWithStats(edge, connectivity=8)
     goals = []
     all_r, all_c = np.nonzero(labels)
@@ -246,7 +255,7 @@ def frontiers(grid: LocalMap, here: tuple[float, float], visited: list[tuple[flo
         order = np.argsort((rs - mid_r) ** 2 + (cs - mid_c) ** 2)
         for i in order[:40]:
             if math.isfinite(cost[rs[i], cs[i]]):
-                x, z = grid.centre(int(rs[i]), int(cs[i]))
+                x, z = grid.centre(int(rs[i]) + r0, int(cs[i]) + c0)
                 if all(math.dist((x, z), v) >= min_gap_m for v in visited):
                     goals.append((math.dist((x, z), here), (x, z)))
                 break
@@ -346,6 +355,59 @@ def _simplify(points: list[tuple[float, float]], grid: LocalMap, cost: np.ndarra
     return out
 
 
+_INTEGRATE = None
+_FREE_RUN = np.linspace(0.0, 0.95, 24)  # where along a depth ray its free cells are sampled
+
+
+def _integrate_kernel():
+    """The depth integration loop compiled with numba on first use (cached on disk)."""
+    global _INTEGRATE
+    if _INTEGRATE is None:
+        import numba
+
+        _INTEGRATE = numba.njit(cache=True, nogil=True)(_integrate)
+    return _INTEGRATE
+
+
+def _integrate(grid, bumped, depth, vs, us, fu, fv, c0, du, dv, origin, ts, x0, z0, res, max_m, lo,
+               hi):  # pragma: no cover - compiled
+    """First every sampled ray's free run (``ts`` of the way to its hit, or to ``max_m``): unknown
+    cells become free; then the hits within the body's height band: blocked, unless walked.
+
+    The ray of sample ``(i, j)`` (pixel ``(us[j], vs[i])``) is ``c0 + fu[j] du + fv[i] dv``."""
+    n = grid.shape[0]
+    rows, cols = vs.shape[0], us.shape[0]
+    rays = np.empty((rows, cols, 3))
+    d = np.empty((rows, cols))
+    for i in range(rows):
+        for j in range(cols):
+            for k in range(3):
+                rays[i, j, k] = c0[k] + fu[j] * du[k] + fv[i] * dv[k]
+            d[i, j] = depth[vs[i], us[j]]
+    for i in range(rows):
+        for j in range(cols):
+            end = min(d[i, j], max_m) if math.isfinite(d[i, j]) else max_m
+            for k in range(ts.shape[0]):
+                s = end * ts[k]
+                r = int((origin[2] + rays[i, j, 2] * s - z0) / res)
+                c = int((origin[0] + rays[i, j, 0] * s - x0) / res)
+                if 0 <= r < n and 0 <= c < n and grid[r, c] == UNKNOWN:
+                    grid[r, c] = FREE
+    for i in range(rows):
+        for j in range(cols):
+            if not (math.isfinite(d[i, j]) and d[i, j] <= max_m):
+                continue
+            end = d[i, j]
+            if not lo <= origin[1] + rays[i, j, 1] * end <= hi:
+                continue
+            r = int((origin[2] + rays[i, j, 2] * end - z0) / res)
+            c = int((origin[0] + rays[i, j, 0] * end - x0) / res)
+            if 0 <= r < n and 0 <= c < n:
+                if grid[r, c] != WALKED:
+                    grid[r, c] = BLOCKED
+                bumped[r, c] = False
+
+
 _ASTAR = None
 
 
@@ -359,18 +421,23 @@ def _astar_kernel():
     return _ASTAR
 
 
-def _astar(cost, sr, sc, gr, gc, goal_c, goal_r, reach_cells, max_expansions):  # pragma: no cover - compiled
+def _astar(cost, sr, sc, gr, gc, goal_c, goal_r, reach_cells, max_expansions,
+           best, came, touched):  # pragma: no cover - compiled
     """8-connected A* over ``cost`` (inf = impassable) from cell ``(sr, sc)`` until a cell centre lies
     within ``reach_cells`` of the goal point (in fractional cells); the heuristic is the straight
-    distance to the goal cell ``(gr, gc)``. Returns the flat cell indices from start to end, or none."""
+    distance to the goal cell ``(gr, gc)``. Returns the flat cell indices from start to end, or none.
+
+    ``best`` (all inf) and ``came`` (all -1) are the per-cell tables, left as they were found:
+    the cells written are listed in ``touched`` and reset at the end."""
     n = cost.shape[0]
-    best = np.full(n * n, np.inf)
-    came = np.full(n * n, -1, np.int64)
+    n_touched = 0
     drs = (-1, 1, 0, 0, -1, -1, 1, 1)
     dcs = (0, 0, -1, 1, -1, 1, -1, 1)
     steps = (1.0, 1.0, 1.0, 1.0, 1.414, 1.414, 1.414, 1.414)
     start = sr * n + sc
     best[start] = 0.0
+    touched[0] = start
+    n_touched = 1
     heap = [(0.0, 0.0, sr, sc)]
     end = -1
     expansions = 0
@@ -392,15 +459,21 @@ def _astar(cost, sr, sc, gr, gc, goal_c, goal_r, reach_cells, max_expansions):  
                 continue
             ng = g + steps[k] * step_cost
             if ng < best[nr * n + nc]:
+                if not math.isfinite(best[nr * n + nc]):
+                    touched[n_touched] = nr * n + nc
+                    n_touched += 1
                 best[nr * n + nc] = ng
                 came[nr * n + nc] = r * n + c
                 heapq.heappush(heap, (ng + math.hypot(nr - gr, nc - gc), ng, nr, nc))
-    if end < 0:
-        return np.empty(0, np.int64)
-    path = [end]
-    while path[-1] != start:
-        path.append(came[path[-1]])
-    out = np.empty(len(path), np.int64)
-    for i in range(len(path)):
-        out[i] = path[len(path) - 1 - i]
+    out = np.empty(0, np.int64)
+    if end >= 0:
+        path = [end]
+        while path[-1] != start:
+            path.append(came[path[-1]])
+        out = np.empty(len(path), np.int64)
+        for i in range(len(path)):
+            out[i] = path[len(path) - 1 - i]
+    for i in range(n_touched):
+        best[touched[i]] = np.inf
+        came[touched[i]] = -1
     return out

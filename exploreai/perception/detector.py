@@ -146,7 +146,13 @@ class TimedDetector:
         self.calls = 0
 
     def __getattr__(self, name: str):  # name, classes, ... of the wrapped detector
-        return getattr(self.detector, name)
+        import time
+
+        t0 = time.perf_counter()  # ``classes`` loads the model on first use: that is detector time too
+        try:
+            return getattr(self.detector, name)
+        finally:
+            self.seconds += time.perf_counter() - t0
 
     def detect(self, obs: Observation) -> list[Detection]:
         import time

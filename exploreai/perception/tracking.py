@@ -12,6 +12,7 @@ triangulation of its rays, which also places objects that do not stand on the fl
 from __future__ import annotations
 
 import math
+import statistics
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -43,16 +44,27 @@ SMALL_MERGE_M = {"bottle": 0.12, "glass": 0.12}
 SLIVER_AREA = 0.02
 
 
+def _median_point(points: list) -> tuple[float, float, float]:
+    """Per-axis median of 3-D points (as ``np.median(..., axis=0)``, without its per-call overhead)."""
+    return tuple(float(statistics.median(axis)) for axis in zip(*points))
+
+
 def pixel_ray(pose: Pose, u: float, v: float, width: int, height: int, hfov_deg: float) -> np.ndarray:
     """World direction through pixel ``(u, v)`` whose forward component is 1 (planar-depth units)."""
     t = math.tan(math.radians(hfov_deg) / 2)
     xc = (u / width * 2 - 1) * t
     yc = -(v - height / 2) / (width / 2) * t
+    (rx, rz), (ux, uy, uz), (fx, fy, fz) = _camera_axes(pose)
+    return np.array([xc * rx + yc * ux + fx, yc * uy + fy, xc * rz + yc * uz + fz])
+
+
+def _camera_axes(pose: Pose) -> tuple[tuple[float, float], tuple[float, float, float], tuple[float, float, float]]:
+    """The camera's right (x, z; it is level), up and forward unit vectors, as plain floats
+    (called per sighting and candidate pair: numpy's small-array overhead dominated here)."""
     yaw, pitch = math.radians(pose.yaw_deg), math.radians(pose.pitch_deg)
-    f = np.array([math.sin(yaw) * math.cos(pitch), math.sin(pitch), math.cos(yaw) * math.cos(pitch)])
-    r = np.array([math.cos(yaw), 0.0, -math.sin(yaw)])
-    up = np.cross(f, r)
-    return xc * r + yc * up + f
+    fx, fy, fz = math.sin(yaw) * math.cos(pitch), math.sin(pitch), math.cos(yaw) * math.cos(pitch)
+    rx, rz = math.cos(yaw), -math.sin(yaw)
+    return (rx, rz), (fy * rz, fz * rx - fx * rz, -fy * rx), (fx, fy, fz)  # up = forward x right
 
 
 @dataclass(frozen=True)
@@ -92,7 +104,7 @@ class Candidate:
 
     @property
     def width_m(self) -> float:
-        return float(np.median([s.width_m for s in self.sightings])) if self.sightings else 0.0
+        return float(statistics.median([s.width_m for s in self.sightings])) if self.sightings else 0.0
 
 
 def box_depth(obs: Observation, box) -> float | None:
@@ -206,18 +218,15 @@ class Tracker:
     def _projects_into(self, c: Candidate, s: Sighting, obs: Observation) -> bool:
         """The candidate's centre falls inside the box, at a consistent range (large objects seen in part)."""
         pose = s.pose
-        rel = np.array([c.position[0] - pose.x_m, c.position[1] - pose.y_m, c.position[2] - pose.z_m])
-        yaw, pitch = math.radians(pose.yaw_deg), math.radians(pose.pitch_deg)
-        f = np.array([math.sin(yaw) * math.cos(pitch), math.sin(pitch), math.cos(yaw) * math.cos(pitch)])
-        r = np.array([math.cos(yaw), 0.0, -math.sin(yaw)])
-        up = np.cross(f, r)
-        depth = float(rel @ f)
+        px, py, pz = c.position[0] - pose.x_m, c.position[1] - pose.y_m, c.position[2] - pose.z_m
+        (rx, rz), (ux, uy, uz), (fx, fy, fz) = _camera_axes(pose)
+        depth = px * fx + py * fy + pz * fz
         if depth <= 0.1:
             return False
         w, h = obs.size
         t = math.tan(math.radians(obs.hfov_deg) / 2)
-        u = (float(rel @ r) / depth / t + 1) * w / 2
-        v = h / 2 - float(rel @ up) / depth / t * (w / 2)
+        u = ((px * rx + pz * rz) / depth / t + 1) * w / 2
+        v = h / 2 - (px * ux + py * uy + pz * uz) / depth / t * (w / 2)
         x0, y0, x1, y1 = s.detection.box
         mx, my = 0.1 * (x1 - x0), 0.1 * (y1 - y0)
         if not (x0 - mx <= u <= x1 + mx and y0 - my <= v <= y1 + my):
@@ -225,7 +234,7 @@ class Tracker:
         if s.point is None:
             return True
         srange = math.hypot(s.point[0] - pose.x_m, s.point[2] - pose.z_m)
-        crange = math.hypot(rel[0], rel[2])
+        crange = math.hypot(px, pz)
         return abs(srange - crange) < max(1.0, 0.35 * srange)
 
     def _distance(self, c: Candidate, s: Sighting) -> float:
@@ -253,7 +262,7 @@ class Tracker:
         if ranged:
             nearest = min(r for r, _ in ranged)
             near = [s for r, s in ranged if r <= max(2.0, 1.5 * nearest)]
-            c.position, c.method = tuple(float(v) for v in np.median(np.array([s.point for s in near]), axis=0)), "depth"
+            c.position, c.method = _median_point([s.point for s in near]), "depth"
             return
         tri = self._triangulate(c, sightings)
         if tri is not None:
@@ -262,7 +271,7 @@ class Tracker:
         for method in ("ground", "size"):
             pts = [s.point for s in sightings if s.method == method]
             if pts:
-                c.position, c.method = tuple(float(v) for v in np.median(np.array(pts), axis=0)), method
+                c.position, c.method = _median_point(pts), method
                 return
 
     def _triangulate(self, c: Candidate, sightings: list[Sighting] | None = None) -> tuple[float, float] | None:

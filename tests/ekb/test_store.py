@@ -98,3 +98,48 @@ def test_missing_metrics_file_is_named(run_dir):
 def test_not_a_folder(tmp_path):
     with pytest.raises(RunFolderError, match="no such directory"):
         load(tmp_path / "nope")
+
+
+def test_record_values_become_typed_literals():
+    # the KB builds pyoxigraph terms itself (not through rdflib): check the types and lexical forms
+    from rdflib import XSD, Literal
+
+    from exploreai.ekb.vocab import run_iri
+
+    kb = living_room_fixture()
+    run = dict(kb.graph.predicate_objects(run_iri(kb.run.run_id)))
+    assert run[EKB.grouped] == Literal(kb.run.grouped, datatype=XSD.boolean)
+    assert run[EKB.maxScanCycles] == Literal(kb.run.max_scan_cycles, datatype=XSD.integer)
+    assert str(run[EKB.scene]) == kb.run.scene and run[EKB.scene].datatype in (None, XSD.string)
+    assert run[EKB.startedAt].datatype == XSD.dateTime  # as the ontology declares (was a plain string)
+    x = next(o for _, _, o in kb.graph.triples((None, EKB.x, None)))
+    assert x.datatype == XSD.double and isinstance(x.toPython(), float)
+    assert str(x) == str(x.toPython())  # rdflib's lexical form of a double
+
+
+def test_chunk_reads_back_as_written(run_dir):
+    from exploreai.ekb.store import read_graph
+
+    assert triples(read_graph(run_dir)) == triples(living_room_fixture().graph)
+
+
+def test_a_background_writer_lags_the_metrics_one_checkpoint_at_most(tmp_path):
+    kb = KnowledgeBase(RunInfo("r1", "world:bar", "bar"))
+    writer = RunWriter(tmp_path / "r1", background=True)
+    for k, label in enumerate(("chair", "table", "sofa")):
+        kb.add_trace(ObjectTrace(f"t{k}", label, (float(k), 0.0, 1.0), "partial"))
+        writer.checkpoint(kb)
+        if k:  # the checkpoint before this one is on disk in full (a read waits for a write in flight)
+            assert len(load(tmp_path / "r1").metrics("targets")) >= k
+    writer.close()
+    assert sorted(load(tmp_path / "r1").metrics("targets")["trace_id"]) == ["t0", "t1", "t2"]
+
+
+def test_a_failed_background_metrics_write_is_raised_naming_the_file(tmp_path):
+    kb = KnowledgeBase(RunInfo("r1", "world:bar", "bar"))
+    writer = RunWriter(tmp_path / "r1", background=True)
+    (tmp_path / "r1").mkdir()
+    (tmp_path / "r1" / "metrics.duckdb").write_text("not a database")
+    writer.checkpoint(kb)
+    with pytest.raises(RunFolderError, match="metrics.duckdb: metrics write failed"):
+        writer.close()

@@ -89,3 +89,13 @@ def test_cli_exports_weights_that_load_as_a_detector(tmp_path, detector):
     missing = subprocess.run([sys.executable, "-m", "exploreai", "detector", "export", "--weights",
                               str(tmp_path / "none.pt")], capture_output=True, text=True)
     assert missing.returncode != 0 and "none.pt: detector weights not found" in missing.stderr
+
+
+def test_timed_detector_counts_the_model_load_as_detector_time():
+    # the benchmark splits wall time into render, detect and engine: loading the weights (on the
+    # first ``classes`` or ``detect``) belongs to detection
+    from exploreai.perception import TimedDetector
+
+    timed = TimedDetector(YoloDetector())
+    assert "bottle" in timed.classes
+    assert timed.seconds > 0.05 and timed.calls == 0
