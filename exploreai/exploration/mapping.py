@@ -151,13 +151,12 @@ class LocalMap:
         if cache is None:
             self._cost, self._seen = _clearance(self.grid, k), self.grid.copy()
             return self._cost
-        changed = self.grid != self._seen
-        rows, cols = np.flatnonzero(changed.any(axis=1)), np.flatnonzero(changed.any(axis=0))
-        if rows.size == 0:
+        rows, cols = _changed(self.grid, self._seen)
+        if rows is None:
             return cache
         reach = 2 * k  # the soft band's radius: how far a changed cell affects the cost
-        r0, r1 = max(rows[0] - reach, 0), min(rows[-1] + reach + 1, self.n)  # outputs to redo
-        c0, c1 = max(cols[0] - reach, 0), min(cols[-1] + reach + 1, self.n)
+        r0, r1 = max(rows[0] - reach, 0), min(rows[1] + reach + 1, self.n)  # outputs to redo
+        c0, c1 = max(cols[0] - reach, 0), min(cols[1] + reach + 1, self.n)
         i0, i1 = max(r0 - reach, 0), min(r1 + reach, self.n)  # inputs they depend on
         j0, j1 = max(c0 - reach, 0), min(c1 + reach, self.n)
         sub = _clearance(self.grid[i0:i1, j0:j1], k)
@@ -195,6 +194,25 @@ class LocalMap:
             return None
         cells = [(int(i) // self.n, int(i) % self.n) for i in flat]
         return _simplify([self.centre(r, c) for r, c in cells], self, cost)
+
+
+def _changed(a: np.ndarray, b: np.ndarray) -> tuple[tuple[int, int] | None, tuple[int, int] | None]:
+    """First and last rows, and first and last columns, where ``a`` and ``b`` differ (``None``
+    when they do not). The columns may come out up to 7 wider than the change: the uint8 maps
+    are compared 8 cells at a time, as uint64 (a full-map comparison per step was the costliest
+    part of the planner)."""
+    if a.shape[1] % 8 == 0 and a.flags.c_contiguous and b.flags.c_contiguous:
+        changed = a.view(np.uint64) != b.view(np.uint64)
+        rows = np.flatnonzero(changed.any(axis=1))
+        if rows.size == 0:
+            return None, None
+        groups = np.flatnonzero(changed[rows[0]:rows[-1] + 1].any(axis=0))
+        return (int(rows[0]), int(rows[-1])), (int(groups[0]) * 8, int(groups[-1]) * 8 + 7)
+    changed = a != b
+    rows, cols = np.flatnonzero(changed.any(axis=1)), np.flatnonzero(changed.any(axis=0))
+    if rows.size == 0:
+        return None, None
+    return (int(rows[0]), int(rows[-1])), (int(cols[0]), int(cols[-1]))
 
 
 def _clearance(grid: np.ndarray, k: int) -> np.ndarray:

@@ -117,7 +117,20 @@ def box_depth(obs: Observation, box) -> float | None:
     iy0, iy1 = int(y0 + 0.3 * (y1 - y0)), int(math.ceil(y1 - 0.3 * (y1 - y0)))
     patch = obs.depth_m[max(iy0, 0):max(iy1, iy0 + 1), max(ix0, 0):max(ix1, ix0 + 1)]
     finite = patch[np.isfinite(patch)]
-    return float(np.percentile(finite, 25)) if finite.size else None
+    return _lower_quartile(finite) if finite.size else None
+
+
+def _lower_quartile(a: np.ndarray) -> float:
+    """``np.percentile(a, 25)`` (linear interpolation) to the bit, by partitioning instead of
+    sorting: a tenth of its cost on a box's depth pixels (called for every detection)."""
+    idx = 0.25 * (a.size - 1)
+    lo = int(idx)
+    hi = min(lo + 1, a.size - 1)
+    part = np.partition(a, (lo, hi)) if hi != lo else np.partition(a, lo)
+    t = idx - lo
+    x, y = part[lo], part[hi]
+    diff = y - x  # in the array's dtype, as numpy's interpolation
+    return float(x + diff * t) if t < 0.5 else float(y - diff * (1 - t))
 
 
 class Tracker:
@@ -239,6 +252,10 @@ class Tracker:
 
     def _distance(self, c: Candidate, s: Sighting) -> float:
         if s.point is not None:
+            if s.method == "depth" and c.method == "depth" and s.detection.label in SMALL_MERGE_M:
+                # small objects stand one above another (bottles on a shelf's rows): with depth
+                # both points are 3-D, and only the 3-D distance tells them apart
+                return math.dist(c.position, s.point)
             return math.hypot(c.position[0] - s.point[0], c.position[2] - s.point[2])
         # no point: distance of the candidate from the sighting's bearing ray
         px, pz = c.position[0] - s.pose.x_m, c.position[2] - s.pose.z_m

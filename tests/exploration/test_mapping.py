@@ -69,13 +69,14 @@ def test_the_cached_clearance_cost_equals_a_fresh_one():
     from exploreai.exploration.mapping import UNKNOWN, _clearance
 
     rng = np.random.default_rng(0)
-    m = LocalMap((0.0, 0.0), size_m=30)
-    k = max(1, math.ceil(m.body_radius_m / m.res_m))
-    for _ in range(40):
-        r, c = rng.integers(0, m.n, 2)
-        h, w = rng.integers(1, 30, 2)
-        m.grid[r:r + h, c:c + w] = rng.choice([BLOCKED, FREE, UNKNOWN])
-        assert np.array_equal(m.clearance_cost(), _clearance(m.grid, k))
+    for size_m in (30, 32):  # 300 cells (compared cell by cell), 320 (8 cells at a time)
+        m = LocalMap((0.0, 0.0), size_m=size_m)
+        k = max(1, math.ceil(m.body_radius_m / m.res_m))
+        for _ in range(40):
+            r, c = rng.integers(0, m.n, 2)
+            h, w = rng.integers(1, 30, 2)
+            m.grid[r:r + h, c:c + w] = rng.choice([BLOCKED, FREE, UNKNOWN])
+            assert np.array_equal(m.clearance_cost(), _clearance(m.grid, k))
 
 
 def test_approach_goals_with_a_view_of_the_target_come_before_those_behind_a_wall():

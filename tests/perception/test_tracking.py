@@ -113,3 +113,34 @@ def test_the_nearest_depth_sightings_place_a_candidate():
     Tracker()._estimate(c)
     assert c.method == "depth"
     assert (c.position[0], c.position[2]) == pytest.approx((0.0, 5.25), abs=1e-6)
+
+
+def test_bottles_one_above_another_stay_apart():
+    # bar's shelf_1 holds two rows of three bottles, 0.6 m apart in height at the same x, z: with
+    # depth the tracker tells them apart in 3-D (it had merged each column into one candidate)
+    app = make("world:bar", depth=True)
+    oracle = oracle_for(app)
+    detector = OracleDetector(oracle)
+    tracker = Tracker()
+    app.reset()
+    # first close and level (only the upper row in view), then from further back (both rows)
+    for x, z, pitch in ((2.2, 8.9, 0.0), (2.2, 7.9, -12.0), (2.0, 7.4, -12.0), (2.5, 7.6, -12.0)):
+        pose = Pose(x, 1.6, z, 0.0, pitch)
+        res = app._renderer.render(pose, depth=True)  # frames from chosen poses, as an app would show them
+        obs = Observation(rgb=res.rgb, pose=pose, hfov_deg=app.hfov_deg, depth_m=res.depth_m)
+        tracker.update(obs, [d for d in detector.detect(obs) if d.label == "bottle"])
+    on_shelf = [c for c in tracker.candidates if 1.5 < c.position[0] < 2.9 and abs(c.position[2] - 9.69) < 0.4]
+    rows = sorted(round(c.position[1], 1) for c in on_shelf)
+    assert len(on_shelf) == 6, rows
+    assert rows[:3] == pytest.approx([0.7] * 3, abs=0.2) and rows[3:] == pytest.approx([1.3] * 3, abs=0.2)
+
+
+def test_the_lower_quartile_is_numpys_to_the_bit():
+    from exploreai.perception.tracking import _lower_quartile
+
+    rng = np.random.default_rng(1)
+    for _ in range(2000):
+        a = (rng.random(int(rng.integers(1, 300))) * 9).astype(np.float32)
+        if rng.random() < 0.3:
+            a = np.round(a, 1)  # ties, as on a flat wall
+        assert _lower_quartile(a) == float(np.percentile(a, 25))
