@@ -49,9 +49,10 @@ class ImageWriter:
                     try:
                         path.parent.mkdir(parents=True, exist_ok=True)
                         if not cv2.imwrite(str(path), bgr):
-                            self._error = f"{path}: could not write the image"
+                            self._error = f"{path}: could not write the image (nor any queued after it)"
                     except Exception as exc:  # surfaced by flush
-                        self._error = f"{path}: could not write the image ({type(exc).__name__}: {exc})"
+                        self._error = (f"{path}: could not write the image ({type(exc).__name__}: {exc}; "
+                                       "nor any queued after it)")
             finally:
                 self._queue.task_done()
 
@@ -69,9 +70,9 @@ class ImageWriter:
         return Path(path)
 
     def _raise(self) -> None:
+        # the first failure stays: the images queued after it were not written either
         if self._error is not None:
-            message, self._error = self._error, None
-            raise ExploreAIError(message)
+            raise ExploreAIError(self._error)
 
     def flush(self) -> None:
         if self._thread is not None:

@@ -54,6 +54,9 @@ def test_image_writer_writes_in_the_background_and_names_a_failed_file(tmp_path)
     (tmp_path / "file").write_text("not a folder")
     images = ImageWriter()
     images.write(tmp_path / "file" / "x.png", rgb)
-    with pytest.raises(ExploreAIError, match="file/x.png"):
+    images.write(tmp_path / "y.png", rgb)  # queued after the failure: not written either
+    with pytest.raises(ExploreAIError, match="file/x.png.*nor any queued after it"):
         images.flush()
-    images.close()
+    with pytest.raises(ExploreAIError, match="file/x.png"):  # the failure stays reported
+        images.close()
+    assert not (tmp_path / "y.png").exists()

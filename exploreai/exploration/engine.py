@@ -78,8 +78,10 @@ class _Writer:
         self.run.checkpoint(kb)
 
     def close(self) -> None:
-        self.images.close()
-        self.run.close()
+        try:
+            self.images.close()
+        finally:
+            self.run.close()
 
 
 class Explorer:
@@ -135,6 +137,22 @@ class Explorer:
 
     # ---------------------------------------------------------------- the loop
     def steps(self) -> Iterator[Event]:
+        """The run, one event per decision; the run folder is complete when ``done`` is yielded.
+
+        A run that ends otherwise (an app error, an interrupt, a caller that stops iterating)
+        still waits for the images and metrics already queued for its folder."""
+        self._writer = None
+        try:
+            yield from self._steps()
+        except BaseException as exc:
+            if self._writer is not None:
+                try:
+                    self._writer.close()
+                except Exception as close_exc:  # keep the first error; say what else failed
+                    exc.add_note(f"closing the run folder also failed: {close_exc}")
+            raise
+
+    def _steps(self) -> Iterator[Event]:
         cfg = self.config
         self._t0 = time.perf_counter()
         self._det_ids: dict[tuple, tuple[str, str]] = {}
@@ -151,7 +169,7 @@ class Explorer:
             task.categories, cfg.grouped and task.grouped, self.brain.name, detector=getattr(self.detector, "name", ""),
             score_weights=cfg.weights.as_tuple(), max_scan_cycles=cfg.max_scan_cycles, step_budget=cfg.step_budget,
             seed=cfg.seed, started_at=time.strftime("%Y-%m-%dT%H:%M:%S"), risk_notes=task.risk_notes))
-        writer = _Writer(self.out) if self.out is not None else None
+        writer = self._writer = _Writer(self.out) if self.out is not None else None
         self._images = writer.images if writer is not None else None
         driver = self.driver = Driver.start(self.app, seed=cfg.seed, max_steps=cfg.step_budget)
         if cfg.max_wall_s is not None:

@@ -170,6 +170,8 @@ class LocalMap:
         cost = self.clearance_cost()
         sr, sc = self.cell(*start)
         gr, gc = self.cell(*goal)
+        if not self._inside(sr, sc):
+            return None  # the start is off the map: no way is known from there
         # the body is where it is: let it leave a zone it is already inside (at a price), wide
         # enough to get out of a corner the orbit squeezed into (behind a sofa, beside a bed).
         # A* gets this escape zone, simplifying does not: it is written into the cached cost and
@@ -177,14 +179,14 @@ class LocalMap:
         k = int(math.ceil((3 * self.body_radius_m + 0.1) / self.res_m))
         window = (slice(max(sr - k, 0), sr + k + 1), slice(max(sc - k, 0), sc + k + 1))
         saved = cost[window].copy()
-        near = cost[window]
-        near[~np.isfinite(near) & (self.grid[window] != BLOCKED)] = 8.0
-        cost[sr, sc] = min(cost[sr, sc], 1.0)
         reach_m = max(goal_radius_m - 0.75 * self.res_m, 0.75 * self.res_m)  # a cell centre safely inside
         if self._search is None:  # the search's per-cell tables, kept between plans (reset as used)
             self._search = (np.full(self.n * self.n, np.inf), np.full(self.n * self.n, -1, np.int64),
                             np.empty(self.n * self.n, np.int64))
         try:
+            near = cost[window]
+            near[~np.isfinite(near) & (self.grid[window] != BLOCKED)] = 8.0
+            cost[sr, sc] = min(cost[sr, sc], 1.0)
             flat = _astar_kernel()(cost, sr, sc, gr, gc, (goal[0] - self.x0) / self.res_m,
                                    (goal[1] - self.z0) / self.res_m, reach_m / self.res_m, max_expansions,
                                    *self._search)

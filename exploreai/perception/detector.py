@@ -146,6 +146,8 @@ class TimedDetector:
         self.calls = 0
 
     def __getattr__(self, name: str):  # name, classes, ... of the wrapped detector
+        if name == "detector":  # not set yet (a copy, an unpickling): no recursion
+            raise AttributeError(name)
         import time
 
         t0 = time.perf_counter()  # ``classes`` loads the model on first use: that is detector time too

@@ -92,3 +92,13 @@ def test_approach_goals_with_a_view_of_the_target_come_before_those_behind_a_wal
     goals = approach_goals(m, target, 1.2, (3.0, 0.0), body_m=0.2)
     assert goals[0][0] < 1.0 and not m.sight_blocked(goals[0], target, 0.2)
     assert approach_goals(m, target, 1.2, (3.0, 0.0))[0][0] > 1.0  # without body_m: the old order
+
+
+def test_a_plan_from_off_the_map_finds_no_way_and_leaves_the_cost_alone():
+    import numpy as np
+
+    m = LocalMap((0.0, 0.0), size_m=20)
+    before = m.clearance_cost().copy()
+    assert m.plan((15.0, 0.0), (1.0, 1.0)) is None and m.plan((0.0, -10.5), (1.0, 1.0)) is None
+    assert np.array_equal(m.clearance_cost(), before)
+    assert m.plan((0.0, 0.0), (1.0, 1.0)) is not None

@@ -98,3 +98,38 @@ def test_a_spent_step_budget_is_its_own_failure_and_the_run_still_loads(tmp_path
     assert "budget_exhausted" in kinds
     recoveries = result.ekb.preset("recoveries")
     assert (recoveries["reason"].str.contains("budget exhausted")).all() and len(recoveries) >= 1
+
+
+def test_a_run_that_fails_midway_still_closes_its_folder(tmp_path):
+    # an app error ends the run: the images and metrics already queued for the folder are written
+    # and their threads end, so the folder loads up to its last checkpoint
+    import threading
+
+    from exploreai.app import make
+    from exploreai.app.wrappers import Wrapper
+    from exploreai.errors import AppError
+
+    class Crashes(Wrapper):
+        def __init__(self, app, after):
+            super().__init__(app)
+            self.after, self.n = after, 0
+
+        def act(self, action):
+            self.n += 1
+            if self.n > self.after:
+                raise AppError("the app went away")
+            return self.app.act(action)
+
+    from exploreai.evaluation.oracle_detector import OracleDetector
+    from exploreai.oracle import oracle_for
+
+    world = make("world:living-room", width=192, height=108, depth=True)
+    with pytest.raises(AppError, match="went away"):
+        explore(Crashes(world, after=150), out=tmp_path / "run", detector=OracleDetector(oracle_for(world)),
+                max_scan_cycles=2, video=False)
+    assert not [t for t in threading.enumerate() if t.name in ("exploreai-png", "exploreai-metrics")]
+    ekb = exploreai.load(tmp_path / "run")
+    assert len(ekb.metrics("coverage")) >= 0 and (tmp_path / "run" / "scans").is_dir()
+    for path in ekb.query("PREFIX ekb: <urn:exploreai:ekb:> SELECT ?p WHERE { ?f ekb:path ?p }")["p"]:
+        if str(path).endswith(".png"):
+            assert (tmp_path / "run" / str(path)).exists(), path
