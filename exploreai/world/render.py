@@ -67,6 +67,7 @@ class Renderer:
         self.backend = backend
         self._scene = None
         self._normals: np.ndarray | None = None
+        self._last_basis: tuple | None = None
         self._cols: np.ndarray | None = None
         self._lut: np.ndarray | None = None
 
@@ -97,10 +98,16 @@ class Renderer:
             self._rays = np.empty((self.height, self.width, 6), np.float32)
         return self._scene
 
+    def _basis(self, pose: Pose) -> np.ndarray:
+        """:func:`camera_basis` of ``pose``, kept for the frame (the hits and the shading both use it)."""
+        if self._last_basis is None or self._last_basis[0] != pose:
+            self._last_basis = (pose, camera_basis(pose))
+        return self._last_basis[1]
+
     def _ray_parts(self, pose: Pose) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Pixel (i, j)'s ray: origin, direction ``row_part[i] + col_part[j]`` (forward part 1)."""
         self._buffers()
-        right, up, fwd = camera_basis(pose)
+        right, up, fwd = self._basis(pose)
         row_part = (self._rows[:, None] * up + fwd).astype(np.float32)  # (H, 3)
         col_part = (self._cols[:, None] * right).astype(np.float32)  # (W, 3)
         return np.float32([pose.x_m, pose.y_m, pose.z_m]), row_part, col_part
@@ -131,7 +138,7 @@ class Renderer:
         g = self.geometry
         t_hit = np.empty((self.height, self.width), np.float32)
         prim = np.empty((self.height, self.width), np.uint32)
-        rasterise(g.vertices, self._tri64, self._normals, camera_basis(pose),
+        rasterise(g.vertices, self._tri64, self._normals, self._basis(pose),
                   np.float32([pose.x_m, pose.y_m, pose.z_m]), self.width, self.height, self.hfov_deg, t_hit, prim)
         return t_hit, prim
 
