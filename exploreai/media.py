@@ -16,10 +16,17 @@ def write_png(path: str | Path, rgb: np.ndarray) -> Path:
     import cv2
 
     path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    if not cv2.imwrite(str(path), cv2.cvtColor(rgb, cv2.COLOR_RGB2BGR)):
+    if not _write_bgr(path, cv2.cvtColor(rgb, cv2.COLOR_RGB2BGR)):
         raise ExploreAIError(f"{path}: could not write the image")
     return path
+
+
+def _write_bgr(path: Path, bgr: np.ndarray) -> bool:
+    """Write a BGR image (its folder made first); False when opencv could not."""
+    import cv2
+
+    path.parent.mkdir(parents=True, exist_ok=True)
+    return bool(cv2.imwrite(str(path), bgr))
 
 
 class ImageWriter:
@@ -37,8 +44,6 @@ class ImageWriter:
         self.images = 0
 
     def _work(self) -> None:
-        import cv2
-
         while True:
             item = self._queue.get()
             try:
@@ -47,8 +52,7 @@ class ImageWriter:
                 path, bgr = item
                 if self._error is None:
                     try:
-                        path.parent.mkdir(parents=True, exist_ok=True)
-                        if not cv2.imwrite(str(path), bgr):
+                        if not _write_bgr(path, bgr):
                             self._error = f"{path}: could not write the image (nor any queued after it)"
                     except Exception as exc:  # surfaced by flush
                         self._error = (f"{path}: could not write the image ({type(exc).__name__}: {exc}; "

@@ -16,7 +16,6 @@ from oxrdflib._converter import from_ox, to_ox
 from rdflib import RDF, XSD, Graph, Literal, URIRef
 
 from .oxterms import OxTerms
-
 from .records import (CoveragePoint, ModelCall, ObjectTrace, Recovery, RunInfo, Scan, Skip, View)
 from .vocab import EKB, PREFIXES, run_iri, thing_iri
 

@@ -106,8 +106,8 @@ class Explorer:
             crop_path, frame_path = f"views/{trace_id}_{side}.jpg", f"views/{trace_id}_{side}_frame.jpg"
             if self.out is not None:
                 if det is not None:
-                    self._images.write(self.out / crop_path.replace(".jpg", ".png"), crop(obs.rgb, det.box))
-                self._images.write(self.out / frame_path.replace(".jpg", ".png"), obs.rgb)
+                    self._writer.images.write(self.out / crop_path.replace(".jpg", ".png"), crop(obs.rgb, det.box))
+                self._writer.images.write(self.out / frame_path.replace(".jpg", ".png"), obs.rgb)
                 crop_path, frame_path = crop_path.replace(".jpg", ".png"), frame_path.replace(".jpg", ".png")
             self._orbit_frames.append((side, obs, det, frame_path))
             return (crop_path if det else ""), frame_path, sig
@@ -127,7 +127,7 @@ class Explorer:
             tracker.update(obs, found)
             path = f"scans/{fid}.png"
             if self.out is not None:
-                self._images.write(self.out / path, obs.rgb)
+                self._writer.images.write(self.out / path, obs.rgb)
             p = obs.pose
             frames.append(FrameRec(fid, path, p.x_m, p.y_m, p.z_m, p.yaw_deg, p.pitch_deg, driver.steps,
                                    time.perf_counter() - self._t0))
@@ -170,7 +170,6 @@ class Explorer:
             score_weights=cfg.weights.as_tuple(), max_scan_cycles=cfg.max_scan_cycles, step_budget=cfg.step_budget,
             seed=cfg.seed, started_at=time.strftime("%Y-%m-%dT%H:%M:%S"), risk_notes=task.risk_notes))
         writer = self._writer = _Writer(self.out) if self.out is not None else None
-        self._images = writer.images if writer is not None else None
         driver = self.driver = Driver.start(self.app, seed=cfg.seed, max_steps=cfg.step_budget)
         if cfg.max_wall_s is not None:
             driver.deadline_s = self._t0 + cfg.max_wall_s
@@ -452,7 +451,7 @@ class Explorer:
             if path is None:
                 path = f"scans/{fid}.png"
                 if self.out is not None:
-                    self._images.write(self.out / path, obs.rgb)
+                    self._writer.images.write(self.out / path, obs.rgb)
             if k < squarely:
                 for i, d in enumerate(members_here):
                     self._det_ids[(tracker.frames, d.label, d.box)] = (f"{fid}d{i}", f"g{cycle}")
