@@ -3,10 +3,10 @@
 from .ablation import Ablated, ablate
 from .protocol import HOOKS, Brain
 from .rules import RulesBrain
-from .types import (CandidateInfo, CapturePolicy, RankContext, Ranked, ScoreWeights, Task, TraceReview,
-                    VerifyDecision)
+from .types import (CandidateInfo, CapturePolicy, OrbitDecision, RankContext, Ranked, ScoreWeights, Task,
+                    TraceReview, VerifyDecision)
 
-__all__ = ["Ablated", "Brain", "CandidateInfo", "CapturePolicy", "HOOKS", "RankContext", "Ranked", "RulesBrain",
+__all__ = ["Ablated", "Brain", "CandidateInfo", "CapturePolicy", "HOOKS", "OrbitDecision", "RankContext", "Ranked", "RulesBrain",
            "ScoreWeights", "Task", "TraceReview", "VerifyDecision", "ablate", "BRAINS", "make_brain"]
 
 BRAINS = {"rules": RulesBrain}

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from ..errors import ExploreAIError
 from .protocol import HOOKS, Brain
-from .types import CandidateInfo, CapturePolicy, RankContext, Ranked, Task, TraceReview, VerifyDecision
+from .types import CandidateInfo, CapturePolicy, OrbitDecision, RankContext, Ranked, Task, TraceReview, VerifyDecision
 
 __all__ = ["Ablated", "ablate"]
 
@@ -42,6 +42,13 @@ class Ablated:
         if self.hook != "multiview":
             return self.brain.capture_policy(label, reachable)
         return CapturePolicy(ANGLES, 4, "fixed four-view orbit (no reachability reasoning)")
+
+    def when_blocked(self, label: str, captured: tuple[str, ...], missing: tuple[str, ...],
+                     within_reach: tuple[str, ...], first_way: bool) -> OrbitDecision:
+        if self.hook != "multiview":
+            return self.brain.when_blocked(label, captured, missing, within_reach, first_way)
+        # the paper's fallback: a fixed orbit one way round, its views at the four fixed bearings
+        return OrbitDecision((), False, "fixed four-view orbit: blocked, no reachability reasoning")
 
     def record(self, label: str, evidence: dict) -> str:
         return "" if self.hook == "recording" else self.brain.record(label, evidence)

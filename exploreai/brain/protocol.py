@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from typing import Protocol, runtime_checkable
 
-from .types import CandidateInfo, CapturePolicy, RankContext, Ranked, Task, TraceReview, VerifyDecision
+from .types import CandidateInfo, CapturePolicy, OrbitDecision, RankContext, Ranked, Task, TraceReview, VerifyDecision
 
 __all__ = ["Brain", "HOOKS"]
 
@@ -25,6 +25,13 @@ class Brain(Protocol):
 
     def capture_policy(self, label: str, reachable: dict[str, bool]) -> CapturePolicy:
         """Which views count as sufficient evidence, given which orbit sides could be reached."""
+        ...
+
+    def when_blocked(self, label: str, captured: tuple[str, ...], missing: tuple[str, ...],
+                     within_reach: tuple[str, ...], first_way: bool) -> OrbitDecision:
+        """Capture policy mid-orbit, where the way round is blocked: which of the missing sides
+        ``within_reach`` (within 40° of where the orbit stopped) to capture from here at an angle,
+        and, on the ``first_way`` round, whether to go back and try the other way round."""
         ...
 
     def record(self, label: str, evidence: dict) -> str:

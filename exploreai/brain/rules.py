@@ -4,8 +4,8 @@ from __future__ import annotations
 
 import re
 
-from .types import (CandidateInfo, CapturePolicy, RankContext, Ranked, ScoreWeights, Task, TraceReview,
-                    VerifyDecision)
+from .types import (CandidateInfo, CapturePolicy, OrbitDecision, RankContext, Ranked, ScoreWeights, Task,
+                    TraceReview, VerifyDecision)
 
 __all__ = ["RulesBrain", "SYNONYMS", "GROUPS", "COMPLETE_GROUPS", "score_terms"]
 
@@ -152,6 +152,22 @@ class RulesBrain:
             return CapturePolicy(expected, 2, f"only {side} reached on the orbit: 2 views required, "
                                               f"{' or '.join(a for a in expected if a != side)} still to capture")
         return CapturePolicy(sides, 2, f"wall-adjacent: {', '.join(blocked)} not reachable, 2 views suffice")
+
+    def when_blocked(self, label: str, captured: tuple[str, ...], missing: tuple[str, ...],
+                     within_reach: tuple[str, ...], first_way: bool) -> OrbitDecision:
+        # a side seen from up to 40° off its bearing is still that side (along a wall, the way a
+        # tester photographs a shelf's end); the other way round may reach what stays out of
+        # reach, or a side taken at an angle from its own bearing, so go back and try it while
+        # this is the first way round
+        rest = tuple(s for s in missing if s not in within_reach)
+        parts = [f"blocked with {', '.join(missing)} missing"]
+        if within_reach:
+            parts.append(f"{', '.join(within_reach)} captured at an angle from here")
+        if first_way:
+            parts.append(f"trying the other way round for {', '.join(missing)}")
+        elif rest:
+            parts.append(f"{', '.join(rest)} not reached either way round")
+        return OrbitDecision(within_reach, first_way, "; ".join(parts))
 
     # evidence recording --------------------------------------------------------------------
     def record(self, label: str, evidence: dict) -> str:

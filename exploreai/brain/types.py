@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
-__all__ = ["Task", "CandidateInfo", "RankContext", "Ranked", "CapturePolicy", "TraceReview", "VerifyDecision",
+__all__ = ["Task", "CandidateInfo", "RankContext", "Ranked", "CapturePolicy", "OrbitDecision", "TraceReview", "VerifyDecision",
            "ScoreWeights"]
 
 
@@ -74,6 +74,17 @@ class Ranked:
 class CapturePolicy:
     angles: tuple[str, ...]  # the views to capture
     required: int  # 4 free-standing, 2 wall-adjacent
+    reason: str
+
+
+@dataclass(frozen=True)
+class OrbitDecision:
+    """The capture policy where the orbit's way round is blocked (the paper: the LLM "marks which
+    view is missing when a path is blocked, and decides whether an alternate orbit direction
+    should be attempted")."""
+
+    at_angle: tuple[str, ...]  # sides to capture from where the orbit stopped, seen at an angle (along a wall)
+    other_way: bool  # go back and try the other way round for the sides still missing
     reason: str
 
 

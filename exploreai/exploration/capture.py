@@ -21,6 +21,7 @@ from typing import Callable
 import numpy as np
 
 from ..app import Action, Observation
+from ..brain.types import OrbitDecision
 from ..ekb.records import View, Waypoint
 from ..perception import Detection, Detector
 from ..perception.tracking import pixel_ray
@@ -31,6 +32,14 @@ __all__ = ["Target", "CaptureResult", "centre_on", "cross_rays", "face_bearing",
 
 SIDES = {"front": 0.0, "right": 90.0, "back": 180.0, "left": 270.0}
 ViewSink = Callable[[str, Observation, Detection | None], tuple[str, str, tuple[float, ...]]]
+#: the capture policy where the way round is blocked: (captured, missing, within reach, first way
+#: round) -> which sides to capture here at an angle, whether to try the other way round, why
+WhenBlocked = Callable[[tuple[str, ...], tuple[str, ...], tuple[str, ...], bool], OrbitDecision]
+
+
+def capture_at_angle_and_turn_back(captured, missing, within_reach, first_way) -> OrbitDecision:
+    """The default where no capture policy is given: what the rules brain decides."""
+    return OrbitDecision(tuple(within_reach), first_way, "blocked")
 
 
 @dataclass(frozen=True)
@@ -50,6 +59,7 @@ class CaptureResult:
     blocked_steps: int = 0
     axis_deg: float = 0.0  # the front's bearing from the target (squared up to its face)
     frames: list[tuple[Observation, list[Detection]]] = field(default_factory=list)  # every position's frame
+    decisions: list[str] = field(default_factory=list)  # the capture policy's reasons where the way was blocked
 
 
 def _match(dets: list[Detection], label: str, obs: Observation, target: "Target | None" = None) -> Detection | None:
@@ -253,8 +263,13 @@ def square_axis(points: np.ndarray, bin_m: float = 0.04, sight_deg: float | None
 
 def orbit_capture(driver: Driver, detector: Detector, target: Target, sink: ViewSink,
                   wanted: tuple[str, ...] = tuple(SIDES), steps: int = 36, radius_m: float | None = None,
-                  align: bool = True) -> CaptureResult:
+                  align: bool = True, when_blocked: WhenBlocked = capture_at_angle_and_turn_back) -> CaptureResult:
     """Orbit the target and capture the ``wanted`` sides; see the module docstring.
+
+    Where the way round stays blocked, ``when_blocked`` (the brain's capture policy) decides
+    which missing sides within 40° of where the orbit stopped are captured from there at an angle,
+    and whether to go back and try the other way round; each decision's reason is kept in
+    ``result.decisions``.
 
     The sides lie at the squared-up bearings (the face normal nearest the start, then quarter
     turns), and the orbit's 10° positions fall on them even where the walk to square up was
@@ -319,9 +334,10 @@ def orbit_capture(driver: Driver, detector: Detector, target: Target, sink: View
     def open_sides() -> list[str]:
         return [s for s in wanted if s not in done or s in oblique]
 
+    turn_back = True
     for direction in (1.0, -1.0):  # clockwise first, then the other way round for what was missed
         missing = open_sides()
-        if not missing:
+        if not missing or not turn_back:
             break
         if direction < 0:  # back to the start of the orbit the way it came, then the other way round
             driver.retrace([(w.x_m, w.z_m) for w in reversed(driver.waypoints[first_wp:])] + [start], phase="orbit")
@@ -344,15 +360,19 @@ def orbit_capture(driver: Driver, detector: Detector, target: Target, sink: View
                         break
                 else:
                     # this way round is blocked: a side within 40° of where we stand is still seen
-                    # from that side (at an angle, as along a wall), so capture it here; the
-                    # other way round may still reach its own bearing, and then takes it there
-                    for s, offset in SIDES.items():
-                        off = abs(angle_diff(last, (axis + offset) % 360))
-                        if s in wanted and s not in done and off <= 40.0:
-                            result.reached[s] = True
-                            capture_here(s)
-                            if off > 5.0:
-                                oblique.add(s)
+                    # from that side (at an angle, as along a wall), so the policy may capture it
+                    # here; the other way round may still reach its own bearing, and then takes it there
+                    offs = {s: abs(angle_diff(last, (axis + offset) % 360)) for s, offset in SIDES.items()}
+                    reach = tuple(s for s in SIDES if s in wanted and s not in done and offs[s] <= 40.0)
+                    decision = when_blocked(tuple(s for s in SIDES if s in done and s not in oblique),
+                                            tuple(open_sides()), reach, direction > 0)
+                    result.decisions.append(decision.reason)
+                    turn_back = decision.other_way
+                    for s in (s for s in reach if s in decision.at_angle):
+                        result.reached[s] = True
+                        capture_here(s)
+                        if offs[s] > 5.0:
+                            oblique.add(s)
                     break
             last = theta
             look()
@@ -363,6 +383,7 @@ def orbit_capture(driver: Driver, detector: Detector, target: Target, sink: View
             if not open_sides():
                 break
     _fill_from_frames(result, target.label, centre.target, wanted, sink, float(driver.steps))
+    _label_by_heading(result)
     for side in SIDES:
         result.reached.setdefault(side, False)
     result.waypoints = driver.waypoints[first_wp:]
@@ -395,6 +416,25 @@ def _fill_from_frames(result: CaptureResult, label: str, target: Target, wanted,
         view = View(side, obs.pose.yaw_deg, step, True, det.confidence, crop_path, frame_path, signature)
         result.views = [v for v in result.views if v.angle != side] + [view]
         result.reached[side] = True
+
+
+#: how far a view's camera heading may turn from its side's (looking at the target from that side)
+#: and still show that side: the nearest of four sides, as the views are scored
+SIDE_HEADING_DEG = 45.0
+
+
+def _label_by_heading(result: CaptureResult) -> None:
+    """Give each view the side its camera heading shows. Centring on the box turns the camera
+    towards the object as seen, not towards the orbit's centre: where the estimate was off, or a
+    capture at an angle was steep, a view taken for ``back`` may show the object's left. A tester
+    checks each photo against where it was taken; a side whose only view shows another side is
+    left missing, for self-verification."""
+    for i, v in enumerate(result.views):
+        rel = angle_diff(result.axis_deg, (v.yaw_deg + 180.0) % 360)  # where the camera stood, from the front
+        if abs(angle_diff(SIDES[v.angle], rel)) <= SIDE_HEADING_DEG:
+            continue
+        shown = min(SIDES, key=lambda a: abs(angle_diff(SIDES[a], rel)))
+        result.views[i] = replace(v, angle=shown)
 
 
 def cross_rays(rays: list[tuple[np.ndarray, np.ndarray]]) -> tuple[float, float] | None:

@@ -319,8 +319,13 @@ class Explorer:
     def _document(self, driver: Driver, cand: Candidate, chosen, scans: list[Scan], cycle: int) -> ObjectTrace:
         cfg = self.config
         width = max(cand.width_m, 0.3)
-        target = Target(cand.label, cand.position[0], cand.position[2], width,
-                        HEIGHT_PRIOR_M.get(cand.label, 0.8) / 2 + (cand.position[1] if cand.method == "depth" else 0))
+        aim = HEIGHT_PRIOR_M.get(cand.label, 0.8) / 2 + (cand.position[1] if cand.method == "depth" else 0)
+        if cand.method == "depth" and self._is_anchor(cand.label) and \
+                HEIGHT_PRIOR_M.get(cand.label, 0.8) > driver.pose.y_m:
+            # a group anchor taller than the eye (a shelf) holds members at every height: aim at
+            # its visible centre, not above it, so the orbit's frames show every row of bottles
+            aim = cand.position[1]
+        target = Target(cand.label, cand.position[0], cand.position[2], width, aim)
         first_wp = len(driver.waypoints)
         radius = self._approach_radius(driver, target)
         # from the side it was seen from (the sighting nearest where we stand): the near side of
@@ -330,6 +335,7 @@ class Explorer:
         failures: list[Failure] = []
         views: list[View] = []
         reached = {s: False for s in SIDES}
+        orbit_notes: list[str] = []
         if outcome == "reached":
             det = centre_on(driver, self.detector, target, phase="near")
             if det is None:
@@ -339,8 +345,19 @@ class Explorer:
             if det is None:
                 failures.append(Failure("target_lost", "no detection of the target after the approach", driver.steps))
             else:
-                result = orbit_capture(driver, self.detector, target, self._sink(cand.id), steps=cfg.orbit_steps)
-                views, reached = result.views, result.reached
+                result = orbit_capture(driver, self.detector, target, self._sink(cand.id), steps=cfg.orbit_steps,
+                                       when_blocked=self._when_blocked(cand.label))
+                views, reached, orbit_notes = result.views, dict(result.reached), list(result.decisions)
+                # a side the orbit could not reach is out of reach only where the map shows a wall
+                # beside it; hemmed in by furniture (a table's chairs), it is reachable from
+                # further back, so it stays expected and self-verification goes there
+                open_sides = [s for s in SIDES if not reached[s] and not driver.map.wall_beside(
+                    (target.x_m, target.z_m), width / 2, (result.axis_deg + SIDES[s]) % 360)]
+                for s in open_sides:
+                    reached[s] = True
+                if open_sides:
+                    orbit_notes.append(f"{', '.join(open_sides)} not reached on the orbit but no wall beside "
+                                       f"{'it' if len(open_sides) == 1 else 'them'}: expected")
                 if self._is_anchor(cand.label):
                     self._orbit_steps, self._orbit_axis = result.frames, result.axis_deg
                 # reverse the orbit path before returning
@@ -371,8 +388,15 @@ class Explorer:
                                                                                      chosen.terms),
             path=NavigationPath(wps, outcome if outcome != "reached" or views else "failed",
                                 returned=outcome == "reached"),
-            views=tuple(views), expected=ExpectedViews(policy.angles, policy.required, policy.reason),
+            views=tuple(views), expected=ExpectedViews(policy.angles, policy.required,
+                                                       "; ".join([policy.reason, *orbit_notes])),
             failures=tuple(failures), rationale=rationale)
+
+    def _when_blocked(self, label: str):
+        """The capture policy hook where an orbit's way round is blocked, for ``label``."""
+        def decide(captured, missing, within_reach, first_way):
+            return self.brain.when_blocked(label, captured, missing, within_reach, first_way)
+        return decide
 
     def _approach_radius(self, driver: Driver, target: Target) -> float:
         """The approach margin beyond the target's half width, or far enough back for its typical
@@ -581,7 +605,12 @@ class Explorer:
             bearing = (front_bearing + SIDES[side]) % 360
             towards = (target.x_m + 3 * r * math.sin(math.radians(bearing)),
                        target.z_m + 3 * r * math.cos(math.radians(bearing)))
-            outcome, _ = self._approach(driver, target, r, towards=towards, within_deg=50.0)
+            # the orbit's circle may be hemmed in on that side (a table's chairs): from further
+            # back a tester looks past what stands in between
+            for radius in (r, 1.6 * r):
+                outcome, _ = self._approach(driver, target, radius, towards=towards, within_deg=50.0)
+                if outcome == "reached":
+                    break
             if outcome != "reached":
                 continue
             det = centre_on(driver, self.detector, target, phase="near")
@@ -607,7 +636,8 @@ class Explorer:
         outcome, _ = self._approach(driver, target, r, towards=towards)
         if outcome != "reached" or centre_on(driver, self.detector, target, phase="near") is None:
             return [], False
-        result = orbit_capture(driver, self.detector, target, self._sink(f"{tid}_r"), steps=self.config.orbit_steps)
+        result = orbit_capture(driver, self.detector, target, self._sink(f"{tid}_r"), steps=self.config.orbit_steps,
+                               when_blocked=self._when_blocked(trace.category))
         driver.retrace([(w.x_m, w.z_m) for w in reversed(result.waypoints)][1:], phase="return")
         added = [replace(v, recovered=True) for v in result.views if v.confirmed]
         policy = self.brain.capture_policy(trace.category, result.reached)

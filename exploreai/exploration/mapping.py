@@ -75,6 +75,30 @@ class LocalMap:
         rows, cols = self.cells_along(eye, end)
         return rows is not None and bool((self.grid[rows, cols] == BLOCKED).any())
 
+    def wall_beside(self, target: tuple[float, float], half_m: float, bearing_deg: float, reach_m: float = 0.8,
+                    flank_m: float = 0.5, share: float = 0.6) -> bool:
+        """True when the target's side at ``bearing_deg`` backs onto a wall: known obstacles fill
+        ``share`` of each flank (the strips just beyond the target's own width, ``flank_m`` wide,
+        from its centre out to ``reach_m`` beyond its half width). A wall runs on past both ends
+        of what stands against it; what hems a side in without walling it off (a table's chair, a
+        chair's table) is about as wide as the object or narrower, and leaves a flank open."""
+        b = math.radians(bearing_deg)
+        out, side = (math.sin(b), math.cos(b)), (math.cos(b), -math.sin(b))
+        depths = np.arange(0.1, half_m + reach_m, self.res_m / 2)
+        for sign in (1.0, -1.0):
+            lateral = np.arange(half_m, half_m + flank_m, self.res_m) * sign
+            hit = 0
+            for lat in lateral:
+                xs = target[0] + depths * out[0] + lat * side[0]
+                zs = target[1] + depths * out[1] + lat * side[1]
+                rows = ((zs - self.z0) / self.res_m).astype(np.int64)
+                cols = ((xs - self.x0) / self.res_m).astype(np.int64)
+                inside = (rows >= 0) & (cols >= 0) & (rows < self.n) & (cols < self.n)
+                hit += bool((~inside).any() or (self.grid[rows[inside], cols[inside]] == BLOCKED).any())
+            if hit < share * len(lateral):
+                return False
+        return True
+
     def known_clear(self, a: tuple[float, float], b: tuple[float, float]) -> bool:
         """The straight way from ``a`` to ``b`` runs over cells the body has walked, or seen free in
         depth with the body's clearance from every known obstacle."""

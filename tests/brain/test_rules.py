@@ -118,6 +118,13 @@ def test_verification_decisions(brain):
     assert not no_way.retry and "no way" in no_way.reason
 
 
+def test_a_blocked_orbit_captures_what_is_in_reach_and_turns_back_once(brain):
+    first = brain.when_blocked("shelf", ("front",), ("right", "back", "left"), ("right",), True)
+    assert first.at_angle == ("right",) and first.other_way and "other way round" in first.reason
+    second = brain.when_blocked("shelf", ("front", "right"), ("back", "left"), (), False)
+    assert second.at_angle == () and not second.other_way and "back, left not reached" in second.reason
+
+
 def test_ablations_switch_off_one_hook_each(brain):
     task = brain.interpret("inspect chairs", KNOWN)
     cands = [cand("far", "chair", 5.0, 6, 0.2), cand("near_car", "car", 1.0, 1, 0.01)]
@@ -125,6 +132,8 @@ def test_ablations_switch_off_one_hook_each(brain):
     assert brain.rank(cands, RankContext(task, 12))[0].candidate == "far"
     wall = {"front": True, "left": True, "back": False, "right": False}
     assert ablate(brain, "multiview").capture_policy("shelf", wall).required == 4
+    blind = ablate(brain, "multiview").when_blocked("shelf", ("front",), ("right", "back", "left"), ("right",), True)
+    assert blind.at_angle == () and not blind.other_way
     assert ablate(brain, "recording").record("chair", {"support": 3}) == ""
     assert not ablate(brain, "verification").verify(review()).retry
     assert ablate(brain, None) is brain

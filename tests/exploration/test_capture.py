@@ -208,3 +208,46 @@ def test_a_side_never_confirmed_takes_the_orbit_frame_nearest_its_bearing():
     assert "back" not in views  # no frame within 25° of the back
     assert saved == ["front"] and result.reached["front"]
 
+
+
+def test_a_view_is_labelled_with_the_side_its_camera_heading_shows():
+    from exploreai.ekb.records import View
+    from exploreai.exploration.capture import CaptureResult, _label_by_heading
+
+    result = CaptureResult(axis_deg=90.0)  # the front faces east: its camera looks west (heading 270)
+    result.views = [View("front", 290.0, 1.0, True, 0.9),  # 20° off: still the front
+                    View("right", 300.0, 2.0, True, 0.9),  # taken for the right, 60° off: shows the front
+                    View("back", 135.0, 3.0, True, 0.9)]  # taken for the back, 45° off: still the back
+    _label_by_heading(result)
+    assert [v.angle for v in result.views] == ["front", "front", "back"]
+    result = CaptureResult(axis_deg=0.0)
+    result.views = [View("back", 90.0, 1.0, True, 0.9)]  # looking east: stands west of it, on its left
+    _label_by_heading(result)
+    assert result.views[0].angle == "left"
+
+
+def test_the_capture_policy_decides_what_a_blocked_orbit_does():
+    from exploreai.brain import OrbitDecision
+
+    asked = []
+
+    def fixed(captured, missing, within_reach, first_way):  # the multiview ablation's fixed orbit
+        asked.append((captured, missing, within_reach, first_way))
+        return OrbitDecision((), False, "fixed")
+
+    def orbit(**kw):
+        with make("world:living-room", width=320, height=180) as app:
+            detector = OracleDetector(oracle_for(app))
+            driver = Driver.start(app)
+            assert driver.go_to(1.6, 1.3, within_m=0.25, phase="far") == "reached"
+            shelf = Target("shelf", 0.3, 1.6, width_m=1.0, height_m=1.0)
+            centre_on(driver, detector, shelf)
+            return orbit_capture(driver, detector, shelf, sink, **kw)
+
+    reasoned, blind = orbit(), orbit(when_blocked=fixed)
+    assert asked and asked[0][3] and blind.decisions == ["fixed"] * len(asked)
+    assert len(asked) == 1  # it did not turn back, so it was not blocked a second time
+    got = lambda r: {v.angle for v in r.views if v.confirmed}
+    # the bookcase stands against the west wall: the orbit is blocked both ways round; turning
+    # back (and capturing at an angle where blocked) gets a side the fixed orbit never reaches
+    assert got(blind) < got(reasoned) and len(got(reasoned)) >= 2

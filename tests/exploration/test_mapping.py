@@ -2,6 +2,7 @@
 
 import math
 
+import numpy as np
 import pytest
 
 from exploreai.app import Action, Pose, make
@@ -102,3 +103,28 @@ def test_a_plan_from_off_the_map_finds_no_way_and_leaves_the_cost_alone():
     assert m.plan((15.0, 0.0), (1.0, 1.0)) is None and m.plan((0.0, -10.5), (1.0, 1.0)) is None
     assert np.array_equal(m.clearance_cost(), before)
     assert m.plan((0.0, 0.0), (1.0, 1.0)) is not None
+
+
+def _block(grid, x0, x1, z0, z1):
+    for x in np.arange(x0, x1 + 1e-9, grid.res_m / 2):
+        for z in np.arange(z0, z1 + 1e-9, grid.res_m / 2):
+            r, c = grid.cell(x, z)
+            grid.grid[r, c] = BLOCKED
+
+
+def test_a_wall_beside_a_side_walls_it_off_but_a_chair_hemming_it_in_does_not():
+    grid = LocalMap((5.0, 5.0), size_m=20.0)
+    # a shelf 1 m wide at (5, 5.2) against a wall running east-west at z 5.45..5.55 (its north side)
+    _block(grid, 2.0, 8.0, 5.45, 5.55)
+    _block(grid, 4.5, 5.5, 5.05, 5.35)
+    assert grid.wall_beside((5.0, 5.2), 0.5, 0.0)  # north: the wall runs on past both its ends
+    assert not grid.wall_beside((5.0, 5.2), 0.5, 180.0)  # south: the open room
+    # a table 0.96 m wide at (2, 2) with a chair 0.5 m wide north of it: hemmed in, not walled off
+    _block(grid, 1.52, 2.48, 1.52, 2.48)
+    _block(grid, 1.75, 2.25, 2.55, 3.05)
+    assert not grid.wall_beside((2.0, 2.0), 0.48, 0.0)
+    # one flank closed (a table's corner against the wall) is not yet a wall: both must be
+    _block(grid, 2.5, 3.2, 2.55, 3.05)
+    assert not grid.wall_beside((2.0, 2.0), 0.48, 0.0)
+    _block(grid, 0.8, 1.5, 2.55, 3.05)
+    assert grid.wall_beside((2.0, 2.0), 0.48, 0.0)
