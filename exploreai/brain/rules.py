@@ -164,9 +164,10 @@ class RulesBrain:
         if within_reach:
             parts.append(f"{', '.join(within_reach)} captured at an angle from here")
         if first_way:
-            parts.append(f"trying the other way round for {', '.join(missing)}")
+            parts.append("trying the other way round" + (f" for {', '.join(rest)}" if rest else "")
+                         + (f"; {', '.join(within_reach)} again at their own bearing" if within_reach else ""))
         elif rest:
-            parts.append(f"{', '.join(rest)} not reached either way round")
+            parts.append(f"{', '.join(rest)} not reached at their own bearing either way round")
         return OrbitDecision(within_reach, first_way, "; ".join(parts))
 
     # evidence recording --------------------------------------------------------------------

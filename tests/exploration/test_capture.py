@@ -209,7 +209,6 @@ def test_a_side_never_confirmed_takes_the_orbit_frame_nearest_its_bearing():
     assert saved == ["front"] and result.reached["front"]
 
 
-
 def test_a_view_is_labelled_with_the_side_its_camera_heading_shows():
     from exploreai.ekb.records import View
     from exploreai.exploration.capture import CaptureResult, _label_by_heading
@@ -244,10 +243,19 @@ def test_the_capture_policy_decides_what_a_blocked_orbit_does():
             centre_on(driver, detector, shelf)
             return orbit_capture(driver, detector, shelf, sink, **kw)
 
-    reasoned, blind = orbit(), orbit(when_blocked=fixed)
-    assert asked and asked[0][3] and blind.decisions == ["fixed"] * len(asked)
-    assert len(asked) == 1  # it did not turn back, so it was not blocked a second time
+    from exploreai.brain import RulesBrain
+
+    rules = RulesBrain()
+    default = orbit()
+    reasoned = orbit(when_blocked=lambda *a: rules.when_blocked("shelf", *a))
+    blind = orbit(when_blocked=fixed)
+    # the rules brain decides what the orbit's default does (the engine passes the brain's hook)
+    assert [(v.angle, v.yaw_deg) for v in reasoned.views] == [(v.angle, v.yaw_deg) for v in default.views]
+    assert [(w.x_m, w.z_m) for w in reasoned.waypoints] == [(w.x_m, w.z_m) for w in default.waypoints]
+    # the bookcase stands against the west wall: the orbit is blocked one way round, turns back,
+    # and is blocked the other way round too
+    assert len(reasoned.decisions) == 2 and "other way round" in reasoned.decisions[0]
+    assert len(asked) == 1 and asked[0][3]  # the fixed orbit stopped at its first block
     got = lambda r: {v.angle for v in r.views if v.confirmed}
-    # the bookcase stands against the west wall: the orbit is blocked both ways round; turning
-    # back (and capturing at an angle where blocked) gets a side the fixed orbit never reaches
+    # turning back (and capturing at an angle where blocked) gets a side the fixed orbit never reaches
     assert got(blind) < got(reasoned) and len(got(reasoned)) >= 2
