@@ -53,7 +53,7 @@ def test_retracing_an_orbit_cuts_corners_over_known_ground():
     assert len(back) < len(result.waypoints) / 2, (len(back), len(result.waypoints))
 
 
-def test_a_shelf_against_the_wall_gives_its_reachable_sides():
+def orbit_the_bookcase(**kw):
     with make("world:living-room", width=320, height=180) as app:
         detector = OracleDetector(oracle_for(app))
         driver = Driver.start(app)
@@ -61,7 +61,11 @@ def test_a_shelf_against_the_wall_gives_its_reachable_sides():
         assert driver.go_to(1.6, 1.3, within_m=0.25, phase="far") == "reached"
         shelf = Target("shelf", 0.3, 1.6, width_m=1.0, height_m=1.0)
         centre_on(driver, detector, shelf)
-        result = orbit_capture(driver, detector, shelf, sink)
+        return orbit_capture(driver, detector, shelf, sink, **kw)
+
+
+def test_a_shelf_against_the_wall_gives_its_reachable_sides():
+    result = orbit_the_bookcase()
     assert result.reached["front"] and not result.reached["back"]  # the wall is behind it
     assert sum(v.confirmed for v in result.views) >= 2
     assert result.blocked_steps > 0
@@ -234,21 +238,12 @@ def test_the_capture_policy_decides_what_a_blocked_orbit_does():
         asked.append((captured, missing, within_reach, first_way))
         return OrbitDecision((), False, "fixed")
 
-    def orbit(**kw):
-        with make("world:living-room", width=320, height=180) as app:
-            detector = OracleDetector(oracle_for(app))
-            driver = Driver.start(app)
-            assert driver.go_to(1.6, 1.3, within_m=0.25, phase="far") == "reached"
-            shelf = Target("shelf", 0.3, 1.6, width_m=1.0, height_m=1.0)
-            centre_on(driver, detector, shelf)
-            return orbit_capture(driver, detector, shelf, sink, **kw)
-
     from exploreai.brain import RulesBrain
 
     rules = RulesBrain()
-    default = orbit()
-    reasoned = orbit(when_blocked=lambda *a: rules.when_blocked("shelf", *a))
-    blind = orbit(when_blocked=fixed)
+    default = orbit_the_bookcase()
+    reasoned = orbit_the_bookcase(when_blocked=lambda *a: rules.when_blocked("shelf", *a))
+    blind = orbit_the_bookcase(when_blocked=fixed)
     # the rules brain decides what the orbit's default does (the engine passes the brain's hook)
     assert [(v.angle, v.yaw_deg) for v in reasoned.views] == [(v.angle, v.yaw_deg) for v in default.views]
     assert [(w.x_m, w.z_m) for w in reasoned.waypoints] == [(w.x_m, w.z_m) for w in default.waypoints]
