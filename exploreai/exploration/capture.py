@@ -60,6 +60,7 @@ class CaptureResult:
     axis_deg: float = 0.0  # the front's bearing from the target (squared up to its face)
     frames: list[tuple[Observation, list[Detection]]] = field(default_factory=list)  # every position's frame
     decisions: list[str] = field(default_factory=list)  # the capture policy's reasons where the way was blocked
+    centre_xz: tuple[float, float] | None = None  # the orbit's centre at its end (re-centred on the box rays)
 
 
 def _match(dets: list[Detection], label: str, obs: Observation, target: "Target | None" = None) -> Detection | None:
@@ -382,11 +383,14 @@ def orbit_capture(driver: Driver, detector: Detector, target: Target, sink: View
                     capture_here(side)
             if not open_sides():
                 break
-    _fill_from_frames(result, target.label, centre.target, wanted, sink, float(driver.steps))
+    if align and target.label in ANGLED:
+        _refit_axis(result, target.label, centre.target)
     _label_by_heading(result)
+    _fill_from_frames(result, target.label, centre.target, wanted, sink, float(driver.steps))
     for side in SIDES:
         result.reached.setdefault(side, False)
     result.waypoints = driver.waypoints[first_wp:]
+    result.centre_xz = (centre.target.x_m, centre.target.z_m)
     return result
 
 
@@ -416,6 +420,38 @@ def _fill_from_frames(result: CaptureResult, label: str, target: Target, wanted,
         view = View(side, obs.pose.yaw_deg, step, True, det.confidence, crop_path, frame_path, signature)
         result.views = [v for v in result.views if v.angle != side] + [view]
         result.reached[side] = True
+
+
+#: how far the footprint fitted from the whole orbit may turn the axis before the sides follow it
+REFIT_DEG = 15.0
+
+
+def _refit_axis(result: CaptureResult, label: str, target: Target) -> None:
+    """Square the sides up again to the footprint seen from the whole orbit.
+
+    One frame's surface may show no clear face (an armchair turned into a corner, seen at its
+    corner), and the orbit then took the scene's axes; from all round, the surface points of every
+    position's frame outline the footprint, and the corner fit on their union finds the object's
+    own axes. Where those turn the sides by more than ``REFIT_DEG``, the axis follows (the face
+    normal nearest the old front) and the views are labelled again by heading."""
+    pts = []
+    for obs, found in result.frames:
+        det = _match(found, label, obs, target)
+        p = _surface_points(obs, det) if det is not None else None
+        if p is not None:
+            pts.append(p)
+    if len(pts) < 4:
+        return
+    allp = np.concatenate(pts)
+    near = allp[np.hypot(allp[:, 0] - target.x_m, allp[:, 1] - target.z_m) <= target.width_m / 2 + 0.3]
+    axis = square_axis(near) if len(near) >= 30 else None
+    if axis is None:
+        return
+    new = min(((axis + 90.0 * k) % 360 for k in range(4)), key=lambda a: abs(angle_diff(a, result.axis_deg)))
+    if abs(angle_diff(new, result.axis_deg)) > REFIT_DEG:
+        result.decisions.append(f"sides squared up again to the footprint seen from all round: "
+                                f"front at {new:.0f}° (was {result.axis_deg:.0f}°)")
+        result.axis_deg = new
 
 
 #: how far a view's camera heading may turn from its side's (looking at the target from that side)

@@ -336,6 +336,7 @@ class Explorer:
         views: list[View] = []
         reached = {s: False for s in SIDES}
         orbit_notes: list[str] = []
+        orbit_centre = None
         if outcome == "reached":
             det = centre_on(driver, self.detector, target, phase="near")
             if det is None:
@@ -347,14 +348,8 @@ class Explorer:
             else:
                 result = orbit_capture(driver, self.detector, target, self._sink(cand.id), steps=cfg.orbit_steps,
                                        when_blocked=self._when_blocked(cand.label))
-                views, reached, orbit_notes = result.views, dict(result.reached), list(result.decisions)
-                # a side the orbit could not reach is out of reach only where the map shows a wall
-                # beside it; hemmed in by furniture (a table's chairs), it is reachable from
-                # further back, so it stays expected and self-verification goes there
-                open_sides = [s for s in SIDES if not reached[s] and not driver.map.wall_beside(
-                    (target.x_m, target.z_m), width / 2, (result.axis_deg + SIDES[s]) % 360)]
-                for s in open_sides:
-                    reached[s] = True
+                views, orbit_notes, orbit_centre = result.views, list(result.decisions), result.centre_xz
+                reached, open_sides = _unwalled(driver, result.reached, orbit_centre, width / 2, result.axis_deg)
                 if open_sides:
                     orbit_notes.append(f"{', '.join(open_sides)} not reached on the orbit but no wall beside "
                                        f"{'it' if len(open_sides) == 1 else 'them'}: expected")
@@ -377,10 +372,8 @@ class Explorer:
         wps = tuple(driver.waypoints[first_wp:])
         support = [self._det_ids[k] for k in ((s.frame, s.detection.label, s.detection.box) for s in cand.sightings)
                    if k in self._det_ids]
-        position = cand.position
-        seen = _triangulate([(side, obs, det) for side, obs, det, _ in self._orbit_frames])
-        if seen is not None and math.dist(seen, (position[0], position[2])) <= 3.0:  # else: keep the scans' estimate
-            position = (seen[0], position[1], seen[1])
+        position = trace_position(cand.position, _triangulate([(s, o, d) for s, o, d, _ in self._orbit_frames]),
+                                  orbit_centre, width)
         return ObjectTrace(
             f"t{len(self.kb.traces):03d}-{cand.id}", cand.label, position, status, (width, 0.0, width),
             detections=tuple(dict.fromkeys(ids[0] for ids in support)), scans=tuple(dict.fromkeys(ids[1] for ids in support)),
@@ -532,7 +525,9 @@ class Explorer:
                                                   for s in c.sightings) if k in self._det_ids]
             # the member's own capture policy, from the sides the group's orbit stood on: a member
             # short of its views is partial, and RecoverMissingTrace visits its missing sides
-            policy = self.brain.capture_policy(c.label, {a: a in passed for a in SIDES})
+            reachable, _ = _unwalled(driver, {a: a in passed for a in SIDES}, (c.position[0], c.position[2]),
+                                     max(c.width_m, 0.3) / 2, front_bearing)
+            policy = self.brain.capture_policy(c.label, reachable)
             have = {v.angle for v in views} & set(policy.angles)
             complete = len(have) >= max(policy.required, 1)
             missing = [a for a in policy.angles if a not in have]
@@ -685,6 +680,27 @@ def same_object_m(c: Candidate) -> float:
     its seen width for a big one (a bed), or a quarter of its typical length and width (a bus's
     estimates from its end and from its side lie metres apart; neighbouring buses stand farther)."""
     return max(0.8, 0.5 * c.width_m, SURFACE_TO_CENTRE_M.get(c.label, 0.0))
+
+
+def _unwalled(driver: Driver, reached: dict[str, bool], centre_xz, half_m: float, axis_deg: float):
+    """The sides that count as reachable: those reached, and those not reached with no wall beside
+    them on the map (hemmed in by furniture, a table's chairs, they are reachable from further back,
+    so they stay expected and self-verification goes there). Also the latter, by name."""
+    open_sides = [s for s in SIDES if not reached.get(s) and
+                  not driver.map.wall_beside(centre_xz, half_m, (axis_deg + SIDES[s]) % 360)]
+    return {s: bool(reached.get(s)) or s in open_sides for s in SIDES}, open_sides
+
+
+def trace_position(scanned, seen, orbit_centre, width_m: float) -> tuple[float, float, float]:
+    """A trace's p̂: where the captured views' box rays cross (``seen``), unless that lies away from
+    where the orbit circled (more than half the width, at least 0.5 m: one view's box was a
+    neighbour's, as with two kitchen chairs 1.1 m apart), when the orbit's centre is taken; either
+    only within 3 m of the scans' estimate (``scanned``), which is kept otherwise."""
+    if seen is not None and orbit_centre is not None and math.dist(seen, orbit_centre) > max(0.5, width_m / 2):
+        seen = orbit_centre
+    if seen is not None and math.dist(seen, (scanned[0], scanned[2])) <= 3.0:
+        return (seen[0], scanned[1], seen[1])
+    return scanned
 
 
 def _projected(c: Candidate, obs, found):

@@ -254,3 +254,18 @@ def test_the_capture_policy_decides_what_a_blocked_orbit_does():
     got = lambda r: {v.angle for v in r.views if v.confirmed}
     # turning back (and capturing at an angle where blocked) gets a side the fixed orbit never reaches
     assert got(blind) < got(reasoned) and len(got(reasoned)) >= 2
+
+
+def test_an_angled_armchair_is_squared_up_again_from_the_whole_orbit():
+    # cabin's armchair at (5, 1) is turned 315° into its corner; seen from (4.2, 1.9) its first
+    # frame shows no clear face, and the orbit starts on the room's axes
+    with make("world:cabin", width=320, height=180, depth=True) as app:
+        detector = OracleDetector(oracle_for(app))
+        driver = Driver.start(app)
+        assert driver.go_to(4.2, 1.9, within_m=0.2, phase="far") == "reached"
+        chair = Target("chair", 5.0, 1.0, width_m=0.6, height_m=0.9)
+        assert centre_on(driver, detector, chair) is not None
+        result = orbit_capture(driver, detector, chair, sink)
+    off_axes = abs((result.axis_deg - 45.0) % 90.0 - 45.0)  # 0 when squared to the room
+    assert off_axes > 37.0, result.axis_deg
+    assert any("squared up again" in d for d in result.decisions)

@@ -111,3 +111,17 @@ def test_recovery_skips_a_partial_trace_whose_object_another_trace_completed():
                             recovery=Recovery(True, "recovered"))
     assert _documented_twin(partial, [recovered]) == recovered
     assert _documented_twin(partial, [ObjectTrace("t3", "chair", (8.39, 0.4, 6.43), "completed", (0.4, 0, 0.4))]) is None
+
+
+def test_a_trace_is_placed_where_its_orbit_circled_when_the_view_rays_cross_elsewhere():
+    from exploreai.exploration.engine import trace_position
+
+    scanned = (9.7, 0.5, 3.3)
+    # the rays cross near the orbit's centre: the crossing is the better estimate
+    assert trace_position(scanned, (10.2, 2.6), (10.1, 2.66), 0.46) == (10.2, 0.5, 2.6)
+    # they cross 0.7 m from it (one view showed the neighbouring chair): the orbit's centre
+    assert trace_position(scanned, (9.52, 3.08), (10.09, 2.66), 0.46) == (10.09, 0.5, 2.66)
+    # a big object's crossing may stray half its width; no crossing, or one 3 m off: the scans'
+    assert trace_position(scanned, (9.0, 3.0), (10.0, 3.0), 2.4) == (9.0, 0.5, 3.0)
+    assert trace_position(scanned, None, (10.0, 3.0), 0.5) == scanned
+    assert trace_position(scanned, (20.0, 3.0), None, 0.5) == scanned
