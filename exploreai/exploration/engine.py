@@ -14,6 +14,7 @@ from __future__ import annotations
 import math
 import time
 from dataclasses import dataclass, field, replace
+from functools import partial
 from pathlib import Path
 from typing import Iterator
 
@@ -347,7 +348,7 @@ class Explorer:
                 failures.append(Failure("target_lost", "no detection of the target after the approach", driver.steps))
             else:
                 result = orbit_capture(driver, self.detector, target, self._sink(cand.id), steps=cfg.orbit_steps,
-                                       when_blocked=self._when_blocked(cand.label))
+                                       when_blocked=partial(self.brain.when_blocked, cand.label))
                 views, orbit_notes, orbit_centre = result.views, list(result.decisions), result.centre_xz
                 reached, open_sides = _unwalled(driver, result.reached, orbit_centre, width / 2, result.axis_deg)
                 if open_sides:
@@ -384,12 +385,6 @@ class Explorer:
             views=tuple(views), expected=ExpectedViews(policy.angles, policy.required,
                                                        "; ".join([policy.reason, *orbit_notes])),
             failures=tuple(failures), rationale=rationale)
-
-    def _when_blocked(self, label: str):
-        """The capture policy hook where an orbit's way round is blocked, for ``label``."""
-        def decide(captured, missing, within_reach, first_way):
-            return self.brain.when_blocked(label, captured, missing, within_reach, first_way)
-        return decide
 
     def _approach_radius(self, driver: Driver, target: Target) -> float:
         """The approach margin beyond the target's half width, or far enough back for its typical
@@ -632,7 +627,7 @@ class Explorer:
         if outcome != "reached" or centre_on(driver, self.detector, target, phase="near") is None:
             return [], False
         result = orbit_capture(driver, self.detector, target, self._sink(f"{tid}_r"), steps=self.config.orbit_steps,
-                               when_blocked=self._when_blocked(trace.category))
+                               when_blocked=partial(self.brain.when_blocked, trace.category))
         driver.retrace([(w.x_m, w.z_m) for w in reversed(result.waypoints)][1:], phase="return")
         added = [replace(v, recovered=True) for v in result.views if v.confirmed]
         policy = self.brain.capture_policy(trace.category, result.reached)

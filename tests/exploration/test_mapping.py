@@ -128,3 +128,18 @@ def test_a_wall_beside_a_side_walls_it_off_but_a_chair_hemming_it_in_does_not():
     assert not grid.wall_beside((2.0, 2.0), 0.48, 0.0)
     _block(grid, 0.8, 1.5, 2.55, 3.05)
     assert grid.wall_beside((2.0, 2.0), 0.48, 0.0)
+
+
+def test_sides_not_reached_stay_expected_unless_walled_off():
+    from types import SimpleNamespace
+
+    from exploreai.exploration.engine import _unwalled
+
+    grid = LocalMap((5.0, 5.0), size_m=20.0)
+    _block(grid, 2.0, 8.0, 5.45, 5.55)  # a wall north of a shelf at (5, 5.2)
+    _block(grid, 4.5, 5.5, 5.05, 5.35)
+    # the orbit (front to the south, bearing 180) reached only the front and right
+    reachable, open_sides = _unwalled(SimpleNamespace(map=grid), {"front": True, "right": True},
+                                      (5.0, 5.2), 0.5, 180.0)
+    assert open_sides == ["left"]  # east of the shelf (its left) is open room; its back (north) is the wall
+    assert reachable == {"front": True, "right": True, "back": False, "left": True}
