@@ -680,9 +680,13 @@ def same_object_m(c: Candidate) -> float:
 def _unwalled(driver: Driver, reached: dict[str, bool], centre_xz, half_m: float, axis_deg: float):
     """The sides that count as reachable: those reached, and those not reached with no wall beside
     them on the map (hemmed in by furniture, a table's chairs, they are reachable from further back,
-    so they stay expected and self-verification goes there). Also the latter, by name."""
+    so they stay expected and self-verification goes there) or with a clear place to stand squarely
+    on them (a chair between its table and the wall, seen from its open end). Also the latter, by
+    name."""
+    grid = driver.map
     open_sides = [s for s in SIDES if not reached.get(s) and
-                  not driver.map.wall_beside(centre_xz, half_m, (axis_deg + SIDES[s]) % 360)]
+                  (not grid.wall_beside(centre_xz, half_m, (axis_deg + SIDES[s]) % 360)
+                   or grid.clear_stand(centre_xz, half_m, (axis_deg + SIDES[s]) % 360))]
     return {s: bool(reached.get(s)) or s in open_sides for s in SIDES}, open_sides
 
 

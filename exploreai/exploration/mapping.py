@@ -99,6 +99,26 @@ class LocalMap:
                 return False
         return True
 
+    def clear_stand(self, target: tuple[float, float], half_m: float, bearing_deg: float,
+                    near_m: float = 0.6, far_m: float = 2.2) -> bool:
+        """True when a tester can be seen to stand squarely on the target's side at ``bearing_deg``:
+        a known-free cell where the body fits, ``near_m`` to ``far_m`` beyond the target's half
+        width on that bearing, with no known obstacle between it and the target's surface. (Along a
+        wall that runs out from the side, both flanks look walled, yet the side itself is open.)"""
+        b = math.radians(bearing_deg)
+        ux, uz = math.sin(b), math.cos(b)
+        cost = self.clearance_cost()
+        start = half_m + 0.05
+        for d in np.arange(half_m + near_m, half_m + far_m + 1e-9, self.res_m):
+            r, c = self.cell(target[0] + d * ux, target[1] + d * uz)
+            if not self._inside(r, c) or self.grid[r, c] not in (FREE, WALKED) or not math.isfinite(cost[r, c]):
+                continue
+            rows, cols = self.cells_along((target[0] + start * ux, target[1] + start * uz),
+                                          (target[0] + d * ux, target[1] + d * uz))
+            if rows is not None and not (self.grid[rows, cols] == BLOCKED).any():
+                return True
+        return False
+
     def known_clear(self, a: tuple[float, float], b: tuple[float, float]) -> bool:
         """The straight way from ``a`` to ``b`` runs over cells the body has walked, or seen free in
         depth with the body's clearance from every known obstacle."""
