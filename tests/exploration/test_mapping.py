@@ -143,3 +143,26 @@ def test_sides_not_reached_stay_expected_unless_walled_off():
                                       (5.0, 5.2), 0.5, 180.0)
     assert open_sides == ["left"]  # east of the shelf (its left) is open room; its back (north) is the wall
     assert reachable == {"front": True, "right": True, "back": False, "left": True}
+
+
+def test_a_chair_between_its_table_and_a_wall_can_still_be_stood_at_from_its_open_end():
+    from types import SimpleNamespace
+
+    from exploreai.exploration.engine import _unwalled
+    from exploreai.exploration.mapping import FREE
+
+    grid = LocalMap((5.0, 5.0), size_m=20.0)
+    grid.grid[:, :] = FREE  # a room seen in depth
+    # a chair at (5, 1.15) between a table to its north and the south wall, which runs east-west
+    _block(grid, 4.5, 5.5, 1.55, 2.5)  # the table
+    _block(grid, 0.0, 10.0, 0.35, 0.72)  # the wall, a hand behind the chair
+    _block(grid, 4.8, 5.2, 0.95, 1.35)  # the chair itself
+    east = 90.0
+    assert grid.wall_beside((5.0, 1.15), 0.25, east)  # table on one flank, wall on the other
+    assert grid.clear_stand((5.0, 1.15), 0.25, east)  # yet the floor east of it is open
+    _block(grid, 5.4, 5.5, 0.72, 1.55)  # a partition closing its east end
+    assert not grid.clear_stand((5.0, 1.15), 0.25, east)
+    # the sides not reached: east is now closed; west stays open
+    reachable, open_sides = _unwalled(SimpleNamespace(map=grid), {"front": True, "back": True},
+                                      (5.0, 1.15), 0.25, 0.0)
+    assert open_sides == ["left"] and not reachable["right"]
