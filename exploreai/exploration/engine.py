@@ -684,9 +684,12 @@ def _unwalled(driver: Driver, reached: dict[str, bool], centre_xz, half_m: float
     on them (a chair between its table and the wall, seen from its open end). Also the latter, by
     name."""
     grid = driver.map
-    open_sides = [s for s in SIDES if not reached.get(s) and
-                  (not grid.wall_beside(centre_xz, half_m, (axis_deg + SIDES[s]) % 360)
-                   or grid.clear_stand(centre_xz, half_m, (axis_deg + SIDES[s]) % 360))]
+
+    def open_side(s: str) -> bool:
+        bearing = (axis_deg + SIDES[s]) % 360
+        return not grid.wall_beside(centre_xz, half_m, bearing) or grid.clear_stand(centre_xz, half_m, bearing)
+
+    open_sides = [s for s in SIDES if not reached.get(s) and open_side(s)]
     return {s: bool(reached.get(s)) or s in open_sides for s in SIDES}, open_sides
 
 

@@ -101,7 +101,7 @@ class LocalMap:
 
     def clear_stand(self, target: tuple[float, float], half_m: float, bearing_deg: float,
                     near_m: float = 0.6, far_m: float = 2.2) -> bool:
-        """True when a tester can be seen to stand squarely on the target's side at ``bearing_deg``:
+        """True when the map shows a place to stand squarely on the target's side at ``bearing_deg``:
         a known-free cell where the body fits, ``near_m`` to ``far_m`` beyond the target's half
         width on that bearing, with no known obstacle between it and the target's surface. (Along a
         wall that runs out from the side, both flanks look walled, yet the side itself is open.)"""
