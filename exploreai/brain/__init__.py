@@ -6,8 +6,8 @@ from .rules import RulesBrain
 from .types import (CandidateInfo, CapturePolicy, OrbitDecision, RankContext, Ranked, ScoreWeights, Task,
                     TraceReview, VerifyDecision)
 
-__all__ = ["Ablated", "Brain", "CandidateInfo", "CapturePolicy", "HOOKS", "OrbitDecision", "RankContext", "Ranked", "RulesBrain",
-           "ScoreWeights", "Task", "TraceReview", "VerifyDecision", "ablate", "BRAINS", "make_brain"]
+__all__ = ["Ablated", "Brain", "CandidateInfo", "CapturePolicy", "HOOKS", "OrbitDecision", "RankContext", "Ranked",
+           "RulesBrain", "ScoreWeights", "Task", "TraceReview", "VerifyDecision", "ablate", "BRAINS", "make_brain"]
 
 BRAINS = {"rules": RulesBrain}
 

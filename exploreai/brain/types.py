@@ -4,8 +4,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
-__all__ = ["Task", "CandidateInfo", "RankContext", "Ranked", "CapturePolicy", "OrbitDecision", "TraceReview", "VerifyDecision",
-           "ScoreWeights"]
+__all__ = ["Task", "CandidateInfo", "RankContext", "Ranked", "CapturePolicy", "OrbitDecision", "TraceReview",
+           "VerifyDecision", "ScoreWeights"]
 
 
 @dataclass(frozen=True)

@@ -38,7 +38,8 @@ WhenBlocked = Callable[[tuple[str, ...], tuple[str, ...], tuple[str, ...], bool]
 
 
 def capture_at_angle_and_turn_back(captured, missing, within_reach, first_way) -> OrbitDecision:
-    """The default where no capture policy is given: what the rules brain decides."""
+    """The default where no capture policy is given: what the orbit did before the decision was a
+    hook, kept as the reference the rules brain's ``when_blocked`` is tested against."""
     return OrbitDecision(tuple(within_reach), first_way, "blocked")
 
 

@@ -352,8 +352,8 @@ class Explorer:
                 views, orbit_notes, orbit_centre = result.views, list(result.decisions), result.centre_xz
                 reached, open_sides = _unwalled(driver, result.reached, orbit_centre, width / 2, result.axis_deg)
                 if open_sides:
-                    orbit_notes.append(f"{', '.join(open_sides)} not reached on the orbit but no wall beside "
-                                       f"{'it' if len(open_sides) == 1 else 'them'}: expected")
+                    orbit_notes.append(f"{', '.join(open_sides)} not reached on the orbit but not walled off "
+                                       f"on the map: expected")
                 if self._is_anchor(cand.label):
                     self._orbit_steps, self._orbit_axis = result.frames, result.axis_deg
                 # reverse the orbit path before returning
