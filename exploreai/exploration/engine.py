@@ -373,8 +373,9 @@ class Explorer:
         wps = tuple(driver.waypoints[first_wp:])
         support = [self._det_ids[k] for k in ((s.frame, s.detection.label, s.detection.box) for s in cand.sightings)
                    if k in self._det_ids]
-        position = trace_position(cand.position, _triangulate([(s, o, d) for s, o, d, _ in self._orbit_frames]),
-                                  orbit_centre, width)
+        crossing = _triangulate([(s, o, d) for s, o, d, _ in self._orbit_frames])
+        position = trace_position(cand.position, crossing.xz if crossing else None, orbit_centre, width,
+                                  agreed=bool(crossing and crossing.agreed))
         return ObjectTrace(
             f"t{len(self.kb.traces):03d}-{cand.id}", cand.label, position, status, (width, 0.0, width),
             detections=tuple(dict.fromkeys(ids[0] for ids in support)), scans=tuple(dict.fromkeys(ids[1] for ids in support)),
@@ -414,12 +415,13 @@ class Explorer:
         return False
 
     def _approach(self, driver: Driver, target: Target, radius: float, towards=None, tries: int = 3,
-                  within_deg: float = 180.0):
+                  within_deg: float = 180.0, look_over: bool = False):
         """Far-view navigation: walk to a free point at ``radius`` from the target (the one nearest
         the side ``towards``, by default where we stand, and within ``within_deg`` of it); if that
         way fails, the next point."""
         towards = towards or driver.pose.xz
-        goals = approach_goals(driver.map, (target.x_m, target.z_m), radius, towards, body_m=target.width_m / 2)
+        goals = approach_goals(driver.map, (target.x_m, target.z_m), radius, towards, body_m=target.width_m / 2,
+                               look_over=look_over)
         aim = heading_to(target.x_m, target.z_m, *towards)
         goals = [g for g in goals if abs(angle_diff(aim, heading_to(target.x_m, target.z_m, *g))) <= within_deg]
         if not goals:
@@ -482,7 +484,7 @@ class Explorer:
 
         done = {(label, round(x, 1), round(z, 1)) for label, x, z, _ in documented}
         pool = [c for c in tracker.candidates if c.label in member_labels and c.id != anchor.id
-                and math.dist((c.position[0], c.position[2]), (anchor.position[0], anchor.position[2])) <= reach(c.label)
+                and math.dist((c.position[0], c.position[2]), (trace.position[0], trace.position[2])) <= reach(c.label)
                 and (c.label, round(c.position[0], 1), round(c.position[2], 1)) not in done]
         pool = _distinct(pool)
         if not pool:
@@ -584,36 +586,65 @@ class Explorer:
                                     "views_added": [v.angle for v in added]})
 
     def _recover_sides(self, driver, tid, target, r, views, first_side, missing, needed) -> list[View]:
-        """Visit missing sides (the hook's choice first) and keep a view only when it was really
-        taken from that side (camera bearing within 45° of the side's bearing)."""
+        """Visit missing sides (the hook's choice first) and keep a view only for the side it was
+        really taken from (camera bearing within 45° of that side's bearing).
+
+        A stand the map allows may still be off the side's bearing (a chair between its table and
+        its neighbours): then the next, further radius is tried. A view that shows another side
+        not captured yet is kept for that side (a single view's side frame may be a corner off),
+        but does not count as the one sought."""
         front_bearing = (views[0].yaw_deg + 180.0 - SIDES.get(views[0].angle, 0.0)) % 360
         order = [first_side] + [m for m in missing if m != first_side]
+        have = {v.angle for v in views}
         added: list[View] = []
         for side in order:
-            if len(added) >= max(needed, 1) or side not in SIDES:
+            if sum(v.angle in missing for v in added) >= max(needed, 1) or side not in SIDES:
                 break
+            if side in have:
+                continue  # captured on the way to another side
             bearing = (front_bearing + SIDES[side]) % 360
             towards = (target.x_m + 3 * r * math.sin(math.radians(bearing)),
                        target.z_m + 3 * r * math.cos(math.radians(bearing)))
             # the orbit's circle may be hemmed in on that side (a table's chairs): from further
             # back a tester looks past what stands in between
-            for radius in (r, 1.6 * r):
-                outcome, _ = self._approach(driver, target, radius, towards=towards, within_deg=50.0)
-                if outcome == "reached":
+            for radius in (r, 1.6 * r, 2.2 * r):
+                outcome, _ = self._approach(driver, target, radius, towards=towards, within_deg=50.0, look_over=True)
+                if outcome != "reached":
+                    continue
+                det = centre_on(driver, self.detector, target, phase="near")
+                if det is None:
+                    continue
+                seen_from = (driver.pose.yaw_deg + 180.0) % 360
+                if 45.0 < abs(angle_diff(seen_from, bearing)) <= 90.0:
+                    moved, det_there = self._step_round(driver, target, seen_from, bearing)
+                    if moved and det_there is None:
+                        continue  # stepped round and lost it there
+                    det = det_there or det
+                    seen_from = (driver.pose.yaw_deg + 180.0) % 360
+                obs = driver.obs
+                shown = min(SIDES, key=lambda a: abs(angle_diff(seen_from, (front_bearing + SIDES[a]) % 360)))
+                if shown != side and shown in have:
+                    continue  # another side, captured before: no view for this one
+                crop_path, frame_path, sig = self._sink(f"{tid}_r")(shown, obs, det)
+                added.append(View(shown, obs.pose.yaw_deg, float(driver.steps), True, float(det.confidence),
+                                  crop_path, frame_path, sig, True))
+                have.add(shown)
+                if shown == side:
                     break
-            if outcome != "reached":
-                continue
-            det = centre_on(driver, self.detector, target, phase="near")
-            if det is None:
-                continue
-            obs = driver.obs
-            seen_from = (obs.pose.yaw_deg + 180.0) % 360
-            if abs(angle_diff(seen_from, bearing)) > 45.0:
-                continue  # we ended up on another side: no view for this one
-            crop_path, frame_path, sig = self._sink(f"{tid}_r")(side, obs, det)
-            added.append(View(side, obs.pose.yaw_deg, float(driver.steps), True, float(det.confidence), crop_path,
-                              frame_path, sig, True))
         return added
+
+    def _step_round(self, driver, target, seen_from: float, bearing: float):
+        """Stood off a side's bearing (the stand the map allowed was at its corner): step round the
+        target, at the same distance, to 30° short of that bearing, and centre it again. Whether it
+        moved, and the detection there (None where the step or the detection failed)."""
+        turn = angle_diff(seen_from, bearing)
+        b = math.radians(seen_from + turn - math.copysign(30.0, turn))
+        d = math.dist(driver.pose.xz, (target.x_m, target.z_m))
+        goal = (target.x_m + d * math.sin(b), target.z_m + d * math.cos(b))
+        start = driver.pose.xz
+        if driver.go_to(*goal, within_m=0.15, phase="near", max_replans=3) != "reached":
+            return driver.pose.xz != start, None
+        return True, centre_on(driver, self.detector, target, phase="near")
 
     def _recover_orbit(self, driver, tid, target, r, trace) -> tuple[list[View], bool]:
         """A trace with no views: approach from the side opposite the failed approach, orbit again."""
@@ -693,12 +724,16 @@ def _unwalled(driver: Driver, reached: dict[str, bool], centre_xz, half_m: float
     return {s: bool(reached.get(s)) or s in open_sides for s in SIDES}, open_sides
 
 
-def trace_position(scanned, seen, orbit_centre, width_m: float) -> tuple[float, float, float]:
+def trace_position(scanned, seen, orbit_centre, width_m: float, agreed: bool = False) -> tuple[float, float, float]:
     """A trace's p̂: where the captured views' box rays cross (``seen``), unless that lies away from
     where the orbit circled (more than half the width, at least 0.5 m: one view's box was a
-    neighbour's, as with two kitchen chairs 1.1 m apart), when the orbit's centre is taken; either
-    only within 3 m of the scans' estimate (``scanned``), which is kept otherwise."""
-    if seen is not None and orbit_centre is not None and math.dist(seen, orbit_centre) > max(0.5, width_m / 2):
+    neighbour's, as with two kitchen chairs 1.1 m apart) and the rays do not ``agree`` (three or
+    more crossing within centimetres: then they all showed one object, and the orbit circled a
+    poor estimate of it, a table's depth taken on the chair in front of it), when the orbit's
+    centre is taken; either only within 3 m of the scans' estimate (``scanned``), which is kept
+    otherwise."""
+    if seen is not None and orbit_centre is not None and not agreed and \
+            math.dist(seen, orbit_centre) > max(0.5, width_m / 2):
         seen = orbit_centre
     if seen is not None and math.dist(seen, (scanned[0], scanned[2])) <= 3.0:
         return (seen[0], scanned[1], seen[1])
@@ -733,7 +768,22 @@ def _projected(c: Candidate, obs, found):
     return best
 
 
-def _triangulate(frames) -> tuple[float, float] | None:
+@dataclass(frozen=True)
+class Crossing:
+    """Where an orbit's view rays cross, how far they pass from it (RMS), and how many there were."""
+
+    xz: tuple[float, float]
+    rms_m: float
+    rays: int
+
+    @property
+    def agreed(self) -> bool:
+        """Three or more rays within 0.1 m (RMS) of one point: they all showed one object (two
+        rays always cross exactly, so they cannot tell)."""
+        return self.rays >= 3 and self.rms_m <= 0.1
+
+
+def _triangulate(frames) -> "Crossing | None":
     """The point nearest (least squares) to the rays through the target's box centre in the
     orbit's confirmed views: from several sides these cross at the object, a far better p̂ than
     one view's depth. None with fewer than two views 30° apart."""
@@ -757,4 +807,9 @@ def _triangulate(frames) -> tuple[float, float] | None:
     spread = max(abs(angle_diff(a, b)) for a in yaws for b in yaws)
     if spread < 30.0:
         return None
-    return cross_rays([(c, v) for c, v, _ in rays])
+    xz = cross_rays([(c, v) for c, v, _ in rays])
+    if xz is None:
+        return None
+    p = np.array(xz)
+    off = [float(np.linalg.norm((np.eye(2) - np.outer(v, v)) @ (p - c))) for c, v, _ in rays]
+    return Crossing(xz, float(np.sqrt(np.mean(np.square(off)))), len(rays))

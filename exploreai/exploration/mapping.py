@@ -24,7 +24,8 @@ class LocalMap:
     """A square occupancy grid centred on the start, ``size_m`` wide at ``res_m`` per cell."""
 
     def __init__(self, origin: tuple[float, float], size_m: float = 120.0, res_m: float = 0.1,
-                 body_radius_m: float = 0.25, body_band_m: tuple[float, float] = (0.1, 1.7)) -> None:
+                 body_radius_m: float = 0.25, body_band_m: tuple[float, float] = (0.1, 1.7),
+                 see_over_m: float = 0.85) -> None:
         self.res_m = res_m
         self.n = int(size_m / res_m)
         self.x0 = origin[0] - size_m / 2
@@ -33,6 +34,10 @@ class LocalMap:
         # cells marked only by a refused move (a bump marks a strip ahead, wider than what stopped
         # the body): forgotten when a plan finds no way at all, so bumps cannot wall off a room
         self.bumped = np.zeros((self.n, self.n), bool)
+        # obstacles seen in depth above ``see_over_m`` (a wall, a chair's back, a shelf): what is
+        # lower (a table, a stool) stops the body but not the eye, which looks over it
+        self.tall = np.zeros((self.n, self.n), bool)
+        self.see_over_m = see_over_m
         self._cost: np.ndarray | None = None  # clearance_cost's cache and the grid it was computed from
         self._seen: np.ndarray | None = None
         self._search: tuple | None = None  # A*'s reusable tables (see plan)
@@ -64,21 +69,31 @@ class LocalMap:
             return None, None
         return rows, cols
 
-    def sight_blocked(self, eye: tuple[float, float], target: tuple[float, float], body_m: float) -> bool:
+    def walls_sight(self, rows, cols) -> np.ndarray:
+        """Which of these cells block the eye: obstacles seen standing above the see-over height,
+        or known only from a bump (of unknown height)."""
+        return (self.grid[rows, cols] == BLOCKED) & (self.tall[rows, cols] | self.bumped[rows, cols])
+
+    def sight_blocked(self, eye: tuple[float, float], target: tuple[float, float], body_m: float,
+                      look_over: bool = False) -> bool:
         """True when a known obstacle lies on the line from ``eye`` to ``target``, short of the
-        target's own body (``body_m`` around it, plus a cell)."""
+        target's own body (``body_m`` around it, plus a cell); with ``look_over``, only one the
+        eye cannot look over (:meth:`walls_sight`: a table between is looked over)."""
         d = math.dist(eye, target)
         stop = d - body_m - 2 * self.res_m
         if stop <= 0:
             return False
         end = (eye[0] + (target[0] - eye[0]) * stop / d, eye[1] + (target[1] - eye[1]) * stop / d)
         rows, cols = self.cells_along(eye, end)
-        return rows is not None and bool((self.grid[rows, cols] == BLOCKED).any())
+        if rows is None:
+            return False
+        return bool(self.walls_sight(rows, cols).any() if look_over else (self.grid[rows, cols] == BLOCKED).any())
 
     def wall_beside(self, target: tuple[float, float], half_m: float, bearing_deg: float, reach_m: float = 0.8,
                     flank_m: float = 0.5, share: float = 0.6) -> bool:
-        """True when the target's side at ``bearing_deg`` backs onto a wall: known obstacles fill
-        ``share`` of each flank (the strips just beyond the target's own width, ``flank_m`` wide,
+        """True when the target's side at ``bearing_deg`` backs onto a wall: obstacles the eye cannot
+        look over (:meth:`walls_sight`; a table does not wall a chair's side off) fill ``share`` of
+        each flank (the strips just beyond the target's own width, ``flank_m`` wide,
         from its centre out to ``reach_m`` beyond its half width). A wall runs on past both ends
         of what stands against it; what hems a side in without walling it off (a table's chair, a
         chair's table) is about as wide as the object or narrower, and leaves a flank open."""
@@ -94,7 +109,7 @@ class LocalMap:
                 rows = ((zs - self.z0) / self.res_m).astype(np.int64)
                 cols = ((xs - self.x0) / self.res_m).astype(np.int64)
                 inside = (rows >= 0) & (cols >= 0) & (rows < self.n) & (cols < self.n)
-                hit += bool((~inside).any() or (self.grid[rows[inside], cols[inside]] == BLOCKED).any())
+                hit += bool((~inside).any() or self.walls_sight(rows[inside], cols[inside]).any())
             if hit < share * len(lateral):
                 return False
         return True
@@ -180,9 +195,9 @@ class LocalMap:
                                                                              (vs[-1], us[0])))
         # rays are affine in (u, v): the kernel interpolates them from three corners
         lo, hi = self.body_band_m
-        _integrate_kernel()(self.grid, self.bumped, obs.depth_m, vs, us, fu, fv, c0, c1 - c0, c2 - c0,
+        _integrate_kernel()(self.grid, self.bumped, self.tall, obs.depth_m, vs, us, fu, fv, c0, c1 - c0, c2 - c0,
                             np.array([pose.x_m, pose.y_m, pose.z_m]), _FREE_RUN, self.x0, self.z0, self.res_m,
-                            max_m, lo, hi)
+                            max_m, lo, hi, self.see_over_m)
 
     # planning -------------------------------------------------------------------------------
     def clearance_cost(self) -> np.ndarray:
@@ -356,12 +371,14 @@ def unswept(grid: LocalMap, here: tuple[float, float], visited: list[tuple[float
 
 
 def approach_goals(grid: LocalMap, target_xz: tuple[float, float], radius_m: float, from_xz: tuple[float, float],
-                   bearings: int = 16, body_m: float | None = None) -> list[tuple[float, float]]:
+                   bearings: int = 16, body_m: float | None = None,
+                   look_over: bool = False) -> list[tuple[float, float]]:
     """Points on the circle of ``radius_m`` around a target where the body fits, best first.
 
     With ``body_m`` (the target's half width), a point whose line of sight to the target crosses
     a known obstacle short of the target's own body (a wall: the plant in the next room's corner
-    is 1.4 m away through it) comes after every point with a clear view. Then known-free points
+    is 1.4 m away through it) comes after every point with a clear view; with ``look_over``, an
+    obstacle the eye looks over (a table between a chair and the far side) does not hide it. Then known-free points
     come before unknown ones; within each, the bearing closest to where the tester stands comes
     first (the shortest walk, and the side it already saw the target from). A point inside an
     obstacle's clearance zone, or in a wall, is never proposed.
@@ -378,7 +395,7 @@ def approach_goals(grid: LocalMap, target_xz: tuple[float, float], radius_m: flo
             continue
         unknown = grid.grid[r, c] == UNKNOWN
         turn = abs((2 * math.pi * k / bearings + math.pi) % (2 * math.pi) - math.pi)
-        hidden = body_m is not None and grid.sight_blocked((x, z), target_xz, body_m)
+        hidden = body_m is not None and grid.sight_blocked((x, z), target_xz, body_m, look_over)
         scored.append((hidden, unknown, turn, (x, z)))
     scored.sort(key=lambda s: s[:3])
     return [p for *_, p in scored]
@@ -433,10 +450,11 @@ def _integrate_kernel():
     return _INTEGRATE
 
 
-def _integrate(grid, bumped, depth, vs, us, fu, fv, c0, du, dv, origin, ts, x0, z0, res, max_m, lo,
-               hi):  # pragma: no cover - compiled
+def _integrate(grid, bumped, tall, depth, vs, us, fu, fv, c0, du, dv, origin, ts, x0, z0, res, max_m, lo,
+               hi, see_over):  # pragma: no cover - compiled
     """First every sampled ray's free run (``ts`` of the way to its hit, or to ``max_m``): unknown
-    cells become free; then the hits within the body's height band: blocked, unless walked.
+    cells become free; then the hits within the body's height band: blocked, unless walked, and
+    tall where a hit stands above ``see_over``.
 
     The ray of sample ``(i, j)`` (pixel ``(us[j], vs[i])``) is ``c0 + fu[j] du + fv[i] dv``."""
     n = grid.shape[0]
@@ -462,13 +480,16 @@ def _integrate(grid, bumped, depth, vs, us, fu, fv, c0, du, dv, origin, ts, x0, 
             if not (math.isfinite(d[i, j]) and d[i, j] <= max_m):
                 continue
             end = d[i, j]
-            if not lo <= origin[1] + rays[i, j, 1] * end <= hi:
+            y = origin[1] + rays[i, j, 1] * end
+            if not lo <= y <= hi:
                 continue
             r = int((origin[2] + rays[i, j, 2] * end - z0) / res)
             c = int((origin[0] + rays[i, j, 0] * end - x0) / res)
             if 0 <= r < n and 0 <= c < n:
                 if grid[r, c] != WALKED:
                     grid[r, c] = BLOCKED
+                    if y > see_over:
+                        tall[r, c] = True
                 bumped[r, c] = False
 
 

@@ -1,5 +1,7 @@
 """The first end-to-end loop: sweep, select, approach, orbit, return, rescan, recover, EKB on disk."""
 
+import math
+
 from exploreai import load
 from exploreai.app import make
 from exploreai.brain import RulesBrain
@@ -125,3 +127,29 @@ def test_a_trace_is_placed_where_its_orbit_circled_when_the_view_rays_cross_else
     assert trace_position(scanned, (9.0, 3.0), (10.0, 3.0), 2.4) == (9.0, 0.5, 3.0)
     assert trace_position(scanned, None, (10.0, 3.0), 0.5) == scanned
     assert trace_position(scanned, (20.0, 3.0), None, 0.5) == scanned
+    # rays that agree (three or more crossing within centimetres) all showed one object: the
+    # orbit circled a poor estimate of it (a table's depth taken on the chair in front of it)
+    assert trace_position(scanned, (9.52, 3.08), (10.09, 2.66), 0.46, agreed=True) == (9.52, 0.5, 3.08)
+
+
+def test_view_rays_agree_only_when_three_or_more_cross_at_one_point():
+    from types import SimpleNamespace
+
+    from exploreai.app import Pose
+    from exploreai.exploration.engine import _triangulate
+
+    def frame(x, z, aim_at, miss_m=0.0):
+        """A view from (x, z) whose box centre lies on the ray to ``aim_at`` (shifted sideways by ``miss_m``)."""
+        yaw = math.degrees(math.atan2(aim_at[0] - x, aim_at[1] - z))
+        d = math.dist((x, z), aim_at)
+        u = 320 + miss_m / d * 320  # hfov 90°: tan(offset) = u offset / half width
+        obs = SimpleNamespace(pose=Pose(x, 1.6, z, yaw, 0.0), size=(640, 360), hfov_deg=90.0)
+        return None, obs, SimpleNamespace(centre=(u, 180.0))
+
+    one = (2.0, 3.0)
+    three = [frame(0.0, 3.0, one), frame(2.0, 1.0, one), frame(4.0, 3.0, one)]
+    c = _triangulate(three)
+    assert math.dist(c.xz, one) < 0.02 and c.rays == 3 and c.agreed
+    assert not _triangulate(three[:2]).agreed  # two rays always cross: they cannot tell
+    # one box a neighbour's, 0.5 m to the side: the rays no longer meet
+    assert not _triangulate(three[:2] + [frame(4.0, 3.0, one, miss_m=0.5)]).agreed

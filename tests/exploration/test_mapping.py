@@ -52,6 +52,21 @@ def test_depth_marks_walls_and_floor():
     assert m.state(3.5, 0.5) == FREE
 
 
+def test_depth_tells_a_wall_from_a_table_the_eye_looks_over():
+    with make("world:living-room", depth=True, width=320, height=180) as app:
+        app.reset()  # spawn (3.5, 0.8) facing north, the sofa ahead: round it by the east
+        for action in [Action.turn(90)] + [Action.forward(0.5)] * 4 + [Action.turn(-90)] + \
+                [Action.forward(0.5)] * 4 + [Action.turn(-90)]:
+            obs = app.act(action)
+        m = LocalMap(obs.pose.xz, size_m=20)
+        m.integrate_depth(obs)  # facing west along z 2.8: the coffee table (3.5, 3.8) and the west wall
+    table = [m.cell(3.5 + dx, 3.8 + dz) for dx in np.arange(-0.5, 0.51, 0.1) for dz in np.arange(-0.5, 0.51, 0.1)]
+    assert any(m.grid[rc] == BLOCKED for rc in table)  # the body cannot pass it...
+    assert not any(m.tall[rc] for rc in table)  # ...but it stands below the see-over height
+    wall = [m.cell(x, obs.pose.z_m) for x in (0.0, 0.05, 0.1, 0.15)]
+    assert any(m.grid[rc] == BLOCKED and m.tall[rc] for rc in wall)
+
+
 def test_bumps_that_wall_the_body_in_are_forgotten_but_depth_walls_are_not():
     """A refused move marks a strip ahead; if bumps alone enclose the body, forgetting them reopens the way."""
     m = LocalMap((0.0, 0.0), size_m=10)
@@ -95,6 +110,23 @@ def test_approach_goals_with_a_view_of_the_target_come_before_those_behind_a_wal
     assert approach_goals(m, target, 1.2, (3.0, 0.0))[0][0] > 1.0  # without body_m: the old order
 
 
+def test_looking_over_a_table_is_allowed_only_when_asked_for():
+    from exploreai.exploration.mapping import approach_goals
+
+    m = LocalMap((0.0, 0.0), size_m=20)
+    m.grid[:] = FREE
+    _block(m, 0.2, 1.2, -0.5, 0.5, tall=False)  # a table between the far side and a chair at (-0.3, 0)
+    target, far = (-0.3, 0.0), (1.8, 0.0)
+    assert m.sight_blocked(far, target, 0.25)  # the body's way, and the eye's by default
+    assert not m.sight_blocked(far, target, 0.25, look_over=True)
+    m.tall[m.cell(0.7, 0.0)] = True  # something tall on the table
+    assert m.sight_blocked(far, target, 0.25, look_over=True)
+    m.tall[:] = False
+    goals = approach_goals(m, target, 2.1, (4.0, 0.0), body_m=0.25, look_over=True)
+    assert goals[0][0] > 1.5  # across the table, straight ahead, comes first
+    assert approach_goals(m, target, 2.1, (4.0, 0.0), body_m=0.25)[0][0] < 1.5
+
+
 def test_a_plan_from_off_the_map_finds_no_way_and_leaves_the_cost_alone():
     import numpy as np
 
@@ -105,11 +137,14 @@ def test_a_plan_from_off_the_map_finds_no_way_and_leaves_the_cost_alone():
     assert m.plan((0.0, 0.0), (1.0, 1.0)) is not None
 
 
-def _block(grid, x0, x1, z0, z1):
+def _block(grid, x0, x1, z0, z1, tall=True):
+    """Obstacle cells as depth marks them: ``tall`` above the see-over height (a wall, a chair's
+    back, a shelf), or low (a table)."""
     for x in np.arange(x0, x1 + 1e-9, grid.res_m / 2):
         for z in np.arange(z0, z1 + 1e-9, grid.res_m / 2):
             r, c = grid.cell(x, z)
             grid.grid[r, c] = BLOCKED
+            grid.tall[r, c] = tall
 
 
 def test_a_wall_beside_a_side_walls_it_off_but_a_chair_hemming_it_in_does_not():
@@ -128,6 +163,10 @@ def test_a_wall_beside_a_side_walls_it_off_but_a_chair_hemming_it_in_does_not():
     assert not grid.wall_beside((2.0, 2.0), 0.48, 0.0)
     _block(grid, 0.8, 1.5, 2.55, 3.05)
     assert grid.wall_beside((2.0, 2.0), 0.48, 0.0)
+    # a chair at (7, 2) with a long low table along its north side (a banquet): not walled off,
+    # the eye looks over it
+    _block(grid, 6.0, 8.0, 2.3, 3.3, tall=False)
+    assert not grid.wall_beside((7.0, 2.0), 0.23, 0.0)
 
 
 def test_sides_not_reached_stay_expected_unless_walled_off():
@@ -154,11 +193,13 @@ def test_a_chair_between_its_table_and_a_wall_can_still_be_stood_at_from_its_ope
     grid = LocalMap((5.0, 5.0), size_m=20.0)
     grid.grid[:, :] = FREE  # a room seen in depth
     # a chair at (5, 1.15) between a table to its north and the south wall, which runs east-west
-    _block(grid, 4.5, 5.5, 1.55, 2.5)  # the table
+    _block(grid, 4.5, 5.5, 1.55, 2.5, tall=False)  # the table
     _block(grid, 0.0, 10.0, 0.35, 0.72)  # the wall, a hand behind the chair
     _block(grid, 4.8, 5.2, 0.95, 1.35)  # the chair itself
     east = 90.0
-    assert grid.wall_beside((5.0, 1.15), 0.25, east)  # table on one flank, wall on the other
+    assert not grid.wall_beside((5.0, 1.15), 0.25, east)  # the eye looks over the table on one flank
+    _block(grid, 4.5, 5.5, 1.55, 2.5)  # a sideboard there instead
+    assert grid.wall_beside((5.0, 1.15), 0.25, east)  # sideboard on one flank, wall on the other
     assert grid.clear_stand((5.0, 1.15), 0.25, east)  # yet the floor east of it is open
     _block(grid, 5.4, 5.5, 0.72, 1.55)  # a partition closing its east end
     assert not grid.clear_stand((5.0, 1.15), 0.25, east)
