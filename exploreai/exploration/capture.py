@@ -136,7 +136,9 @@ def centre_on(driver: Driver, detector: Detector, target: Target, phase: str = "
             driver.act(Action.turn(yaw), phase)
         if abs(pitch) > 0.5:
             driver.act(Action.look(pitch), phase)
-    return det
+    # out of steps, the last turn or tilt unchecked: the box as the frame now shows it
+    obs = driver.obs
+    return _match(detector.detect(obs), target.label, obs, target)
 
 
 def _aim_pitch(driver: Driver, target: Target, phase: str) -> None:

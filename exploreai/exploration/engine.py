@@ -23,7 +23,7 @@ from ..brain import Brain, CandidateInfo, RankContext, ScoreWeights, TraceReview
 from ..ekb import (CoveragePoint, DetectionRec, ExpectedViews, Failure, FrameRec, KnowledgeBase, NavigationPath,
                    ObjectTrace, Recovery, RunInfo, RunWriter, Scan, SelectedTarget, Skip)
 from ..ekb.records import View
-from ..perception import Detector, Tracker, signature
+from ..perception import Detection, Detector, Tracker, signature
 from ..perception.signature import crop
 from ..perception.tracking import HEIGHT_PRIOR_M, SURFACE_TO_CENTRE_M, Candidate, box_depth
 from .capture import SIDES, Target, centre_on, cross_rays, orbit_capture
@@ -590,9 +590,11 @@ class Explorer:
         really taken from (camera bearing within 45° of that side's bearing).
 
         A stand the map allows may still be off the side's bearing (a chair between its table and
-        its neighbours): then the next, further radius is tried. A view that shows another side
-        not captured yet is kept for that side (a single view's side frame may be a corner off),
-        but does not count as the one sought."""
+        its neighbours): 45–90° off, the agent steps round the target towards the bearing
+        (:meth:`_step_round`); where the view still shows another side, the next, further radius
+        is tried. A view that shows another side not captured yet is kept for that side (a
+        single view's side frame may be a corner off) as evidence of the object, but does not
+        count as the one sought."""
         front_bearing = (views[0].yaw_deg + 180.0 - SIDES.get(views[0].angle, 0.0)) % 360
         order = [first_side] + [m for m in missing if m != first_side]
         have = {v.angle for v in views}
@@ -616,10 +618,9 @@ class Explorer:
                     continue
                 seen_from = (driver.pose.yaw_deg + 180.0) % 360
                 if 45.0 < abs(angle_diff(seen_from, bearing)) <= 90.0:
-                    moved, det_there = self._step_round(driver, target, seen_from, bearing)
-                    if moved and det_there is None:
+                    det = self._step_round(driver, target, seen_from, bearing, det)
+                    if det is None:
                         continue  # stepped round and lost it there
-                    det = det_there or det
                     seen_from = (driver.pose.yaw_deg + 180.0) % 360
                 obs = driver.obs
                 shown = min(SIDES, key=lambda a: abs(angle_diff(seen_from, (front_bearing + SIDES[a]) % 360)))
@@ -633,18 +634,20 @@ class Explorer:
                     break
         return added
 
-    def _step_round(self, driver, target, seen_from: float, bearing: float):
+    def _step_round(self, driver, target, seen_from: float, bearing: float, det: Detection) -> Detection | None:
         """Stood off a side's bearing (the stand the map allowed was at its corner): step round the
-        target, at the same distance, to 30° short of that bearing, and centre it again. Whether it
-        moved, and the detection there (None where the step or the detection failed)."""
+        target, at the same distance, to 30° short of that bearing, and centre it again wherever
+        the step ended (there, or short of it where the way was refused: a refused walk has still
+        turned the camera). ``det`` where no input was given; None where the target is lost."""
         turn = angle_diff(seen_from, bearing)
         b = math.radians(seen_from + turn - math.copysign(30.0, turn))
         d = math.dist(driver.pose.xz, (target.x_m, target.z_m))
         goal = (target.x_m + d * math.sin(b), target.z_m + d * math.cos(b))
-        start = driver.pose.xz
-        if driver.go_to(*goal, within_m=0.15, phase="near", max_replans=3) != "reached":
-            return driver.pose.xz != start, None
-        return True, centre_on(driver, self.detector, target, phase="near")
+        steps = driver.steps
+        driver.go_to(*goal, within_m=0.15, phase="near", max_replans=3)
+        if driver.steps == steps:
+            return det  # no way there was planned: the view from here stands
+        return centre_on(driver, self.detector, target, phase="near")
 
     def _recover_orbit(self, driver, tid, target, r, trace) -> tuple[list[View], bool]:
         """A trace with no views: approach from the side opposite the failed approach, orbit again."""

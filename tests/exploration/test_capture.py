@@ -269,3 +269,16 @@ def test_an_angled_armchair_is_squared_up_again_from_the_whole_orbit():
     off_axes = abs((result.axis_deg - 45.0) % 90.0 - 45.0)  # 0 when squared to the room
     assert off_axes > 37.0, result.axis_deg
     assert any("squared up again" in d for d in result.decisions)
+
+
+def test_centring_out_of_steps_returns_the_box_the_frame_now_shows():
+    from exploreai.exploration.capture import _match
+
+    with make("world:living-room", width=320, height=180) as app:
+        detector = OracleDetector(oracle_for(app))
+        driver = Driver.start(app)
+        assert driver.go_to(3.5, 4.9, within_m=0.25, phase="far") == "reached"
+        table = Target("table", 3.6, 3.8, width_m=1.0, height_m=0.75)  # 0.1 m off: a turn is needed
+        det = centre_on(driver, detector, table, tolerance_px=0.0, max_steps=1)  # one turn, then out of steps
+        now = _match(detector.detect(driver.obs), "table", driver.obs, table)
+    assert det is not None and det.box == now.box  # not the box from before the last turn

@@ -153,3 +153,35 @@ def test_view_rays_agree_only_when_three_or_more_cross_at_one_point():
     assert not _triangulate(three[:2]).agreed  # two rays always cross: they cannot tell
     # one box a neighbour's, 0.5 m to the side: the rays no longer meet
     assert not _triangulate(three[:2] + [frame(4.0, 3.0, one, miss_m=0.5)]).agreed
+
+
+def test_stepping_round_aims_30_degrees_short_of_the_side_and_centres_again_after_any_input(monkeypatch):
+    from types import SimpleNamespace
+
+    import exploreai.exploration.engine as engine
+    from exploreai.exploration.capture import Target
+    from exploreai.exploration.motion import heading_to
+
+    target = Target("chair", 0.0, 0.0, 0.46)
+    goals = []
+
+    class Refused:  # turns towards the goal, then every move is refused: the camera has moved, the body not
+        def __init__(self, turns):
+            self.pose, self.steps, self.turns = SimpleNamespace(xz=(0.0, 1.2)), 0, turns
+
+        def go_to(self, x, z, within_m, phase, max_replans):
+            goals.append((x, z))
+            self.steps += self.turns
+            return "failed"
+
+    monkeypatch.setattr(engine, "centre_on", lambda driver, detector, target, phase: "centred again")
+    old = SimpleNamespace(box=(0, 0, 1, 1))
+    # seen from the north (bearing 0), the side sought lies at 70°: step round to 40°
+    assert engine.Explorer._step_round(SimpleNamespace(detector=None), Refused(1), target, 0.0, 70.0, old) \
+        == "centred again"
+    assert abs(heading_to(0.0, 0.0, *goals[-1]) - 40.0) < 1e-6 and abs(math.dist(goals[-1], (0, 0)) - 1.2) < 1e-9
+    # the other way round: from 350° towards 280°, to 310°
+    engine.Explorer._step_round(SimpleNamespace(detector=None), Refused(1), target, 350.0, 280.0, old)
+    assert abs(heading_to(0.0, 0.0, *goals[-1]) - 310.0) < 1e-6
+    # no input given (no way planned): the view from where it stands is kept
+    assert engine.Explorer._step_round(SimpleNamespace(detector=None), Refused(0), target, 0.0, 70.0, old) is old
