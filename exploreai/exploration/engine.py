@@ -786,7 +786,7 @@ class Crossing:
         return self.rays >= 3 and self.rms_m <= 0.1
 
 
-def _triangulate(frames) -> "Crossing | None":
+def _triangulate(frames) -> Crossing | None:
     """The point nearest (least squares) to the rays through the target's box centre in the
     orbit's confirmed views: from several sides these cross at the object, a far better p̂ than
     one view's depth. None with fewer than two views 30° apart."""

@@ -378,10 +378,10 @@ def approach_goals(grid: LocalMap, target_xz: tuple[float, float], radius_m: flo
     With ``body_m`` (the target's half width), a point whose line of sight to the target crosses
     a known obstacle short of the target's own body (a wall: the plant in the next room's corner
     is 1.4 m away through it) comes after every point with a clear view; with ``look_over``, an
-    obstacle the eye looks over (a table between a chair and the far side) does not hide it. Then known-free points
-    come before unknown ones; within each, the bearing closest to where the tester stands comes
-    first (the shortest walk, and the side it already saw the target from). A point inside an
-    obstacle's clearance zone, or in a wall, is never proposed.
+    obstacle the eye looks over (a table between a chair and the far side) does not hide it.
+    Then known-free points come before unknown ones; within each, the bearing closest to where
+    the tester stands comes first (the shortest walk, and the side it already saw the target
+    from). A point inside an obstacle's clearance zone, or in a wall, is never proposed.
     """
     cost = grid.clearance_cost()
     tx, tz = target_xz
