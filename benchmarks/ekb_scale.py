@@ -12,15 +12,54 @@ from __future__ import annotations
 
 import argparse
 import json
+import random
 import statistics
 import tempfile
 import time
 from pathlib import Path
 
 import exploreai  # noqa: F401
-from exploreai.ekb import PRESETS, RunWriter, load
+from exploreai.ekb import (ANGLES, PRESETS, DetectionRec, ExpectedViews, Failure, FrameRec, KnowledgeBase, ModelCall,
+                           NavigationPath, ObjectTrace, Recovery, RunInfo, RunWriter, Scan, SelectedTarget, Skip, View,
+                           Waypoint, load)
 from exploreai.ekb.queries import run_preset
-from exploreai.ekb.synthetic import synthetic_kb
+
+
+def synthetic_kb(n_objects: int = 10_000, views_per_object: int = 4, seed: int = 0,
+                 categories: tuple[str, ...] = ("chair", "table", "shelf", "bottle", "sofa", "lamp", "plant", "car")
+                 ) -> KnowledgeBase:
+    """A large random EKB (``n_objects`` traces, ``views_per_object`` views each) for benchmarks."""
+    rng = random.Random(seed)
+    kb = KnowledgeBase(RunInfo(f"synthetic-{n_objects}", "world:synthetic", "synthetic", seed=seed))
+    frames = tuple(FrameRec(f"f{i}", f"scans/f{i}.jpg", 0.0, 1.6, 0.0, 10.0 * i, 0.0, i) for i in range(36))
+    dets = tuple(DetectionRec(f"d{i}", frames[i % 36].id, rng.choice(categories), rng.random(),
+                              (0.0, 0.0, 10.0, 10.0)) for i in range(n_objects))
+    kb.add_scan(Scan("s0", 0, frames, dets))
+    for i in range(n_objects):
+        cat = rng.choice(categories)
+        confirmed = rng.random() > 0.1
+        n_views = views_per_object if rng.random() > 0.2 else rng.randint(0, views_per_object - 1)
+        views = tuple(View(ANGLES[k % 4], 90.0 * k, float(i), confirmed or k > 0, 0.7, f"views/{i}_{k}.jpg",
+                           f"frames/{i}_{k}.jpg", (0.1, 0.2, 0.3)) for k in range(n_views))
+        outcome = "reached" if rng.random() > 0.05 else "failed"
+        status = "completed" if n_views == views_per_object and outcome == "reached" else "partial"
+        path = NavigationPath((Waypoint(0.0, 0.0, 0.0, "far", 1), Waypoint(1.0, 1.0, 0.0, "near", 2),
+                               Waypoint(1.5, 1.0, 90.0, "orbit", 3), Waypoint(0.0, 0.0, 180.0, "return", 4)),
+                              outcome, outcome == "reached")
+        failures = (Failure("path_failure", "synthetic", i),) if outcome != "reached" else ()
+        recovery = Recovery(True, rng.choice(["recovered", "unresolved"]), "east", ("back",), "synthetic") \
+            if status == "partial" and rng.random() < 0.5 else None
+        kb.add_trace(ObjectTrace(f"t{i}", cat, (rng.uniform(0, 100), 0.0, rng.uniform(0, 100)), status,
+                                 detections=(f"d{i}",), scans=("s0",), path=path, views=views,
+                                 expected=ExpectedViews(ANGLES, 4, "free-standing"), failures=failures,
+                                 recovery=recovery,
+                                 selected=SelectedTarget("synthetic", rng.random(), 0, (("sem", 1.0),)),
+                                 rationale="synthetic"))
+        if i % 100 == 0:
+            kb.add_skip(Skip(f"k{i}", f"c{i}", cat, "synthetic skip", 0))
+            kb.add_model_call(ModelCall(f"m{i}", rng.choice(["rank", "verify", "record"]), "rules", "p", "r", 10, 5))
+    kb.finish()
+    return kb
 
 
 def timed(fn, repeats: int = 3) -> tuple[float, object]:

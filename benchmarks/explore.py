@@ -13,7 +13,6 @@ from __future__ import annotations
 
 import argparse
 import json
-import shutil
 import statistics
 import time
 from pathlib import Path
@@ -59,7 +58,6 @@ def main() -> None:
     for ablation in args.ablate:
         for scene in args.scenes:
             folder = args.out / f"{scene}-{args.detector}-{ablation}"
-            shutil.rmtree(folder, ignore_errors=True)
             t0 = time.perf_counter()
             # time the app (rendering) and the detector separately; the rest is the engine itself
             # (planning, tracking, EKB records, PNG and video writing)
@@ -68,7 +66,7 @@ def main() -> None:
             try:
                 result = explore(app, out=folder, detector=detector, grouped=not args.ungrouped,
                                  ablate=None if ablation == "none" else ablation, max_scan_cycles=args.cycles,
-                                 step_budget=args.budget, video=args.video)
+                                 step_budget=args.budget, video=args.video, replace=True)
             finally:
                 world.close()
             wall = time.perf_counter() - t0
@@ -110,10 +108,9 @@ def target_runs(args) -> None:
     for scene in args.scenes:
         for k, query in enumerate(QUERIES[scene]):
             folder = args.out / f"{scene}-{args.detector}-target{k}"
-            shutil.rmtree(folder, ignore_errors=True)
             result = explore(scene, out=folder, task=f"target:{query}", detector=args.detector, width=args.width,
                              height=args.height, max_scan_cycles=args.cycles, step_budget=args.budget, video=False,
-                             depth=not args.rgb_only)
+                             depth=not args.rgb_only, replace=True)
             s = result.summary()
             row = {"scene": scene, "query": query, "categories": result.ekb.run.get("targetCategory"),
                    **{key: s[key] for key in KEYS}, "targets": s["targets"], "completed": s["completed"],

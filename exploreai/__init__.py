@@ -11,6 +11,7 @@ from ._env import configure_offline
 configure_offline()
 
 from .app import Action, App, Observation, Pose, make, register, registered  # noqa: E402
+from . import apps as _apps  # noqa: E402,F401  (registers the built-in app namespaces)
 from .errors import ExploreAIError  # noqa: E402
 
 

@@ -49,6 +49,8 @@ def configure_offline() -> None:
     os.environ.setdefault("YOLO_OFFLINE", "true")
     os.environ.setdefault("LITELLM_LOCAL_MODEL_COST_MAP", "True")
     os.environ.setdefault("HF_HUB_OFFLINE", "1")
+    # ultralytics logs to stdout (its settings file, every load): a run's --json output must stay JSON
+    os.environ.setdefault("YOLO_VERBOSE", "false")
     # open3d bundles an older TBB than numba accepts; the portable work queue avoids a warning
     os.environ.setdefault("NUMBA_THREADING_LAYER", "workqueue")
     if "YOLO_CONFIG_DIR" not in os.environ:

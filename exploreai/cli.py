@@ -2,16 +2,48 @@
 
 from __future__ import annotations
 
+import enum
+import logging
 import sys
 from pathlib import Path
 from typing import Optional
 
 import typer
 
+from . import __version__
+from .brain import BRAINS, HOOKS
 from .errors import ExploreAIError
+from .runner import DETECTORS
 
-app = typer.Typer(add_completion=False, no_args_is_help=True,
+# plain (not rich) help and errors: a usage error is a short block naming the option, the value
+# and the choices, readable in a CI log
+app = typer.Typer(add_completion=False, no_args_is_help=True, rich_markup_mode=None,
                   help="Explore black-box 3D apps and keep what was seen as a queryable knowledge base.")
+
+#: the choices the options offer (typer lists them in --help and refuses anything else)
+BrainChoice = enum.Enum("BrainChoice", {name: name for name in BRAINS}, type=str)
+DetectorChoice = enum.Enum("DetectorChoice", {name: name for name in DETECTORS}, type=str)
+HookChoice = enum.Enum("HookChoice", {name: name for name in HOOKS}, type=str)
+
+
+def _version(value: bool) -> None:
+    if value:
+        typer.echo(f"exploreai {__version__}")
+        raise typer.Exit()
+
+
+@app.callback()
+def main_options(
+    verbose: int = typer.Option(0, "--verbose", "-v", count=True,
+                                help="log what the run does to stderr (-v: each trace and sweep, -vv: every decision)"),
+    version: bool = typer.Option(False, "--version", callback=_version, is_eager=True,
+                                 help="print the version and exit"),
+) -> None:
+    """Explore black-box 3D apps and keep what was seen as a queryable knowledge base."""
+    if verbose:
+        logging.basicConfig(level=logging.DEBUG if verbose > 1 else logging.INFO, stream=sys.stderr,
+                            format="%(asctime)s %(name)s: %(message)s", datefmt="%H:%M:%S")
+        logging.getLogger("exploreai").setLevel(logging.DEBUG if verbose > 1 else logging.INFO)
 
 
 def _fail(message: str) -> None:
@@ -34,7 +66,7 @@ def scenes() -> None:
     from rich.console import Console
     from rich.table import Table
 
-    from .world.spec import builtin_scenes, builtin_versions, load_spec
+    from .world.loader import builtin_scenes, builtin_versions, load_spec
 
     table = Table("scene", "versions", "environment", "objects", "title")
     for name in builtin_scenes():
@@ -47,24 +79,26 @@ def scenes() -> None:
 @app.command()
 def render(
     scene: str = typer.Argument(..., help="built-in scene (bar, bar@version) or a spec .yaml"),
-    pose: str = typer.Option(..., help="camera X,Z,YAW (metres, compass degrees: 0 faces +z)"),
+    pose: Optional[str] = typer.Option(None, help="camera X,Z,YAW (metres, compass degrees: 0 faces +z); "
+                                                  "default: the scene's spawn pose"),
     pitch: float = typer.Option(0.0, help="degrees, positive looks up"),
-    height: Optional[float] = typer.Option(None, "--eye-height", help="eye height in metres (default: scene's)"),
-    width: int = typer.Option(640), rows: int = typer.Option(360, "--rows", help="image height in pixels"),
+    eye_height: Optional[float] = typer.Option(None, "--eye-height", help="eye height in metres (default: scene's)"),
+    width: int = typer.Option(640, help="image width in pixels (16..1280)"),
+    height: int = typer.Option(360, help="image height in pixels (16..720)"),
     out: Path = typer.Option(Path("frame.png"), help="PNG to write"),
 ) -> None:
-    """Render one frame of a scene from a pose."""
+    """Render one frame of a scene from a pose (by default where a run starts)."""
     from .app.types import Pose
     from .media import write_png
     from .world.app import load_world
     from .world.render import Renderer
 
-    x, z, yaw = _pose(pose)
     world = load_world(scene)
-    eye = world.spec.eye_height_m if height is None else height
-    if not (16 <= width <= 1280 and 16 <= rows <= 720):
-        _fail(f"resolution must be within 16x16..1280x720 (got {width}x{rows})")
-    result = Renderer(world.geometry, width, rows).render(Pose(x, eye, z, yaw, pitch))
+    x, z, yaw = _pose(pose) if pose is not None else world.spec.spawn
+    eye = world.spec.eye_height_m if eye_height is None else eye_height
+    if not (16 <= width <= 1280 and 16 <= height <= 720):
+        _fail(f"resolution must be within 16x16..1280x720 (got {width}x{height})")
+    result = Renderer(world.geometry, width, height).render(Pose(x, eye, z, yaw, pitch))
     typer.echo(str(write_png(out, result.rgb)))
 
 
@@ -89,15 +123,16 @@ def explore(
     scene: str = typer.Argument(..., help="a built-in scene (bar, cabin@blocked-door, ...), an app id or a spec path"),
     out: Path = typer.Option(..., help="the run folder to write (must be new or empty)"),
     task: str = typer.Option("complete", help='"complete" or "target:QUERY" (e.g. "target:check the shelf bottles")'),
-    brain: str = typer.Option("rules", help="decision brain"),
-    detector: str = typer.Option("yolo", help="yolo (the shipped weights) or oracle (upper-bound ablation only)"),
+    brain: BrainChoice = typer.Option("rules", help="the decision brain"),
+    detector: DetectorChoice = typer.Option("yolo", help="yolo (the shipped weights) or oracle (upper-bound ablation only)"),
     grouped: bool = typer.Option(True, "--grouped/--ungrouped", help="functional groups as one trace"),
     budget: int = typer.Option(6000, help="step budget (inputs sent to the app)"),
     cycles: int = typer.Option(30, help="maximum scan cycles"),
     wall_s: Optional[float] = typer.Option(None, "--wall-s", help="optional wall-clock budget in seconds"),
-    seed: int = typer.Option(0),
-    ablate: Optional[str] = typer.Option(None, help="switch one hook off: planning, multiview, recording, verification"),
-    width: int = typer.Option(640), height: int = typer.Option(360),
+    seed: int = typer.Option(0, help="the run's seed (the app's reset)"),
+    ablate: Optional[HookChoice] = typer.Option(None, help="switch one decision hook off (the paper's RQ2 ablation)"),
+    width: int = typer.Option(640, help="frame width in pixels (16..1280)"),
+    height: int = typer.Option(360, help="frame height in pixels (16..720)"),
     video: bool = typer.Option(True, "--video/--no-video", help="a 5 FPS video of the run (run.mp4)"),
     depth: bool = typer.Option(True, "--depth/--rgb-only", help="use the app's depth image when it has one"),
     as_json: bool = typer.Option(False, "--json", help="print the summary as JSON"),
@@ -108,9 +143,9 @@ def explore(
     from .runner import explore as run_explore
 
     summary = _explore_with_progress(run_explore, scene, dict(
-        out=out, task=task, brain=brain, detector=detector, grouped=grouped, step_budget=budget,
-        max_scan_cycles=cycles, seed=seed, ablate=ablate, width=width, height=height, video=video, depth=depth,
-        max_wall_s=wall_s),
+        out=out, task=task, brain=brain.value, detector=detector.value, grouped=grouped, step_budget=budget,
+        max_scan_cycles=cycles, seed=seed, ablate=ablate.value if ablate else None, width=width, height=height,
+        video=video, depth=depth, max_wall_s=wall_s),
         quiet=as_json)
     if as_json:
         typer.echo(json.dumps(summary, indent=2))
@@ -159,23 +194,21 @@ def _explore_with_progress(run_explore, scene: str, kwargs: dict, quiet: bool = 
 
 
 @app.command()
-def demo(out: Path = typer.Option(Path("out/demo"), help="the run folder (replaced if it exists)"),
-         scene: str = typer.Option("living-room"),
-         detector: str = typer.Option("yolo", help="yolo (the shipped weights) or oracle"),
+def demo(out: Path = typer.Option(Path("out/demo"), help="the run folder (an earlier run folder there is replaced; "
+                                                        "anything else is refused)"),
+         scene: str = typer.Option("living-room", help="a built-in scene"),
+         detector: DetectorChoice = typer.Option("yolo", help="yolo (the shipped weights) or oracle"),
          cycles: int = typer.Option(30, help="maximum scan cycles"),
-         width: int = typer.Option(640), height: int = typer.Option(360)) -> None:
+         width: int = typer.Option(640, help="frame width in pixels"),
+         height: int = typer.Option(360, help="frame height in pixels")) -> None:
     """The main job on the embedded world: a complete exploration, scored against the frozen manifest."""
-    import shutil
-
     from .runner import explore as run_explore
 
-    if out.exists():
-        shutil.rmtree(out)
-    _explore_with_progress(run_explore, scene, dict(out=out, detector=detector, max_scan_cycles=cycles,
-                                                    step_budget=6000, width=width, height=height))
+    _explore_with_progress(run_explore, scene, dict(out=out, detector=detector.value, max_scan_cycles=cycles,
+                                                    step_budget=6000, width=width, height=height, replace=True))
 
 
-detector = typer.Typer(no_args_is_help=True, help="Build the detector's dataset and train it.")
+detector = typer.Typer(no_args_is_help=True, rich_markup_mode=None, help="Build the detector's dataset and train it.")
 app.add_typer(detector, name="detector")
 
 
@@ -183,7 +216,7 @@ app.add_typer(detector, name="detector")
 def detector_dataset(
     out: Path = typer.Option(..., help="dataset folder (YOLO layout, data.yaml)"),
     images: int = typer.Option(1000, help="frames to render (train + val)"),
-    seed: int = typer.Option(0),
+    seed: int = typer.Option(0, help="the layouts' and cameras' seed"),
     val_fraction: float = typer.Option(0.15, help="share of frames from held-out layouts"),
     builtin_share: float = typer.Option(0.3, help="share of training frames from the six built-in scenes"),
 ) -> None:
@@ -205,9 +238,11 @@ def detector_train(
     data: Path = typer.Option(..., help="dataset folder made by `detector dataset`"),
     out: Path = typer.Option(Path("runs/detector"), help="training folder; best weights at OUT/best.pt"),
     model: str = typer.Option("yolo11n.yaml", help="model yaml (from scratch) or .pt to fine-tune"),
-    epochs: int = typer.Option(30), imgsz: int = typer.Option(512), batch: int = typer.Option(16),
+    epochs: int = typer.Option(30, help="training epochs"),
+    imgsz: int = typer.Option(512, help="training image size in pixels"),
+    batch: int = typer.Option(16, help="images per batch"),
     time_h: Optional[float] = typer.Option(None, help="wall-clock budget in hours (overrides epochs)"),
-    seed: int = typer.Option(0),
+    seed: int = typer.Option(0, help="the training seed"),
     optimizer: str = typer.Option("auto", help="auto, SGD, AdamW, ..."),
     lr0: Optional[float] = typer.Option(None, help="initial learning rate"),
     warmup_epochs: float = typer.Option(3.0, help="learning-rate warm-up; 0 when fine-tuning a .pt"),
@@ -235,7 +270,8 @@ def detector_export(
     typer.echo(f"{weights} -> {path} ({path.stat().st_size / 1e6:.1f} MB)")
 
 
-manifest_cli = typer.Typer(no_args_is_help=True, help="Draft, freeze and check evaluation manifests.")
+manifest_cli = typer.Typer(no_args_is_help=True, rich_markup_mode=None, help="Draft and freeze evaluation manifests (`score` checks a run "
+                                                        "against a frozen one).")
 app.add_typer(manifest_cli, name="manifest")
 
 
@@ -297,7 +333,8 @@ def query(run_dir: Path = typer.Argument(..., help="a run folder"),
           preset: Optional[str] = typer.Option(None, help="a preset: lost-views, failed-paths, skips, ..."),
           category: Optional[str] = typer.Option(None, help="preset or --traces filter: only this category"),
           traces: bool = typer.Option(False, "--traces", help="list every trace (the DuckDB targets table)"),
-          as_json: bool = typer.Option(False, "--json"), as_csv: bool = typer.Option(False, "--csv")) -> None:
+          as_json: bool = typer.Option(False, "--json", help="print JSON records"),
+          as_csv: bool = typer.Option(False, "--csv", help="print CSV")) -> None:
     """Query an EKB with SPARQL or a preset, or list its traces; prints a table (or JSON / CSV)."""
     from .ekb import PRESETS, load
 

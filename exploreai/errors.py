@@ -18,6 +18,8 @@ __all__ = [
     "QueryError",
     "ReadOnlyQueryError",
     "ManifestError",
+    "BudgetExhausted",
+    "DetectorError",
 ]
 
 
@@ -78,3 +80,11 @@ class ManifestError(ExploreAIError, ValueError):
     def __init__(self, file: str, field: str, problem: str) -> None:
         self.file, self.field, self.problem = file, field, problem
         super().__init__(f"{file}: {field}: {problem}")
+
+
+class BudgetExhausted(ExploreAIError):
+    """A run's budget is spent: its step budget (inputs sent to the app) or its wall-clock budget."""
+
+
+class DetectorError(ExploreAIError):
+    """Detector weights missing or unreadable, or a label mapping that does not fit the model."""

@@ -7,6 +7,7 @@ manifest, because it sits outside the black-box packages; the Explorer itself ne
 
 from __future__ import annotations
 
+import logging
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Callable
@@ -14,6 +15,8 @@ from typing import Callable
 from .errors import ExploreAIError
 
 __all__ = ["RunResult", "explore", "prepare", "parse_task", "DETECTORS"]
+
+_log = logging.getLogger(__name__)
 
 DETECTORS = ("yolo", "oracle")
 VIDEO_FPS = 5.0
@@ -75,31 +78,44 @@ def _brain(name):
 
 @dataclass
 class Prepared:
-    """An Explorer ready to step, plus what closes the run (video, app)."""
+    """An Explorer ready to step, and what closes the run (its folder's writers, the app).
+    Use it as a context manager, or call :meth:`close` when the steps are done."""
 
     explorer: object
     app: object
-    video: object | None
+    sink: object  # exploreai.runfolder.FolderSink
     owns_app: bool
 
     def close(self) -> Path | None:
-        path = self.video.close() if self.video is not None and self.video.frames else None
-        if self.owns_app:
-            self.app.close()
-        return path
+        """Wait for the run folder's images, metrics and video; close the app if the run made it.
+        Returns the video's path (None when no video was made)."""
+        try:
+            return self.sink.close()
+        finally:
+            if self.owns_app:
+                self.app.close()
+
+    def __enter__(self) -> "Prepared":
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.close()
+
 
 def prepare(app="living-room", *, out: str | Path, task: str = "complete", brain="rules", detector="yolo",
             grouped: bool = True, max_scan_cycles: int = 30, step_budget: int = 6000, seed: int = 0,
             ablate: str | None = None, width: int = 640, height: int = 360, video: bool = True,
-            run_id: str | None = None, depth: bool = True, max_wall_s: float | None = None) -> Prepared:
-    """Build the Explorer for a run without starting it (the step API: ``prepare(...).explorer.steps()``)."""
+            run_id: str | None = None, depth: bool = True, max_wall_s: float | None = None,
+            replace: bool = False) -> Prepared:
+    """Build the Explorer for a run without starting it (the step API: ``prepare(...).explorer.steps()``).
+
+    ``out`` must be new or empty; with ``replace``, an earlier run folder there is deleted first
+    (anything else is refused)."""
     from .app import StreamFrames, make
     from .exploration.engine import ExploreConfig, Explorer
-    from .media import VideoWriter
+    from .runfolder import FolderSink, claim_folder
 
-    out = Path(out)
-    if out.exists() and any(out.iterdir()):
-        raise ExploreAIError(f"{out}: the run folder exists and is not empty; choose a new --out")
+    out = claim_folder(out, replace=replace)
     owns = isinstance(app, str)
     if owns:
         app_id = _app_id(app)
@@ -109,22 +125,24 @@ def prepare(app="living-room", *, out: str | Path, task: str = "complete", brain
     else:
         world = app
     det = make_detector(detector, world)  # the oracle needs the unwrapped app
-    writer = VideoWriter(out / "run.mp4", VIDEO_FPS) if video else None
-    driven = StreamFrames(world, writer.write) if writer is not None else world
+    sink = FolderSink(out, VIDEO_FPS if video else None)
+    driven = StreamFrames(world, sink.frame) if video else world
     config = ExploreConfig(query=parse_task(task), grouped=grouped, max_scan_cycles=max_scan_cycles,
                            step_budget=step_budget, seed=seed, ablate=ablate, run_id=run_id or out.name,
                            max_wall_s=max_wall_s)
-    return Prepared(Explorer(driven, det, _brain(brain), config, out=out), world, writer, owns)
+    return Prepared(Explorer(driven, det, _brain(brain), config, sink=sink), world, sink, owns)
 
 def explore(app="living-room", *, out: str | Path, task: str = "complete", brain="rules", detector="yolo",
             grouped: bool = True, max_scan_cycles: int = 30, step_budget: int = 6000, seed: int = 0,
             ablate: str | None = None, width: int = 640, height: int = 360, video: bool = True,
             manifest: str | Path | None = None, on_event: Callable | None = None,
-            run_id: str | None = None, depth: bool = True, max_wall_s: float | None = None) -> RunResult:
+            run_id: str | None = None, depth: bool = True, max_wall_s: float | None = None,
+            replace: bool = False) -> RunResult:
     """Run a whole exploration and return its folder, EKB and score.
 
     ``app`` is a built-in scene (``"bar"``, ``"cabin@blocked-door"``), an app id, a scene spec path
-    or an :class:`~exploreai.app.App`. ``task`` is ``"complete"`` or ``"target:check the shelf
+    or an :class:`~exploreai.app.App`. ``out`` must be new or empty (``replace``: an earlier run
+    folder there is deleted first). ``task`` is ``"complete"`` or ``"target:check the shelf
     bottles"``. ``detector`` is ``"yolo"`` (the shipped weights), ``"oracle"`` (upper bound,
     ablation only) or a Detector. The score uses the scene's frozen manifest when there is one
     (or ``manifest``).
@@ -134,7 +152,8 @@ def explore(app="living-room", *, out: str | Path, task: str = "complete", brain
     t0 = time.perf_counter()
     run = prepare(app, out=out, task=task, brain=brain, detector=detector, grouped=grouped,
                   max_scan_cycles=max_scan_cycles, step_budget=step_budget, seed=seed, ablate=ablate,
-                  width=width, height=height, video=video, run_id=run_id, depth=depth, max_wall_s=max_wall_s)
+                  width=width, height=height, video=video, run_id=run_id, depth=depth, max_wall_s=max_wall_s,
+                  replace=replace)
     steps = 0
     try:
         for event in run.explorer.steps():
@@ -147,7 +166,9 @@ def explore(app="living-room", *, out: str | Path, task: str = "complete", brain
     from .ekb import load
 
     ekb = load(out)
-    return RunResult(Path(out), ekb, score_run(ekb, manifest), video_path, steps, time.perf_counter() - t0)
+    result = RunResult(Path(out), ekb, score_run(ekb, manifest), video_path, steps, time.perf_counter() - t0)
+    _log.info("run %s: %s", out, result.summary())
+    return result
 
 def score_run(ekb, manifest: str | Path | None = None):
     """Score against ``manifest`` or the frozen manifest of the run's scene (None when there is none)."""

@@ -21,7 +21,7 @@ def test_scenes_lists_the_six_scenes():
 
 def test_render_writes_a_frame(tmp_path):
     target = tmp_path / "f.png"
-    out = run("render", "bar", "--pose", "4.75,0.6,0", "--pitch", "-10", "--width", "320", "--rows", "180",
+    out = run("render", "bar", "--pose", "4.75,0.6,0", "--pitch", "-10", "--width", "320", "--height", "180",
               "--out", str(target))
     assert out.returncode == 0, out.stderr
     img = cv2.imread(str(target))
@@ -32,7 +32,7 @@ def test_render_accepts_a_spec_path(tmp_path):
     spec = tmp_path / "room.yaml"
     spec.write_text("name: r\nbounds: [0, 0, 4, 4]\nspawn: {position: [2, 2]}\nobjects:\n"
                     "  - {id: c, category: chair, position: [2, 3.2]}\n")
-    out = run("render", str(spec), "--pose", "2,1,0", "--width", "64", "--rows", "36", "--out", str(tmp_path / "r.png"))
+    out = run("render", str(spec), "--pose", "2,1,0", "--width", "64", "--height", "36", "--out", str(tmp_path / "r.png"))
     assert out.returncode == 0, out.stderr
 
 

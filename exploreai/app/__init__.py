@@ -1,12 +1,13 @@
 """The black-box app boundary: protocol, records, registry, wrappers."""
 
+from .facade import Opaque, opaque
 from .protocol import App, AppBase
 from .registry import make, namespaces, register, registered
 from .types import Action, AppInfo, Control, Observation, Pose
-from .wrappers import RecordFrames, StepLimit, StepLimitReached, StreamFrames, Timed, Wrapper
+from .wrappers import RecordFrames, StepLimit, StepLimitReached, StreamFrames, Timed, WallClockLimit, Wrapper
 
 __all__ = [
-    "Action", "App", "AppBase", "AppInfo", "Control", "Observation", "Pose",
-    "RecordFrames", "StepLimit", "StepLimitReached", "StreamFrames", "Timed", "Wrapper",
-    "make", "namespaces", "register", "registered",
+    "Action", "App", "AppBase", "AppInfo", "Control", "Observation", "Opaque", "Pose",
+    "RecordFrames", "StepLimit", "StepLimitReached", "StreamFrames", "Timed", "WallClockLimit", "Wrapper",
+    "make", "namespaces", "opaque", "register", "registered",
 ]

@@ -1,7 +1,9 @@
-"""A registry of app namespaces with lazy ``"module:callable"`` entry points.
+"""A registry of app namespaces: ``make("world:bar")`` calls the ``world`` namespace's factory
+with the name after the colon (``"bar"``, ``"bar@no-stool"``, or a spec path).
 
-``make("world:bar")`` imports the factory of the ``world`` namespace only when first used
-and calls it with the name after the colon (``"bar"``, ``"bar@no-stool"``, or a spec path).
+A factory is a callable that imports its engine on first use (the built-in ones are in
+:mod:`exploreai.apps`, where the import contract sees what they import), or, for a plug-in
+outside this package, a lazy ``"module:callable"`` entry point.
 """
 
 from __future__ import annotations
@@ -16,24 +18,37 @@ from .protocol import App
 __all__ = ["register", "make", "registered", "namespaces"]
 
 
+Factory = Callable[..., App] | str  # called as factory(name, **kwargs) -> App
+Lister = Callable[[], list[str]] | str  # the names the namespace offers
+
+
 @dataclass(frozen=True)
 class _Entry:
-    factory: str  # "module:callable", called as factory(name, **kwargs) -> App
-    lister: str | None  # "module:callable", returning the names the namespace offers
+    factory: Factory
+    lister: Lister | None
 
 
 _REGISTRY: dict[str, _Entry] = {}
 
 
-def _load(ref: str) -> Callable[..., Any]:
+def _load(ref: Factory | Lister) -> Callable[..., Any]:
+    if callable(ref):
+        return ref
     module, _, attr = ref.partition(":")
     return getattr(importlib.import_module(module), attr)
 
 
-def register(namespace: str, factory: str, lister: str | None = None) -> None:
-    """Register ``namespace`` so that ``make(f"{namespace}:{name}")`` calls ``factory``."""
+def register(namespace: str, factory: Factory, lister: Lister | None = None) -> None:
+    """Register ``namespace`` so that ``make(f"{namespace}:{name}")`` calls ``factory``.
+
+    A string entry point must name a module outside ``exploreai`` (inside it, an import the
+    import contract cannot see would walk round the black-box rule): register a callable."""
     if ":" in namespace or not namespace:
         raise ValueError(f"namespace must be a non-empty word without ':' (got {namespace!r})")
+    for ref in (factory, lister):
+        if isinstance(ref, str) and ref.split(".", 1)[0].split(":", 1)[0] == "exploreai":
+            raise ValueError(f"register {namespace!r}: {ref!r} is an exploreai module named by a string; "
+                             "register the callable instead")
     _REGISTRY[namespace] = _Entry(factory, lister)
 
 
@@ -58,6 +73,3 @@ def registered() -> list[str]:
         if entry.lister:
             ids.extend(f"{namespace}:{name}" for name in _load(entry.lister)())
     return ids
-
-
-register("world", "exploreai.world.app:make_world_app", "exploreai.world.app:list_world_apps")

@@ -6,9 +6,9 @@ import time
 
 from .protocol import App, AppBase
 from .types import Action, AppInfo, Observation
-from ..errors import AppError
+from ..errors import AppError, BudgetExhausted
 
-__all__ = ["Wrapper", "RecordFrames", "StreamFrames", "StepLimit", "StepLimitReached", "Timed"]
+__all__ = ["Wrapper", "RecordFrames", "StreamFrames", "StepLimit", "StepLimitReached", "WallClockLimit", "Timed"]
 
 
 class Wrapper(AppBase):
@@ -75,7 +75,7 @@ class StreamFrames(Wrapper):
         return obs
 
 
-class StepLimitReached(AppError):
+class StepLimitReached(BudgetExhausted, AppError):
     """The wrapped app's step budget is spent."""
 
 
@@ -95,6 +95,29 @@ class StepLimit(Wrapper):
         if self.steps_ >= self.max_steps:
             raise StepLimitReached(f"step budget of {self.max_steps} inputs is spent")
         self.steps_ += 1
+        return self.app.act(action)
+
+    @property
+    def steps_left(self) -> int:
+        return self.max_steps - self.steps_
+
+
+class WallClockLimit(Wrapper):
+    """Refuses inputs once ``seconds`` have passed since ``reset`` with :class:`BudgetExhausted`
+    (a run that uses it is not reproducible: how far it gets depends on the machine)."""
+
+    def __init__(self, app: App, seconds: float) -> None:
+        super().__init__(app)
+        self.seconds = seconds
+        self.deadline_ = time.perf_counter() + seconds
+
+    def reset(self, *, seed: int | None = None) -> Observation:
+        self.deadline_ = time.perf_counter() + self.seconds
+        return self.app.reset(seed=seed)
+
+    def act(self, action: Action) -> Observation:
+        if time.perf_counter() > self.deadline_:
+            raise BudgetExhausted(f"wall-clock budget of {self.seconds:g} s is spent")
         return self.app.act(action)
 
 

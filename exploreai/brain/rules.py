@@ -4,13 +4,12 @@ from __future__ import annotations
 
 import re
 
+from ..sides import ANGLES
 from .types import (CandidateInfo, CapturePolicy, OrbitDecision, RankContext, Ranked, ScoreWeights, Task,
                     TraceReview, VerifyDecision)
 
 __all__ = ["RulesBrain", "SYNONYMS", "GROUPS", "COMPLETE_GROUPS", "score_terms"]
 
-ANGLES = ("front", "left", "back", "right")
-OPPOSITE = {"front": "back", "back": "front", "left": "right", "right": "left"}
 
 #: words a tester uses -> detectable categories
 SYNONYMS: dict[str, tuple[str, ...]] = {

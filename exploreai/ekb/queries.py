@@ -16,6 +16,7 @@ import pandas as pd
 from rdflib import Graph
 
 from ..errors import QueryError, ReadOnlyQueryError
+from ..sides import ANGLES
 
 __all__ = ["PRESETS", "Preset", "run_query", "run_preset", "check_read_only"]
 
@@ -38,7 +39,7 @@ def _missing_angles(df: pd.DataFrame) -> pd.DataFrame:
         return set(text.split(",")) if isinstance(text, str) else set()
 
     df = df.copy()
-    df["missing"] = [",".join(a for a in ("front", "left", "back", "right") if a in angles(e) - angles(c))
+    df["missing"] = [",".join(a for a in ANGLES if a in angles(e) - angles(c))
                      for e, c in zip(df["expected"], df["confirmed"])]
     return df.drop(columns=["expected", "confirmed"])
 

@@ -8,13 +8,14 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
+from ..sides import ANGLES
+
 __all__ = [
     "ANGLES", "FAILURE_KINDS", "TRACE_STATUSES",
     "RunInfo", "FrameRec", "DetectionRec", "Scan", "SelectedTarget", "Skip", "Waypoint", "NavigationPath",
     "View", "ExpectedViews", "Recovery", "Failure", "ModelCall", "ObjectTrace", "CoveragePoint",
 ]
 
-ANGLES = ("front", "left", "back", "right")
 FAILURE_KINDS = ("path_failure", "target_lost", "blocked", "budget_exhausted", "occluded", "no_confirmation",
                  "missing_view")
 TRACE_STATUSES = ("completed", "partial", "failed", "recovered")

@@ -11,6 +11,7 @@ from __future__ import annotations
 import hashlib
 import json
 import math
+import os
 from dataclasses import asdict, dataclass, replace
 from pathlib import Path
 
@@ -18,21 +19,12 @@ import numpy as np
 import yaml
 
 from ..errors import ManifestError
+from ..sides import SIDE_OFFSET_DEG
 
-__all__ = ["MANIFEST_FORMAT", "ManifestTarget", "Manifest", "load_manifest", "save_manifest", "freeze", "side_seen",
-           "draft_manifest", "DraftConfig", "manifest_path", "manifests_dir", "scene_sha256", "SIDE_OFFSETS_DEG"]
+__all__ = ["MANIFEST_FORMAT", "ManifestTarget", "Manifest", "load_manifest", "save_manifest", "freeze",
+           "draft_manifest", "DraftConfig", "manifest_path", "manifests_dir", "scene_sha256"]
 
 MANIFEST_FORMAT = "exploreai-manifest/1"
-#: compass offset from an object's yaw to the side a camera stands on for each view
-SIDE_OFFSETS_DEG = {"front": 0.0, "right": 90.0, "back": 180.0, "left": 270.0}
-
-
-def side_seen(camera_yaw_deg: float, object_yaw_deg: float) -> str:
-    """The object side a camera looking at it from heading ``camera_yaw_deg`` sees (nearest of four)."""
-    rel = (camera_yaw_deg + 180.0 - object_yaw_deg) % 360.0
-    return min(SIDE_OFFSETS_DEG, key=lambda a: abs((rel - SIDE_OFFSETS_DEG[a] + 180.0) % 360.0 - 180.0))
-
-
 @dataclass(frozen=True)
 class ManifestTarget:
     id: str
@@ -165,9 +157,9 @@ def _target(src: str, path: str, t) -> ManifestTarget:
 
     views = t["views"]
     if not isinstance(views, list) or not views or len(set(views)) != len(views) or \
-            not all(v in SIDE_OFFSETS_DEG for v in views):
+            not all(v in SIDE_OFFSET_DEG for v in views):
         raise ManifestError(src, f"{path}.views", f"must be a list of distinct angles from "
-                                                  f"{', '.join(SIDE_OFFSETS_DEG)} (got {views!r})")
+                                                  f"{', '.join(SIDE_OFFSET_DEG)} (got {views!r})")
     required = t["required"]
     if isinstance(required, bool) or not isinstance(required, int) or not 1 <= required <= len(views):
         raise ManifestError(src, f"{path}.required", f"must be an integer 1..{len(views)} (got {required!r})")
@@ -181,11 +173,14 @@ def _target(src: str, path: str, t) -> ManifestTarget:
 
 
 def manifests_dir() -> Path:
-    """``manifests/`` at the top of the repository (override with ``EXPLOREAI_MANIFESTS``)."""
-    import os
-
+    """The frozen manifests (``manifests/`` of the repository, installed as the package
+    ``exploreai.manifests``); ``EXPLOREAI_MANIFESTS`` points elsewhere."""
     env = os.environ.get("EXPLOREAI_MANIFESTS")
-    return Path(env) if env else Path(__file__).resolve().parents[2] / "manifests"
+    if env:
+        return Path(env)
+    from importlib.resources import files
+
+    return Path(str(files("exploreai.manifests")))
 
 
 def manifest_path(scene: str, version: str = "base") -> Path:
@@ -248,7 +243,7 @@ def draft_manifest(scene: str, config: "DraftConfig | None" = None) -> Manifest:
         distances = tuple(distances)
         cy = obj.position[1] + obj.size_m[1] / 2
         best: dict[str, int] = {}
-        for angle, offset in SIDE_OFFSETS_DEG.items():
+        for angle, offset in SIDE_OFFSET_DEG.items():
             best[angle] = 0
             for dist in distances:
                 for spread in cfg.spread_deg:
@@ -263,7 +258,7 @@ def draft_manifest(scene: str, config: "DraftConfig | None" = None) -> Manifest:
                     best[angle] = max(best[angle], int((ids == obj.instance_id).sum()))
         # a side counts when it shows a fair share of the object (not a sliver through a doorway)
         floor = max(cfg.min_pixels, cfg.min_share * max(best.values()))
-        views = [a for a in SIDE_OFFSETS_DEG if best[a] >= floor]
+        views = [a for a in SIDE_OFFSET_DEG if best[a] >= floor]
         if not views:
             excluded.append({"id": obj.id, "category": obj.category,
                              "reason": "not visible from any reachable orbit position"})
@@ -272,7 +267,7 @@ def draft_manifest(scene: str, config: "DraftConfig | None" = None) -> Manifest:
             required, reason = 4, "free-standing: all four sides reachable"
         else:
             required = min(2, len(views))
-            blocked = [a for a in SIDE_OFFSETS_DEG if a not in views]
+            blocked = [a for a in SIDE_OFFSET_DEG if a not in views]
             reason = f"wall-adjacent or hemmed in: {', '.join(blocked)} not reachable"
         targets.append(ManifestTarget(obj.id, obj.category, obj.variant, tuple(round(v, 3) for v in obj.position),
                                       tuple(round(v, 3) for v in obj.size_m), tuple(views), required, reason,

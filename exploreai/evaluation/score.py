@@ -19,7 +19,8 @@ from dataclasses import asdict, dataclass
 import numpy as np
 
 from ..ekb.artifact import EKB
-from .manifest import Manifest, side_seen
+from ..sides import side_seen
+from .manifest import Manifest
 
 __all__ = ["Observation", "TargetScore", "Score", "observations", "match", "score", "check_manifest_fits"]
 

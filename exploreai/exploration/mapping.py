@@ -8,16 +8,15 @@ of them. :meth:`LocalMap.plan` runs A* over it, keeping a clearance from known o
 
 from __future__ import annotations
 
-import heapq
 import math
 
 import numpy as np
 
 from ..app.types import Observation, Pose
+from ..rays import pixel_ray
+from .mapkernels import BLOCKED, FREE, FREE_RUN, UNKNOWN, WALKED, astar_kernel, integrate_kernel
 
-__all__ = ["LocalMap", "approach_goals", "frontiers", "unswept"]
-
-FREE, UNKNOWN, BLOCKED, WALKED = 0, 1, 2, 3  # FREE: seen free in depth; WALKED: the body has been there
+__all__ = ["LocalMap", "FREE", "UNKNOWN", "BLOCKED", "WALKED"]
 
 
 class LocalMap:
@@ -52,12 +51,12 @@ class LocalMap:
     def centre(self, r: int, c: int) -> tuple[float, float]:
         return self.x0 + (c + 0.5) * self.res_m, self.z0 + (r + 0.5) * self.res_m
 
-    def _inside(self, r: int, c: int) -> bool:
+    def inside(self, r: int, c: int) -> bool:
         return 0 <= r < self.n and 0 <= c < self.n
 
     def state(self, x: float, z: float) -> int:
         r, c = self.cell(x, z)
-        return int(self.grid[r, c]) if self._inside(r, c) else BLOCKED
+        return int(self.grid[r, c]) if self.inside(r, c) else BLOCKED
 
     def cells_along(self, a: tuple[float, float], b: tuple[float, float]):
         """Row and column indices of the cells the segment ``a``-``b`` passes (sampled every half
@@ -126,7 +125,7 @@ class LocalMap:
         start = half_m + 0.05
         for d in np.arange(half_m + near_m, half_m + far_m + 1e-9, self.res_m):
             r, c = self.cell(target[0] + d * ux, target[1] + d * uz)
-            if not self._inside(r, c) or self.grid[r, c] not in (FREE, WALKED) or not math.isfinite(cost[r, c]):
+            if not self.inside(r, c) or self.grid[r, c] not in (FREE, WALKED) or not math.isfinite(cost[r, c]):
                 continue
             rows, cols = self.cells_along((target[0] + start * ux, target[1] + start * uz),
                                           (target[0] + d * ux, target[1] + d * uz))
@@ -149,7 +148,7 @@ class LocalMap:
         """The body moved from ``a`` to ``b``: that strip is walkable."""
         for x, z in _samples(a, b, self.res_m / 2):
             r, c = self.cell(x, z)
-            if self._inside(r, c):
+            if self.inside(r, c):
                 self.grid[r, c] = WALKED
 
     def mark_blocked(self, pose: Pose, heading_xz: tuple[float, float], move_m: float) -> None:
@@ -160,7 +159,7 @@ class LocalMap:
         for x, z in _samples((pose.x_m + dx * start, pose.z_m + dz * start),
                              (pose.x_m + dx * reach, pose.z_m + dz * reach), self.res_m / 2):
             r, c = self.cell(x, z)
-            if self._inside(r, c) and self.grid[r, c] != WALKED:  # a bump outranks what depth suggested
+            if self.inside(r, c) and self.grid[r, c] != WALKED:  # a bump outranks what depth suggested
                 if self.grid[r, c] != BLOCKED:
                     self.bumped[r, c] = True
                 self.grid[r, c] = BLOCKED
@@ -179,8 +178,6 @@ class LocalMap:
         floor in front of them (image rows from a little above the centre to the bottom)."""
         if obs.depth_m is None:
             return
-        from ..perception.tracking import pixel_ray
-
         w, h = obs.size
         pose = obs.pose
         key = (w, h, rows, cols)
@@ -195,8 +192,8 @@ class LocalMap:
                                                                              (vs[-1], us[0])))
         # rays are affine in (u, v): the kernel interpolates them from three corners
         lo, hi = self.body_band_m
-        _integrate_kernel()(self.grid, self.bumped, self.tall, obs.depth_m, vs, us, fu, fv, c0, c1 - c0, c2 - c0,
-                            np.array([pose.x_m, pose.y_m, pose.z_m]), _FREE_RUN, self.x0, self.z0, self.res_m,
+        integrate_kernel()(self.grid, self.bumped, self.tall, obs.depth_m, vs, us, fu, fv, c0, c1 - c0, c2 - c0,
+                            np.array([pose.x_m, pose.y_m, pose.z_m]), FREE_RUN, self.x0, self.z0, self.res_m,
                             max_m, lo, hi, self.see_over_m)
 
     # planning -------------------------------------------------------------------------------
@@ -229,7 +226,7 @@ class LocalMap:
         cost = self.clearance_cost()
         sr, sc = self.cell(*start)
         gr, gc = self.cell(*goal)
-        if not self._inside(sr, sc):
+        if not self.inside(sr, sc):
             return None  # the start is off the map: no way is known from there
         # the body is where it is: let it leave a zone it is already inside (at a price), wide
         # enough to get out of a corner the orbit squeezed into (behind a sofa, beside a bed).
@@ -246,7 +243,7 @@ class LocalMap:
             near = cost[window]
             near[~np.isfinite(near) & (self.grid[window] != BLOCKED)] = 8.0
             cost[sr, sc] = min(cost[sr, sc], 1.0)
-            flat = _astar_kernel()(cost, sr, sc, gr, gc, (goal[0] - self.x0) / self.res_m,
+            flat = astar_kernel()(cost, sr, sc, gr, gc, (goal[0] - self.x0) / self.res_m,
                                    (goal[1] - self.z0) / self.res_m, reach_m / self.res_m, max_expansions,
                                    *self._search)
         finally:
@@ -288,119 +285,6 @@ def _clearance(grid: np.ndarray, k: int) -> np.ndarray:
     return cost
 
 
-def frontiers(grid: LocalMap, here: tuple[float, float], visited: list[tuple[float, float]],
-              min_gap_m: float = 2.5, min_cells: int = 8, max_goals: int = 8) -> list[tuple[float, float]]:
-    """Where known free space meets the unknown (a doorway, the end of a corridor), nearest first.
-
-    Each frontier is a connected run of free cells next to unknown ones, at least ``min_cells``
-    long; its goal is the free cell of that run nearest its middle where the body fits, at least
-    ``min_gap_m`` from every place already swept from.
-    """
-    import cv2
-
-    full = grid.grid
-    free_rows = np.flatnonzero(((full == FREE) | (full == WALKED)).any(axis=1))
-    if not len(free_rows):
-        return []
-    # the known part of the map (a 120 m map is mostly unknown): its free cells' box and a
-    # margin of one cell, so each free cell keeps its four neighbours; components and their
-    # labels come out as on the whole map, shifted by the box's corner
-    free_cols = np.flatnonzero(((full[free_rows[0]:free_rows[-1] + 1] == FREE)
-                                | (full[free_rows[0]:free_rows[-1] + 1] == WALKED)).any(axis=0))
-    r0, c0 = max(free_rows[0] - 1, 0), max(free_cols[0] - 1, 0)
-    g = full[r0:free_rows[-1] + 2, c0:free_cols[-1] + 2]
-    free = (g == FREE) | (g == WALKED)
-    unknown = g == UNKNOWN
-    near_unknown = np.zeros_like(unknown)
-    near_unknown[1:, :] |= unknown[:-1, :]
-    near_unknown[:-1, :] |= unknown[1:, :]
-    near_unknown[:, 1:] |= unknown[:, :-1]
-    near_unknown[:, :-1] |= unknown[:, 1:]
-    edge = (free & near_unknown).astype(np.uint8)
-    if not edge.any():
-        return []
-    cost = grid.clearance_cost()[r0:r0 + g.shape[0], c0:c0 + g.shape[1]]
-    count, labels, stats, _ = cv2.connectedComponentsWithStats(edge, connectivity=8)
-    goals = []
-    all_r, all_c = np.nonzero(labels)
-    order_by_label = np.argsort(labels[all_r, all_c], kind="stable")
-    all_r, all_c = all_r[order_by_label], all_c[order_by_label]
-    bounds = np.concatenate([[0], np.cumsum(stats[1:, cv2.CC_STAT_AREA])])
-    for k in range(1, count):
-        if stats[k, cv2.CC_STAT_AREA] < min_cells:
-            continue
-        rs, cs = all_r[bounds[k - 1]:bounds[k]], all_c[bounds[k - 1]:bounds[k]]
-        mid_r, mid_c = np.median(rs), np.median(cs)
-        order = np.argsort((rs - mid_r) ** 2 + (cs - mid_c) ** 2)
-        for i in order[:40]:
-            if math.isfinite(cost[rs[i], cs[i]]):
-                x, z = grid.centre(int(rs[i]) + r0, int(cs[i]) + c0)
-                if all(math.dist((x, z), v) >= min_gap_m for v in visited):
-                    goals.append((math.dist((x, z), here), (x, z)))
-                break
-    goals.sort()
-    return [p for _, p in goals[:max_goals]]
-
-
-def unswept(grid: LocalMap, here: tuple[float, float], visited: list[tuple[float, float]],
-            min_gap_m: float = 3.0, stride: int = 3, max_goals: int = 8) -> list[tuple[float, float]]:
-    """Known free places (seen in depth, e.g. through a doorway) at least ``min_gap_m`` from every
-    place swept from, nearest first: where a new sweep would see what the old ones could not."""
-    cost = grid.clearance_cost()
-    g = grid.grid[::stride, ::stride]
-    ok = ((g == FREE) | (g == WALKED)) & np.isfinite(cost[::stride, ::stride])
-    rs, cs = np.nonzero(ok)
-    if not len(rs):
-        return []
-    pts = np.stack([grid.x0 + (cs * stride + 0.5) * grid.res_m, grid.z0 + (rs * stride + 0.5) * grid.res_m], axis=1)
-    if visited:
-        v = np.array(visited)
-        gap = np.min(np.linalg.norm(pts[:, None, :] - v[None, :, :], axis=2), axis=1)
-        pts = pts[gap >= min_gap_m]
-    if not len(pts):
-        return []
-    order = np.argsort(np.linalg.norm(pts - np.array(here), axis=1))
-    out: list[tuple[float, float]] = []
-    for i in order:  # spread the proposals out: one per 2 m
-        p = (float(pts[i][0]), float(pts[i][1]))
-        if all(math.dist(p, q) >= 2.0 for q in out):
-            out.append(p)
-        if len(out) >= max_goals:
-            break
-    return out
-
-
-def approach_goals(grid: LocalMap, target_xz: tuple[float, float], radius_m: float, from_xz: tuple[float, float],
-                   bearings: int = 16, body_m: float | None = None,
-                   look_over: bool = False) -> list[tuple[float, float]]:
-    """Points on the circle of ``radius_m`` around a target where the body fits, best first.
-
-    With ``body_m`` (the target's half width), a point whose line of sight to the target crosses
-    a known obstacle short of the target's own body (a wall: the plant in the next room's corner
-    is 1.4 m away through it) comes after every point with a clear view; with ``look_over``, an
-    obstacle the eye looks over (a table between a chair and the far side) does not hide it.
-    Then known-free points come before unknown ones; within each, the bearing closest to where
-    the tester stands comes first (the shortest walk, and the side it already saw the target
-    from). A point inside an obstacle's clearance zone, or in a wall, is never proposed.
-    """
-    cost = grid.clearance_cost()
-    tx, tz = target_xz
-    home = math.atan2(from_xz[0] - tx, from_xz[1] - tz)
-    scored = []
-    for k in range(bearings):
-        a = home + 2 * math.pi * k / bearings
-        x, z = tx + radius_m * math.sin(a), tz + radius_m * math.cos(a)
-        r, c = grid.cell(x, z)
-        if not grid._inside(r, c) or not math.isfinite(cost[r, c]):
-            continue
-        unknown = grid.grid[r, c] == UNKNOWN
-        turn = abs((2 * math.pi * k / bearings + math.pi) % (2 * math.pi) - math.pi)
-        hidden = body_m is not None and grid.sight_blocked((x, z), target_xz, body_m, look_over)
-        scored.append((hidden, unknown, turn, (x, z)))
-    scored.sort(key=lambda s: s[:3])
-    return [p for *_, p in scored]
-
-
 def _sample_xz(a: tuple[float, float], b: tuple[float, float], step: float) -> tuple[np.ndarray, np.ndarray]:
     """Points along the segment ``a``-``b`` at most ``step`` apart, both ends included."""
     n = max(1, int(math.ceil(math.dist(a, b) / step)))
@@ -433,132 +317,4 @@ def _simplify(points: list[tuple[float, float]], grid: LocalMap, cost: np.ndarra
         out.append(points[j])
         anchor = points[j]
         i = j + 1
-    return out
-
-
-_INTEGRATE = None
-_FREE_RUN = np.linspace(0.0, 0.95, 24)  # where along a depth ray its free cells are sampled
-
-
-def _integrate_kernel():
-    """The depth integration loop compiled with numba on first use (cached on disk)."""
-    global _INTEGRATE
-    if _INTEGRATE is None:
-        import numba
-
-        _INTEGRATE = numba.njit(cache=True, nogil=True)(_integrate)
-    return _INTEGRATE
-
-
-def _integrate(grid, bumped, tall, depth, vs, us, fu, fv, c0, du, dv, origin, ts, x0, z0, res, max_m, lo,
-               hi, see_over):  # pragma: no cover - compiled
-    """First every sampled ray's free run (``ts`` of the way to its hit, or to ``max_m``): unknown
-    cells become free; then the hits within the body's height band: blocked, unless walked, and
-    tall where a hit stands above ``see_over``.
-
-    The ray of sample ``(i, j)`` (pixel ``(us[j], vs[i])``) is ``c0 + fu[j] du + fv[i] dv``."""
-    n = grid.shape[0]
-    rows, cols = vs.shape[0], us.shape[0]
-    rays = np.empty((rows, cols, 3))
-    d = np.empty((rows, cols))
-    for i in range(rows):
-        for j in range(cols):
-            for k in range(3):
-                rays[i, j, k] = c0[k] + fu[j] * du[k] + fv[i] * dv[k]
-            d[i, j] = depth[vs[i], us[j]]
-    for i in range(rows):
-        for j in range(cols):
-            end = min(d[i, j], max_m) if math.isfinite(d[i, j]) else max_m
-            for k in range(ts.shape[0]):
-                s = end * ts[k]
-                r = int((origin[2] + rays[i, j, 2] * s - z0) / res)
-                c = int((origin[0] + rays[i, j, 0] * s - x0) / res)
-                if 0 <= r < n and 0 <= c < n and grid[r, c] == UNKNOWN:
-                    grid[r, c] = FREE
-    for i in range(rows):
-        for j in range(cols):
-            if not (math.isfinite(d[i, j]) and d[i, j] <= max_m):
-                continue
-            end = d[i, j]
-            y = origin[1] + rays[i, j, 1] * end
-            if not lo <= y <= hi:
-                continue
-            r = int((origin[2] + rays[i, j, 2] * end - z0) / res)
-            c = int((origin[0] + rays[i, j, 0] * end - x0) / res)
-            if 0 <= r < n and 0 <= c < n:
-                if grid[r, c] != WALKED:
-                    grid[r, c] = BLOCKED
-                    if y > see_over:
-                        tall[r, c] = True
-                bumped[r, c] = False
-
-
-_ASTAR = None
-
-
-def _astar_kernel():
-    """The A* search compiled with numba on first use (cached on disk)."""
-    global _ASTAR
-    if _ASTAR is None:
-        import numba
-
-        _ASTAR = numba.njit(cache=True, nogil=True)(_astar)
-    return _ASTAR
-
-
-def _astar(cost, sr, sc, gr, gc, goal_c, goal_r, reach_cells, max_expansions,
-           best, came, touched):  # pragma: no cover - compiled
-    """8-connected A* over ``cost`` (inf = impassable) from cell ``(sr, sc)`` until a cell centre lies
-    within ``reach_cells`` of the goal point (in fractional cells); the heuristic is the straight
-    distance to the goal cell ``(gr, gc)``. Returns the flat cell indices from start to end, or none.
-
-    ``best`` (all inf) and ``came`` (all -1) are the per-cell tables, left as they were found:
-    the cells written are listed in ``touched`` and reset at the end."""
-    n = cost.shape[0]
-    n_touched = 0
-    drs = (-1, 1, 0, 0, -1, -1, 1, 1)
-    dcs = (0, 0, -1, 1, -1, 1, -1, 1)
-    steps = (1.0, 1.0, 1.0, 1.0, 1.414, 1.414, 1.414, 1.414)
-    start = sr * n + sc
-    best[start] = 0.0
-    touched[0] = start
-    n_touched = 1
-    heap = [(0.0, 0.0, sr, sc)]
-    end = -1
-    expansions = 0
-    while len(heap) > 0 and expansions < max_expansions:
-        f, g, r, c = heapq.heappop(heap)
-        if g > best[r * n + c]:
-            continue
-        expansions += 1
-        if math.hypot(c + 0.5 - goal_c, r + 0.5 - goal_r) <= reach_cells:
-            end = r * n + c
-            break
-        for k in range(8):
-            nr = r + drs[k]
-            nc = c + dcs[k]
-            if nr < 0 or nr >= n or nc < 0 or nc >= n:
-                continue
-            step_cost = cost[nr, nc]
-            if not math.isfinite(step_cost):
-                continue
-            ng = g + steps[k] * step_cost
-            if ng < best[nr * n + nc]:
-                if not math.isfinite(best[nr * n + nc]):
-                    touched[n_touched] = nr * n + nc
-                    n_touched += 1
-                best[nr * n + nc] = ng
-                came[nr * n + nc] = r * n + c
-                heapq.heappush(heap, (ng + math.hypot(nr - gr, nc - gc), ng, nr, nc))
-    out = np.empty(0, np.int64)
-    if end >= 0:
-        path = [end]
-        while path[-1] != start:
-            path.append(came[path[-1]])
-        out = np.empty(len(path), np.int64)
-        for i in range(len(path)):
-            out[i] = path[len(path) - 1 - i]
-    for i in range(n_touched):
-        best[touched[i]] = np.inf
-        came[touched[i]] = -1
     return out

@@ -1,36 +1,23 @@
 """Deterministic motion through an :class:`~exploreai.app.App`: turning, walking, path following.
 
-The :class:`Driver` owns the current observation, counts steps against a budget, records every
+The :class:`Driver` owns the current observation, counts the inputs it sent, records every
 pose as a waypoint tagged with its phase (far / near / orbit / return), and keeps the tester's
-:class:`~exploreai.exploration.mapping.LocalMap` up to date from what each move did.
+:class:`~exploreai.exploration.mapping.LocalMap` up to date from what each move did. Budgets are
+the app's wrappers' business (:class:`~exploreai.app.StepLimit`, :class:`~exploreai.app.WallClockLimit`:
+they raise :class:`~exploreai.errors.BudgetExhausted`).
 """
 
 from __future__ import annotations
 
 import math
-import time
 from dataclasses import dataclass, field
 
 from ..app import Action, App, Observation
 from ..ekb.records import Waypoint
-from ..errors import ExploreAIError
+from ..sides import angle_diff, heading_to
 from .mapping import LocalMap
 
-__all__ = ["BudgetExhausted", "Driver", "heading_to", "angle_diff"]
-
-
-class BudgetExhausted(ExploreAIError):
-    """The run's step budget is spent."""
-
-
-def heading_to(x0: float, z0: float, x1: float, z1: float) -> float:
-    """Compass heading (degrees) from one ground point to another."""
-    return math.degrees(math.atan2(x1 - x0, z1 - z0)) % 360
-
-
-def angle_diff(a: float, b: float) -> float:
-    """Signed smallest rotation from heading ``a`` to heading ``b`` (degrees, + turns right)."""
-    return (b - a + 180.0) % 360.0 - 180.0
+__all__ = ["Driver"]
 
 
 @dataclass
@@ -38,12 +25,10 @@ class Driver:
     app: App
     obs: Observation
     map: LocalMap
-    max_steps: int = 10_000
     step_m: float = 0.3
     long_step_m: float = 1.2  # a stride where the way is known to be clear (walked, or seen free in depth)
-    steps: int = 0
+    steps: int = 0  # inputs sent since the start
     waypoints: list[Waypoint] = field(default_factory=list)
-    deadline_s: float | None = None  # time.perf_counter() value after which no input is sent
 
     @classmethod
     def start(cls, app: App, seed: int | None = None, **kw) -> "Driver":
@@ -56,16 +41,8 @@ class Driver:
     def pose(self):
         return self.obs.pose
 
-    @property
-    def budget_left(self) -> int:
-        return self.max_steps - self.steps
-
     def act(self, action: Action, phase: str) -> Observation:
-        """One input; the map learns from it; raises :class:`BudgetExhausted` when none are left."""
-        if self.steps >= self.max_steps:
-            raise BudgetExhausted(f"step budget of {self.max_steps} inputs is spent")
-        if self.deadline_s is not None and time.perf_counter() > self.deadline_s:
-            raise BudgetExhausted("wall-clock budget is spent")
+        """One input; the map learns from what it did."""
         before = self.obs.pose
         obs = self.app.act(action)
         self.steps += 1

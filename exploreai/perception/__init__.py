@@ -3,10 +3,13 @@
 Sees only :class:`~exploreai.app.Observation` records (never the oracle or the world).
 """
 
-from .detector import Detector, DetectorError, TimedDetector, YoloDetector, default_weights
+from ..errors import DetectorError
+from .detector import Detector, YoloDetector, default_weights
 from .signature import SIGNATURE_SIZE, signature, signature_distance
 from .tracking import Candidate, Sighting, Tracker
 from .types import MIN_AREA_RATIO, Detection, iou
+from .wrappers import OpaqueDetector, TimedDetector, opaque_detector
 
-__all__ = ["Candidate", "Detection", "Detector", "DetectorError", "MIN_AREA_RATIO", "SIGNATURE_SIZE", "Sighting",
-           "TimedDetector", "Tracker", "YoloDetector", "default_weights", "iou", "signature", "signature_distance"]
+__all__ = ["Candidate", "Detection", "Detector", "DetectorError", "MIN_AREA_RATIO", "OpaqueDetector", "SIGNATURE_SIZE",
+           "Sighting", "TimedDetector", "Tracker", "YoloDetector", "default_weights", "iou", "opaque_detector",
+           "signature", "signature_distance"]

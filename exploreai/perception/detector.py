@@ -19,14 +19,10 @@ from typing import Mapping, Protocol, runtime_checkable
 import numpy as np
 
 from ..app.types import Observation
-from ..errors import ExploreAIError
+from ..errors import DetectorError
 from .types import MIN_AREA_RATIO, Detection, iou
 
-__all__ = ["Detector", "YoloDetector", "default_weights", "DetectorError"]
-
-
-class DetectorError(ExploreAIError):
-    """Weights missing or unreadable, or a label mapping that does not fit the model."""
+__all__ = ["Detector", "YoloDetector", "default_weights"]
 
 
 @runtime_checkable
@@ -37,12 +33,18 @@ class Detector(Protocol):
 
 
 def data_dir() -> Path:
+    """The shipped data (``data/`` of the repository, installed as the package ``exploreai.data``);
+    ``EXPLOREAI_DATA`` points elsewhere."""
     env = os.environ.get("EXPLOREAI_DATA")
-    return Path(env) if env else Path(__file__).resolve().parents[2] / "data"
+    if env:
+        return Path(env)
+    from importlib.resources import files
+
+    return Path(str(files("exploreai.data")))
 
 
 def default_weights() -> Path:
-    """The detector shipped with the repository (trained on the embedded world)."""
+    """The detector shipped with the package (trained on the embedded world)."""
     return data_dir() / "detector" / "exploreai-yolo11n.pt"
 
 
@@ -135,33 +137,3 @@ def suppress_cross_label(dets: list[Detection], iou_min: float) -> list[Detectio
         if not any(k.label != d.label and iou(k.box, d.box) >= iou_min for k in kept):
             kept.append(d)
     return kept
-
-
-class TimedDetector:
-    """Wraps a detector and adds up the wall time of its ``detect`` calls."""
-
-    def __init__(self, detector: Detector) -> None:
-        self.detector = detector
-        self.seconds = 0.0
-        self.calls = 0
-
-    def __getattr__(self, name: str):  # name, classes, ... of the wrapped detector
-        if name == "detector":  # not set yet (a copy, an unpickling): no recursion
-            raise AttributeError(name)
-        import time
-
-        t0 = time.perf_counter()  # ``classes`` loads the model on first use: that is detector time too
-        try:
-            return getattr(self.detector, name)
-        finally:
-            self.seconds += time.perf_counter() - t0
-
-    def detect(self, obs: Observation) -> list[Detection]:
-        import time
-
-        t0 = time.perf_counter()
-        try:
-            return self.detector.detect(obs)
-        finally:
-            self.seconds += time.perf_counter() - t0
-            self.calls += 1

@@ -20,6 +20,8 @@ from pathlib import Path
 
 __all__ = ["onnx_available", "onnx_weights", "export_onnx", "quiet_ultralytics"]
 
+_log = logging.getLogger(__name__)
+
 
 def onnx_available() -> bool:
     """True when both the exporter (``onnx``) and the runtime (``onnxruntime``) are importable."""
@@ -36,6 +38,7 @@ def onnx_weights(weights: str | Path, cache: Path | None = None) -> Path:
     digest = hashlib.sha256(weights.read_bytes()).hexdigest()[:16]
     target = (cache or _cache_dir()) / f"{weights.stem}-{digest}.onnx"
     if not target.exists():
+        _log.info("exporting %s to ONNX (first use; cached as %s)", weights, target)
         export_onnx(weights, target)
     return target
 
@@ -57,7 +60,7 @@ def export_onnx(weights: str | Path, out: str | Path) -> Path:
     """Export ``weights`` to ``out`` (opset 17, dynamic input shape, graph simplified)."""
     from ultralytics import YOLO
 
-    from .detector import DetectorError
+    from ..errors import DetectorError
 
     weights, out = Path(weights), Path(out)
     if not weights.exists():

@@ -18,9 +18,10 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..app.types import Observation, Pose
+from ..rays import Ray, camera_axes, crossing, pixel_ray
 from .types import Detection
 
-__all__ = ["Sighting", "Candidate", "Tracker", "pixel_ray", "HEIGHT_PRIOR_M", "SURFACE_TO_CENTRE_M", "ELEVATED"]
+__all__ = ["Sighting", "Candidate", "Tracker", "HEIGHT_PRIOR_M", "SURFACE_TO_CENTRE_M", "ELEVATED"]
 
 #: Typical heights of the categories (metres), a tester's common knowledge: used to range a
 #: sighting when neither depth nor a ground contact is available.
@@ -47,24 +48,6 @@ SLIVER_AREA = 0.02
 def _median_point(points: list) -> tuple[float, float, float]:
     """Per-axis median of 3-D points (as ``np.median(..., axis=0)``, without its per-call overhead)."""
     return tuple(float(statistics.median(axis)) for axis in zip(*points))
-
-
-def pixel_ray(pose: Pose, u: float, v: float, width: int, height: int, hfov_deg: float) -> np.ndarray:
-    """World direction through pixel ``(u, v)`` whose forward component is 1 (planar-depth units)."""
-    t = math.tan(math.radians(hfov_deg) / 2)
-    xc = (u / width * 2 - 1) * t
-    yc = -(v - height / 2) / (width / 2) * t
-    (rx, rz), (ux, uy, uz), (fx, fy, fz) = _camera_axes(pose)
-    return np.array([xc * rx + yc * ux + fx, yc * uy + fy, xc * rz + yc * uz + fz])
-
-
-def _camera_axes(pose: Pose) -> tuple[tuple[float, float], tuple[float, float, float], tuple[float, float, float]]:
-    """The camera's right (x, z; it is level), up and forward unit vectors, as plain floats
-    (called per sighting and candidate pair: numpy's small-array overhead dominated here)."""
-    yaw, pitch = math.radians(pose.yaw_deg), math.radians(pose.pitch_deg)
-    fx, fy, fz = math.sin(yaw) * math.cos(pitch), math.sin(pitch), math.cos(yaw) * math.cos(pitch)
-    rx, rz = math.cos(yaw), -math.sin(yaw)
-    return (rx, rz), (fy * rz, fz * rx - fx * rz, -fy * rx), (fx, fy, fz)  # up = forward x right
 
 
 @dataclass(frozen=True)
@@ -232,7 +215,7 @@ class Tracker:
         """The candidate's centre falls inside the box, at a consistent range (large objects seen in part)."""
         pose = s.pose
         px, py, pz = c.position[0] - pose.x_m, c.position[1] - pose.y_m, c.position[2] - pose.z_m
-        (rx, rz), (ux, uy, uz), (fx, fy, fz) = _camera_axes(pose)
+        (rx, rz), (ux, uy, uz), (fx, fy, fz) = camera_axes(pose)
         depth = px * fx + py * fy + pz * fz
         if depth <= 0.1:
             return False
@@ -292,22 +275,9 @@ class Tracker:
                 return
 
     def _triangulate(self, c: Candidate, sightings: list[Sighting] | None = None) -> tuple[float, float] | None:
-        """Least-squares intersection of the sightings' ground-plane bearing rays."""
-        rays = [(s.pose.x_m, s.pose.z_m, *s.bearing_xz) for s in (sightings or c.sightings)]
-        if len(rays) < 2:
-            return None
-        angles = [math.atan2(r[2], r[3]) for r in rays]
-        spread = max(abs(math.remainder(a - b, 2 * math.pi)) for a in angles for b in angles)
-        if math.degrees(spread) < self.min_parallax_deg:
-            return None
-        a = np.zeros((2, 2))
-        b = np.zeros(2)
-        for ox, oz, dx, dz in rays:
-            n = np.array([[1 - dx * dx, -dx * dz], [-dx * dz, 1 - dz * dz]])  # projector orthogonal to the ray
-            a += n
-            b += n @ np.array([ox, oz])
-        try:
-            x, z = np.linalg.solve(a, b)
-        except np.linalg.LinAlgError:
-            return None
-        return float(x), float(z)
+        """Least-squares intersection of the sightings' ground-plane bearing rays, where they
+        spread at least ``min_parallax_deg``."""
+        rays = [Ray(np.array((s.pose.x_m, s.pose.z_m)), np.array(s.bearing_xz),
+                    math.degrees(math.atan2(*s.bearing_xz))) for s in (sightings or c.sightings)]
+        found = crossing(rays, min_spread_deg=self.min_parallax_deg)
+        return found.xz if found is not None else None

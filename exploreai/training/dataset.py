@@ -21,7 +21,7 @@ from ..errors import SceneSpecError
 from ..oracle.world import WorldOracle
 from ..world.app import World, load_world
 from ..world.assets import CATEGORIES
-from ..world.spec import builtin_scenes
+from ..world.loader import builtin_scenes
 from .layouts import random_layout
 
 __all__ = ["DETECTOR_CLASSES", "MIN_AREA_RATIO", "Box", "frame_boxes", "sample_poses", "DatasetInfo",

@@ -4,6 +4,7 @@ Exploration code must not import this package (it holds the scene graph); it rea
 world through ``exploreai.app.make("world:<scene>")`` only.
 """
 
-from .spec import SceneSpec, builtin_scenes, builtin_versions, load_spec, parse_spec
+from .loader import builtin_scenes, builtin_versions, load_spec, parse_spec
+from .spec import SceneSpec
 
 __all__ = ["SceneSpec", "builtin_scenes", "builtin_versions", "load_spec", "parse_spec"]

@@ -19,9 +19,10 @@ from ..errors import ActionError, AppError
 from .compile import SceneGeometry, compile_scene
 from .layout import OccupancyGrid, validate_layout
 from .render import Renderer
-from .spec import SceneSpec, builtin_scenes, builtin_versions, load_spec
+from .loader import builtin_scenes, builtin_versions, load_spec
+from .spec import SceneSpec
 
-__all__ = ["World", "WorldApp", "load_world", "make_world_app", "list_world_apps"]
+__all__ = ["World", "WorldApp", "load_world", "list_world_apps"]
 
 MAX_MOVE_M = 2.0
 PITCH_LIMIT_DEG = 60.0
@@ -141,6 +142,15 @@ class WorldApp(AppBase):
         self._step += 1
         return self._observe(blocked)
 
+    def place(self, pose: Pose) -> Observation:
+        """Stand the camera at ``pose`` and look (set-up for tests, tools and dataset rendering:
+        not part of the :class:`~exploreai.app.App` protocol, so exploration code never has it).
+        Resets the app first if it was not."""
+        if self._pose is None:
+            self.reset()
+        self._pose = pose
+        return self._observe(False)
+
     def _observe(self, blocked: bool) -> Observation:
         res = self._renderer.render(self._pose, depth=self.depth)
         return Observation(rgb=res.rgb, pose=self._pose, hfov_deg=self.hfov_deg, step=self._step,
@@ -149,11 +159,6 @@ class WorldApp(AppBase):
     def close(self) -> None:
         self._renderer = None
         self._pose = None
-
-
-def make_world_app(name: str, **kwargs) -> WorldApp:
-    """Registry factory for ``world:<scene>``: a built-in name, ``name@version`` or a spec path."""
-    return WorldApp(name, **kwargs)
 
 
 def list_world_apps() -> list[str]:

@@ -23,9 +23,11 @@ import math
 
 import numpy as np
 
+from .kernels import compiled
+
 __all__ = ["rasterise", "face_normals"]
 
-prange = range  # numba.prange once a kernel is compiled (see render._compiled)
+prange = range  # numba.prange once a kernel is compiled (see kernels.compiled)
 
 NEAR_M = 1e-3
 _MISS = np.uint32(0xFFFFFFFF)
@@ -47,11 +49,9 @@ def rasterise(vertices: np.ndarray, triangles: np.ndarray, normals: np.ndarray, 
     """Fill ``t_hit`` ``(H, W)`` float32 (planar depth, inf for a miss) and ``prim`` ``(H, W)``
     uint32 (triangle index, 0xFFFFFFFF for a miss) for a camera at ``origin`` whose rows of
     ``basis`` are its right, up and forward unit vectors."""
-    from .render import _compiled
-
     focal = (width / 2) / math.tan(math.radians(hfov_deg) / 2)
-    setup = _compiled(_setup)
-    fill = _compiled(_fill)
+    setup = compiled(_setup)
+    fill = compiled(_fill)
     m = len(triangles)
     screen = np.empty((2 * m, 3, 2), np.float64)
     plane = np.empty((2 * m, 3), np.float64)  # inverse depth = a*j + b*i + c at pixel (i, j)

@@ -20,6 +20,7 @@ from .._env import load_open3d
 from ..app.types import Pose
 from ..errors import AppError
 from .compile import SceneGeometry
+from .kernels import compiled
 from .materials import TEXTURES
 from .raster import face_normals, rasterise
 
@@ -165,24 +166,13 @@ class Renderer:
         return RenderResult(rgb, depth_m, inst if instances else None)
 
 
-_KERNELS: dict = {}
-prange = range  # numba.prange once a kernel is compiled
-
-
-def _compiled(fn, **options):
-    """``fn`` compiled with numba (parallel, cached on disk) on first use, once per process."""
-    if fn not in _KERNELS:
-        import numba
-
-        fn.__globals__["prange"] = numba.prange  # the loop's module: its parallel loops
-        _KERNELS[fn] = numba.njit(parallel=True, cache=True, nogil=True, **options)(fn)
-    return _KERNELS[fn]
+prange = range  # numba.prange once a kernel is compiled (see kernels.compiled)
 
 
 def _rays_kernel():
     """The ray-tensor fill: a parallel loop writes the 6 floats of a pixel in one pass (1.2 ms a
     frame here, where numpy's 8 strided passes took 2.9 ms)."""
-    return _compiled(_fill_rays)
+    return compiled(_fill_rays)
 
 
 def _fill_rays(row_part, col_part, origin, rays):  # pragma: no cover - runs compiled
@@ -196,7 +186,7 @@ def _fill_rays(row_part, col_part, origin, rays):  # pragma: no cover - runs com
 
 def _shade_kernel():
     """The per-pixel shading loop."""
-    return _compiled(_shade, fastmath=True)
+    return compiled(_shade, fastmath=True)
 
 
 def _shade(t, prim, normals, origin, row_part, col_part, inv_norm, tri_material, tri_instance, texture, inv_scale, tiles, lut, sun,

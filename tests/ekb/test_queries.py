@@ -3,7 +3,7 @@
 import pytest
 
 from exploreai.ekb import EKB, PRESETS
-from exploreai.ekb.synthetic import living_room_fixture
+from tests.fixtures.ekb import living_room_fixture
 from exploreai.errors import QueryError, ReadOnlyQueryError
 
 

@@ -5,7 +5,7 @@ import sys
 import pytest
 
 from exploreai.ekb import RunWriter
-from exploreai.ekb.synthetic import living_room_fixture
+from tests.fixtures.ekb import living_room_fixture
 
 
 @pytest.fixture(scope="module")

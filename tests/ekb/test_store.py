@@ -9,7 +9,7 @@ from exploreai import load
 from exploreai.ekb import RunWriter
 from exploreai.ekb.records import ExpectedViews, ObjectTrace, RunInfo
 from exploreai.ekb.graph import KnowledgeBase
-from exploreai.ekb.synthetic import living_room_fixture
+from tests.fixtures.ekb import living_room_fixture
 from exploreai.ekb.vocab import EKB, ontology_text
 from exploreai.errors import RunFolderError
 

@@ -5,7 +5,7 @@ import pytest
 from exploreai.errors import ManifestError
 from exploreai.evaluation import draft_manifest, freeze, load_manifest, save_manifest
 from exploreai.evaluation.manifest import manifest_path, scene_sha256
-from exploreai.world.spec import load_spec
+from exploreai.world.loader import load_spec
 
 PAPER = {"bar": 63, "cabin": 31, "living-room": 10, "road": 7, "city": 9, "parking": 5}
 

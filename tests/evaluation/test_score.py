@@ -8,7 +8,7 @@ import sys
 import pytest
 
 from exploreai.ekb import EKB, RunWriter
-from exploreai.ekb.synthetic import living_room_fixture
+from tests.fixtures.ekb import living_room_fixture
 from exploreai.evaluation import load_manifest, score
 from exploreai.evaluation.manifest import manifest_path
 
@@ -81,7 +81,7 @@ def test_scoring_refuses_drafts_and_other_scenes(tmp_path):
 
 
 def test_views_count_for_the_side_they_were_taken_from_not_their_label():
-    from exploreai.evaluation.manifest import side_seen
+    from exploreai.sides import side_seen
     from exploreai.evaluation.score import Observation, sides_captured
 
     # the painting faces west (yaw 270): a camera west of it looks east (heading 90) and sees its front

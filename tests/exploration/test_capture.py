@@ -1,19 +1,14 @@
-"""Orbit capture through the black box (perfect boxes from the oracle isolate the motion logic)."""
+"""Centring and orbit capture through the black box (perfect boxes from the oracle isolate the motion logic)."""
 
 import math
 
 from exploreai.app import make
 from exploreai.evaluation.oracle_detector import OracleDetector
-from exploreai.exploration.capture import Target, centre_on, orbit_capture
+from exploreai.exploration.centre import Target, centre_on
 from exploreai.exploration.motion import Driver
+from exploreai.exploration.orbit import orbit_capture
+from exploreai.exploration.views import to_view
 from exploreai.oracle import oracle_for
-from exploreai.perception import signature
-from exploreai.perception.signature import crop
-
-
-def sink(side, obs, det):
-    sig = tuple(float(v) for v in signature(crop(obs.rgb, det.box))) if det else ()
-    return f"views/{side}.jpg", f"frames/{side}.jpg", sig
 
 
 def test_four_views_of_a_free_standing_table():
@@ -24,10 +19,10 @@ def test_four_views_of_a_free_standing_table():
         table = Target("table", 3.5, 3.8, width_m=1.0, height_m=0.75)
         det = centre_on(driver, detector, table)
         assert det is not None and det.label == "table"
-        result = orbit_capture(driver, detector, table, sink)
-    confirmed = {v.angle for v in result.views if v.confirmed}
+        result = orbit_capture(driver, detector, table)
+    confirmed = {s.side for s in result.shots if s.confirmed}
     assert confirmed == {"front", "right", "back", "left"}
-    assert all(len(v.signature) == 56 for v in result.views)
+    assert all(len(to_view(s).signature) == 56 for s in result.shots)
     assert {w.phase for w in result.waypoints} == {"orbit", "near"} or {w.phase for w in result.waypoints} == {"orbit"}
     # in the open the walker circles sideways (a turn and a sidestep per 10° position), not by
     # turning away, walking and turning back; the four captures add a few centring inputs each
@@ -43,7 +38,7 @@ def test_retracing_an_orbit_cuts_corners_over_known_ground():
         table = Target("table", 3.5, 3.8, width_m=1.0, height_m=0.75)
         centre_on(driver, detector, table)
         start = driver.pose.xz
-        result = orbit_capture(driver, detector, table, sink)
+        result = orbit_capture(driver, detector, table)
         before = driver.steps
         driver.retrace([(w.x_m, w.z_m) for w in reversed(result.waypoints)][1:], phase="return")
         back = [w for w in driver.waypoints if w.step > before]
@@ -61,13 +56,13 @@ def orbit_the_bookcase(**kw):
         assert driver.go_to(1.6, 1.3, within_m=0.25, phase="far") == "reached"
         shelf = Target("shelf", 0.3, 1.6, width_m=1.0, height_m=1.0)
         centre_on(driver, detector, shelf)
-        return orbit_capture(driver, detector, shelf, sink, **kw)
+        return orbit_capture(driver, detector, shelf, **kw)
 
 
 def test_a_shelf_against_the_wall_gives_its_reachable_sides():
     result = orbit_the_bookcase()
     assert result.reached["front"] and not result.reached["back"]  # the wall is behind it
-    assert sum(v.confirmed for v in result.views) >= 2
+    assert sum(s.confirmed for s in result.shots) >= 2
     assert result.blocked_steps > 0
 
 
@@ -76,8 +71,8 @@ def test_face_bearing_squares_up_to_the_visible_face():
 
     from exploreai.app import Action, Pose, make
     from exploreai.evaluation.oracle_detector import OracleDetector
-    from exploreai.exploration.capture import face_bearing
-    from exploreai.exploration.motion import angle_diff
+    from exploreai.exploration.face import face_bearing
+    from exploreai.sides import angle_diff
     from exploreai.oracle import oracle_for
 
     # the sedan at (14, 9) faces north (yaw 0): its faces' normals point 0, 90, 180, 270
@@ -86,9 +81,7 @@ def test_face_bearing_squares_up_to_the_visible_face():
         for bearing in (60.0, 135.0, 200.0, 250.0):  # stand off-axis, look at the car
             b = math.radians(bearing)
             x, z = 14.0 + 6.0 * math.sin(b), 9.0 + 6.0 * math.cos(b)
-            app.reset()
-            app._pose = Pose(x, 1.6, z, (bearing + 180.0) % 360, -5.0)  # test set-up: stand there
-            obs = app.act(Action.turn(0.0))
+            obs = app.place(Pose(x, 1.6, z, (bearing + 180.0) % 360, -5.0))  # test set-up: stand there
             car = next(d for d in det.detect(obs) if d.label == "car")
             face = face_bearing(obs, car)
             assert face is not None
@@ -103,7 +96,7 @@ def test_a_same_label_object_elsewhere_confirms_nothing():
     import numpy as np
 
     from exploreai.app.types import Observation, Pose
-    from exploreai.exploration.capture import _match
+    from exploreai.exploration.centre import match_target as _match
     from exploreai.perception import Detection
 
     depth = np.full((180, 320), 6.0, np.float32)  # what the box shows is 6 m away
@@ -121,8 +114,8 @@ def test_square_axis_finds_an_l_of_two_faces_and_nothing_on_a_round_object():
     """A car seen at its corner shows two faces at right angles; a round bin shows no direction."""
     import numpy as np
 
-    from exploreai.exploration.capture import square_axis
-    from exploreai.exploration.motion import angle_diff
+    from exploreai.exploration.face import square_axis
+    from exploreai.sides import angle_diff
 
     rng = np.random.default_rng(0)
     for yaw in (0.0, 30.0, 62.0):
@@ -144,15 +137,13 @@ def test_the_corner_fit_ignores_points_lined_up_along_the_line_of_sight():
     ray, and the fit without the line of sight squares the bench 50° off; with it, no corner
     answer (the orbit then takes the scene's axes, which are right)."""
     from exploreai.app import Action, Pose
-    from exploreai.exploration.capture import _surface_points, face_bearing, square_axis
+    from exploreai.exploration.face import face_bearing, square_axis, surface_points
 
     with make("world:city", width=320, height=180, depth=True) as app:
         detector = OracleDetector(oracle_for(app))
-        app.reset()
-        app._pose = Pose(24.55, 1.6, 28.15, 140.0, -22.0)  # test set-up: where the run stood
-        obs = app.act(Action.turn(0.0))
+        obs = app.place(Pose(24.55, 1.6, 28.15, 140.0, -22.0))  # test set-up: where the run stood
         bench = next(d for d in detector.detect(obs) if d.label == "bench")
-    assert square_axis(_surface_points(obs, bench)) == 50.0  # the ray's bearing (mod 90), not the bench's
+    assert square_axis(surface_points(obs, bench)) == 50.0  # the ray's bearing (mod 90), not the bench's
     face = face_bearing(obs, bench, corner=True)
     assert face is None or abs((face + 45.0) % 90.0 - 45.0) < 8.0, face
 
@@ -161,7 +152,7 @@ def test_the_orbit_centre_moves_to_where_the_box_rays_cross():
     import numpy as np
 
     from exploreai.app.types import Observation, Pose
-    from exploreai.exploration.capture import _Centre
+    from exploreai.exploration.orbit import _Centre
     from exploreai.perception import Detection
 
     truth = (2.0, 5.0)
@@ -183,50 +174,58 @@ def test_the_orbit_centre_moves_to_where_the_box_rays_cross():
     assert (far.target.x_m, far.target.z_m) == (4.0, 5.0)
 
 
-def test_a_side_never_confirmed_takes_the_orbit_frame_nearest_its_bearing():
+def _frame(bearing, box=(70.0, 30.0, 90.0, 60.0)):
+    """A frame 2 m out on ``bearing`` from the origin, looking at it, with the target's box."""
     import numpy as np
 
     from exploreai.app.types import Observation, Pose
-    from exploreai.ekb.records import View
-    from exploreai.exploration.capture import CaptureResult, _fill_from_frames
     from exploreai.perception import Detection
 
+    b = math.radians(bearing)
+    pose = Pose(2 * math.sin(b), 1.6, 2 * math.cos(b), (bearing + 180.0) % 360)
+    obs = Observation(rgb=np.zeros((90, 160, 3), np.uint8), pose=pose, hfov_deg=90.0)
+    return obs, [Detection("chair", 0.8, box)]
+
+
+def _shot(side, yaw, step=1, det=True):
+    import numpy as np
+
+    from exploreai.app.types import Observation, Pose
+    from exploreai.exploration.views import Shot
+    from exploreai.perception import Detection
+
+    obs = Observation(rgb=np.zeros((90, 160, 3), np.uint8), pose=Pose(0.0, 1.6, 0.0, yaw), hfov_deg=90.0)
+    return Shot(side, obs, Detection("chair", 0.9, (70.0, 30.0, 90.0, 60.0)) if det else None, step)
+
+
+def test_a_side_never_confirmed_takes_the_orbit_frame_nearest_its_bearing():
+    from exploreai.exploration.views import CaptureResult, fill_from_frames
+
     target = Target("chair", 0.0, 0.0, width_m=0.5)
-
-    def frame(bearing):  # a frame 2 m out on that bearing, looking at the target
-        b = math.radians(bearing)
-        pose = Pose(2 * math.sin(b), 1.6, 2 * math.cos(b), (bearing + 180.0) % 360)
-        obs = Observation(rgb=np.zeros((90, 160, 3), np.uint8), pose=pose, hfov_deg=90.0)
-        return obs, [Detection("chair", 0.8, (70.0, 30.0, 90.0, 60.0))]
-
-    result = CaptureResult(axis_deg=0.0)
-    result.frames = [frame(b) for b in (8.0, 40.0, 95.0, 150.0)]
     # front captured but not confirmed; right confirmed; back never reached
-    result.views = [View("front", 180.0, 1.0, False), View("right", 270.0, 2.0, True, 0.9)]
-    saved = []
-    _fill_from_frames(result, "chair", target, ("front", "right", "back"),
-                      lambda s, o, d: saved.append(s) or ("", "", ()), 9.0)
-    views = {v.angle: v for v in result.views}
+    shots = (_shot("front", 180.0, det=False), _shot("right", 270.0, 2))
+    result = CaptureResult(shots=shots, taken=shots, axis_deg=0.0, frames=tuple(_frame(b) for b in (8.0, 40.0, 95.0, 150.0)))
+    filled = fill_from_frames(result, "chair", target, ("front", "right", "back"), 9)
+    views = {s.side: s for s in filled.shots}
     assert views["front"].confirmed and abs(views["front"].yaw_deg - 188.0) < 1e-6  # the frame 8° off
+    assert views["front"].step == 9
     assert views["right"].yaw_deg == 270.0  # a confirmed view is kept
     assert "back" not in views  # no frame within 25° of the back
-    assert saved == ["front"] and result.reached["front"]
+    assert [s.side for s in filled.taken] == ["front", "right", "front"] and filled.reached["front"]
+    assert result.shots == shots  # the records are frozen: the fill returned a new result
 
 
 def test_a_view_is_labelled_with_the_side_its_camera_heading_shows():
-    from exploreai.ekb.records import View
-    from exploreai.exploration.capture import CaptureResult, _label_by_heading
+    from exploreai.exploration.views import CaptureResult, label_by_heading
 
-    result = CaptureResult(axis_deg=90.0)  # the front faces east: its camera looks west (heading 270)
-    result.views = [View("front", 290.0, 1.0, True, 0.9),  # 20° off: still the front
-                    View("right", 300.0, 2.0, True, 0.9),  # taken for the right, 60° off: shows the front
-                    View("back", 135.0, 3.0, True, 0.9)]  # taken for the back, 45° off: still the back
-    _label_by_heading(result)
-    assert [v.angle for v in result.views] == ["front", "front", "back"]
-    result = CaptureResult(axis_deg=0.0)
-    result.views = [View("back", 90.0, 1.0, True, 0.9)]  # looking east: stands west of it, on its left
-    _label_by_heading(result)
-    assert result.views[0].angle == "left"
+    # the front faces east: its camera looks west (heading 270)
+    result = CaptureResult(shots=(_shot("front", 290.0),  # 20° off: still the front
+                                  _shot("right", 300.0),  # taken for the right, 60° off: shows the front
+                                  _shot("back", 135.0)),  # taken for the back, 45° off: still the back
+                           axis_deg=90.0)
+    assert [s.side for s in label_by_heading(result).shots] == ["front", "front", "back"]
+    result = CaptureResult(shots=(_shot("back", 90.0),), axis_deg=0.0)  # looking east: stands west of it
+    assert label_by_heading(result).shots[0].side == "left"
 
 
 def test_the_capture_policy_decides_what_a_blocked_orbit_does():
@@ -245,13 +244,13 @@ def test_the_capture_policy_decides_what_a_blocked_orbit_does():
     reasoned = orbit_the_bookcase(when_blocked=lambda *a: rules.when_blocked("shelf", *a))
     blind = orbit_the_bookcase(when_blocked=fixed)
     # the rules brain decides what the orbit's default does (the engine passes the brain's hook)
-    assert [(v.angle, v.yaw_deg) for v in reasoned.views] == [(v.angle, v.yaw_deg) for v in default.views]
+    assert [(s.side, s.yaw_deg) for s in reasoned.shots] == [(s.side, s.yaw_deg) for s in default.shots]
     assert [(w.x_m, w.z_m) for w in reasoned.waypoints] == [(w.x_m, w.z_m) for w in default.waypoints]
     # the bookcase stands against the west wall: the orbit is blocked one way round, turns back,
     # and is blocked the other way round too
     assert len(reasoned.decisions) == 2 and "other way round" in reasoned.decisions[0]
     assert len(asked) == 1 and asked[0][3]  # the fixed orbit stopped at its first block
-    got = lambda r: {v.angle for v in r.views if v.confirmed}
+    got = lambda r: {s.side for s in r.shots if s.confirmed}
     # turning back (and capturing at an angle where blocked) gets a side the fixed orbit never reaches
     assert got(blind) < got(reasoned) and len(got(reasoned)) >= 2
 
@@ -265,14 +264,14 @@ def test_an_angled_armchair_is_squared_up_again_from_the_whole_orbit():
         assert driver.go_to(4.2, 1.9, within_m=0.2, phase="far") == "reached"
         chair = Target("chair", 5.0, 1.0, width_m=0.6, height_m=0.9)
         assert centre_on(driver, detector, chair) is not None
-        result = orbit_capture(driver, detector, chair, sink)
+        result = orbit_capture(driver, detector, chair)
     off_axes = abs((result.axis_deg - 45.0) % 90.0 - 45.0)  # 0 when squared to the room
     assert off_axes > 37.0, result.axis_deg
     assert any("squared up again" in d for d in result.decisions)
 
 
 def test_centring_out_of_steps_returns_the_box_the_frame_now_shows():
-    from exploreai.exploration.capture import _match
+    from exploreai.exploration.centre import match_target
 
     with make("world:living-room", width=320, height=180) as app:
         detector = OracleDetector(oracle_for(app))
@@ -280,5 +279,5 @@ def test_centring_out_of_steps_returns_the_box_the_frame_now_shows():
         assert driver.go_to(3.5, 4.9, within_m=0.25, phase="far") == "reached"
         table = Target("table", 3.6, 3.8, width_m=1.0, height_m=0.75)  # 0.1 m off: a turn is needed
         det = centre_on(driver, detector, table, tolerance_px=0.0, max_steps=1)  # one turn, then out of steps
-        now = _match(detector.detect(driver.obs), "table", driver.obs, table)
+        now = match_target(detector.detect(driver.obs), "table", driver.obs, table)
     assert det is not None and det.box == now.box  # not the box from before the last turn

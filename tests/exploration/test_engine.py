@@ -9,13 +9,16 @@ from exploreai.evaluation import load_manifest, manifest_path, score
 from exploreai.evaluation.oracle_detector import OracleDetector
 from exploreai.exploration.engine import ExploreConfig, Explorer
 from exploreai.oracle import oracle_for
+from exploreai.runfolder import FolderSink
 
 
 def test_a_short_run_writes_a_scorable_ekb(tmp_path):
     app = make("world:living-room", width=192, height=108)
+    sink = FolderSink(tmp_path / "run")
     explorer = Explorer(app, OracleDetector(oracle_for(app)), RulesBrain(),
-                        ExploreConfig(run_id="short", max_scan_cycles=3), out=tmp_path / "run")
+                        ExploreConfig(run_id="short", max_scan_cycles=3), sink=sink)
     kinds = [e.kind for e in explorer.steps()]
+    sink.close()
     assert kinds[0] == "sweep" and kinds[-1] == "done"
     assert kinds.count("select") == 3 and "trace" in kinds
     ekb = load(tmp_path / "run")
@@ -64,7 +67,7 @@ def test_a_shelf_orbit_documents_its_bottles_from_their_sides(tmp_path):
 
 
 def test_the_same_object_radius_grows_with_the_category_and_the_seen_width():
-    from exploreai.exploration.engine import same_object_m
+    from exploreai.exploration.state import same_object_m
     from exploreai.perception.tracking import Candidate
 
     assert same_object_m(Candidate("c0", "chair")) == 0.8
@@ -85,7 +88,7 @@ def _cand(cid, label, x, z, width, n, y=0.4):
 
 
 def test_group_members_seen_twice_are_one_member_and_neighbours_stay_two():
-    from exploreai.exploration.engine import _distinct
+    from exploreai.exploration.group import distinct as _distinct
 
     # a counter's stools 0.56 m apart; stool_6 split by the tracker into three estimates 0.1-0.2 m apart
     pool = [_cand("c030", "stool", 8.32, 6.43, 0.4, 5), _cand("c049", "stool", 8.39, 6.43, 0.4, 9),
@@ -101,7 +104,7 @@ def test_group_members_seen_twice_are_one_member_and_neighbours_stay_two():
 
 def test_recovery_skips_a_partial_trace_whose_object_another_trace_completed():
     from exploreai.ekb.records import ObjectTrace, Recovery
-    from exploreai.exploration.engine import _documented_twin
+    from exploreai.exploration.recover import documented_twin as _documented_twin
 
     partial = ObjectTrace("t008-m2", "stool", (8.39, 0.4, 6.43), "partial", (0.4, 0.0, 0.4))
     done = ObjectTrace("t102-m8", "stool", (8.30, 0.4, 6.40), "completed", (0.4, 0.0, 0.4))
@@ -116,7 +119,7 @@ def test_recovery_skips_a_partial_trace_whose_object_another_trace_completed():
 
 
 def test_a_trace_is_placed_where_its_orbit_circled_when_the_view_rays_cross_elsewhere():
-    from exploreai.exploration.engine import trace_position
+    from exploreai.exploration.document import trace_position
 
     scanned = (9.7, 0.5, 3.3)
     # the rays cross near the orbit's centre: the crossing is the better estimate
@@ -136,31 +139,33 @@ def test_view_rays_agree_only_when_three_or_more_cross_at_one_point():
     from types import SimpleNamespace
 
     from exploreai.app import Pose
-    from exploreai.exploration.engine import _triangulate
+    from exploreai.rays import crossing, view_ray
 
-    def frame(x, z, aim_at, miss_m=0.0):
+    def ray(x, z, aim_at, miss_m=0.0):
         """A view from (x, z) whose box centre lies on the ray to ``aim_at`` (shifted sideways by ``miss_m``)."""
         yaw = math.degrees(math.atan2(aim_at[0] - x, aim_at[1] - z))
         d = math.dist((x, z), aim_at)
         u = 320 + miss_m / d * 320  # hfov 90°: tan(offset) = u offset / half width
         obs = SimpleNamespace(pose=Pose(x, 1.6, z, yaw, 0.0), size=(640, 360), hfov_deg=90.0)
-        return None, obs, SimpleNamespace(centre=(u, 180.0))
+        return view_ray(obs, SimpleNamespace(centre=(u, 180.0)))
 
     one = (2.0, 3.0)
-    three = [frame(0.0, 3.0, one), frame(2.0, 1.0, one), frame(4.0, 3.0, one)]
-    c = _triangulate(three)
+    three = [ray(0.0, 3.0, one), ray(2.0, 1.0, one), ray(4.0, 3.0, one)]
+    c = crossing(three)
     assert math.dist(c.xz, one) < 0.02 and c.rays == 3 and c.agreed
-    assert not _triangulate(three[:2]).agreed  # two rays always cross: they cannot tell
+    assert not crossing(three[:2]).agreed  # two rays always cross: they cannot tell
     # one box a neighbour's, 0.5 m to the side: the rays no longer meet
-    assert not _triangulate(three[:2] + [frame(4.0, 3.0, one, miss_m=0.5)]).agreed
+    assert not crossing(three[:2] + [ray(4.0, 3.0, one, miss_m=0.5)]).agreed
+    # rays from nearly one heading cross anywhere along their common line: no crossing
+    assert crossing([ray(0.0, 3.0, one), ray(0.2, 3.1, one)]) is None
 
 
 def test_stepping_round_aims_30_degrees_short_of_the_side_and_centres_again_after_any_input(monkeypatch):
     from types import SimpleNamespace
 
-    import exploreai.exploration.engine as engine
-    from exploreai.exploration.capture import Target
-    from exploreai.exploration.motion import heading_to
+    import exploreai.exploration.recover as recover
+    from exploreai.exploration.centre import Target
+    from exploreai.sides import heading_to
 
     target = Target("chair", 0.0, 0.0, 0.46)
     goals = []
@@ -174,14 +179,14 @@ def test_stepping_round_aims_30_degrees_short_of_the_side_and_centres_again_afte
             self.steps += self.turns
             return "failed"
 
-    monkeypatch.setattr(engine, "centre_on", lambda driver, detector, target, phase: "centred again")
+    monkeypatch.setattr(recover, "centre_on", lambda driver, detector, target, phase: "centred again")
+    kit = SimpleNamespace(detector=None)
     old = SimpleNamespace(box=(0, 0, 1, 1))
     # seen from the north (bearing 0), the side sought lies at 70°: step round to 40°
-    assert engine.Explorer._step_round(SimpleNamespace(detector=None), Refused(1), target, 0.0, 70.0, old) \
-        == "centred again"
+    assert recover.step_round(kit, Refused(1), target, 0.0, 70.0, old) == "centred again"
     assert abs(heading_to(0.0, 0.0, *goals[-1]) - 40.0) < 1e-6 and abs(math.dist(goals[-1], (0, 0)) - 1.2) < 1e-9
     # the other way round: from 350° towards 280°, to 310°
-    engine.Explorer._step_round(SimpleNamespace(detector=None), Refused(1), target, 350.0, 280.0, old)
+    recover.step_round(kit, Refused(1), target, 350.0, 280.0, old)
     assert abs(heading_to(0.0, 0.0, *goals[-1]) - 310.0) < 1e-6
     # no input given (no way planned): the view from where it stands is kept
-    assert engine.Explorer._step_round(SimpleNamespace(detector=None), Refused(0), target, 0.0, 70.0, old) is old
+    assert recover.step_round(kit, Refused(0), target, 0.0, 70.0, old) is old

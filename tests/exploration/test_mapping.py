@@ -96,7 +96,7 @@ def test_the_cached_clearance_cost_equals_a_fresh_one():
 
 
 def test_approach_goals_with_a_view_of_the_target_come_before_those_behind_a_wall():
-    from exploreai.exploration.mapping import approach_goals
+    from exploreai.exploration.goals import approach_goals
 
     m = LocalMap((0.0, 0.0), size_m=20)
     m.grid[:] = FREE
@@ -111,7 +111,7 @@ def test_approach_goals_with_a_view_of_the_target_come_before_those_behind_a_wal
 
 
 def test_looking_over_a_table_is_allowed_only_when_asked_for():
-    from exploreai.exploration.mapping import approach_goals
+    from exploreai.exploration.goals import approach_goals
 
     m = LocalMap((0.0, 0.0), size_m=20)
     m.grid[:] = FREE
@@ -172,7 +172,7 @@ def test_a_wall_beside_a_side_walls_it_off_but_a_chair_hemming_it_in_does_not():
 def test_sides_not_reached_stay_expected_unless_walled_off():
     from types import SimpleNamespace
 
-    from exploreai.exploration.engine import _unwalled
+    from exploreai.exploration.document import unwalled as _unwalled
 
     grid = LocalMap((5.0, 5.0), size_m=20.0)
     _block(grid, 2.0, 8.0, 5.45, 5.55)  # a wall north of a shelf at (5, 5.2)
@@ -187,7 +187,7 @@ def test_sides_not_reached_stay_expected_unless_walled_off():
 def test_a_chair_between_its_table_and_a_wall_can_still_be_stood_at_from_its_open_end():
     from types import SimpleNamespace
 
-    from exploreai.exploration.engine import _unwalled
+    from exploreai.exploration.document import unwalled as _unwalled
     from exploreai.exploration.mapping import FREE
 
     grid = LocalMap((5.0, 5.0), size_m=20.0)

@@ -4,8 +4,10 @@ import math
 
 import pytest
 
-from exploreai.app import make
-from exploreai.exploration.motion import BudgetExhausted, Driver, angle_diff, heading_to
+from exploreai.app import StepLimit, WallClockLimit, make
+from exploreai.errors import BudgetExhausted
+from exploreai.exploration.motion import Driver
+from exploreai.sides import angle_diff, heading_to
 
 
 def test_angles():
@@ -26,9 +28,14 @@ def test_go_round_the_furniture(depth, goal):
         assert driver.steps < 150
 
 
-def test_budget_is_enforced():
+def test_budget_is_enforced_by_the_apps_wrappers():
     with make("world:living-room", width=32, height=18) as app:
-        driver = Driver.start(app, max_steps=3)
+        limited = StepLimit(app, 3)
+        driver = Driver.start(limited)
         with pytest.raises(BudgetExhausted):
             driver.go_to(3.5, 3.05, within_m=0.3, phase="far")
-        assert driver.steps == 3
+        assert driver.steps == 3 and limited.steps_left == 0
+        driver = Driver.start(WallClockLimit(app, 0.0))  # no time at all: the first input is refused
+        with pytest.raises(BudgetExhausted, match="wall-clock"):
+            driver.go_to(3.5, 3.05, within_m=0.3, phase="far")
+        assert driver.steps == 0

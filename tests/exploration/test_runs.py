@@ -61,13 +61,19 @@ def test_task_text():
         parse_task("target:")
 
 
-def test_unknown_detector_and_hook_are_one_line_errors(tmp_path):
+def test_unknown_detector_and_hook_are_refused_naming_the_choices(tmp_path):
     cmd = [sys.executable, "-m", "exploreai", "explore", "living-room", "--out", str(tmp_path / "x")]
     out = subprocess.run(cmd + ["--detector", "magic"], capture_output=True, text=True)
-    assert out.returncode == 2 and out.stderr.strip() == \
-        "error: detector 'magic': choose one of yolo, oracle (or pass a Detector)"
+    assert out.returncode == 2 and "'magic' is not one of 'yolo', 'oracle'" in " ".join(out.stderr.split())
     out = subprocess.run(cmd + ["--ablate", "perception", "--detector", "oracle"], capture_output=True, text=True)
-    assert out.returncode == 2 and "unknown hook 'perception'" in out.stderr
+    assert out.returncode == 2 and "'perception' is not one of 'planning', 'multiview'" in " ".join(out.stderr.split())
+    assert not (tmp_path / "x").exists()  # refused before anything was made
+    # the Python API names them too, in one line
+    with pytest.raises(ExploreAIError, match=r"detector 'magic': choose one of yolo, oracle"):
+        exploreai.explore("living-room", out=tmp_path / "y", detector="magic")
+    with pytest.raises(ExploreAIError, match=r"unknown hook 'perception'; hooks: planning, multiview"):
+        exploreai.explore("living-room", out=tmp_path / "z", detector="oracle", ablate="perception", width=96,
+                          height=54)
 
 
 def test_cli_explore_prints_a_json_summary(tmp_path):

@@ -126,8 +126,7 @@ def test_bottles_one_above_another_stay_apart():
     # first close and level (only the upper row in view), then from further back (both rows)
     for x, z, pitch in ((2.2, 8.9, 0.0), (2.2, 7.9, -12.0), (2.0, 7.4, -12.0), (2.5, 7.6, -12.0)):
         pose = Pose(x, 1.6, z, 0.0, pitch)
-        res = app._renderer.render(pose, depth=True)  # frames from chosen poses, as an app would show them
-        obs = Observation(rgb=res.rgb, pose=pose, hfov_deg=app.hfov_deg, depth_m=res.depth_m)
+        obs = app.place(pose)  # frames from chosen poses, as an app would show them
         tracker.update(obs, [d for d in detector.detect(obs) if d.label == "bottle"])
     on_shelf = [c for c in tracker.candidates if 1.5 < c.position[0] < 2.9 and abs(c.position[2] - 9.69) < 0.4]
     rows = sorted(round(c.position[1], 1) for c in on_shelf)

@@ -7,7 +7,7 @@ from exploreai.app import Action
 from exploreai.oracle import oracle_for
 from exploreai.world.app import WorldApp, load_world
 from exploreai.world.assets import ASSETS
-from exploreai.world.spec import builtin_scenes, builtin_versions
+from exploreai.world.loader import builtin_scenes, builtin_versions
 
 PAPER_TARGETS = {"bar": 63, "cabin": 31, "living-room": 10, "road": 7, "city": 9, "parking": 5}
 REQUIRED = ["chair", "stool", "table", "sofa", "shelf", "bottle", "glass", "bar_counter", "cabinet", "bed", "lamp",

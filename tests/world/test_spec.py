@@ -6,7 +6,7 @@ import pytest
 
 from exploreai.errors import SceneSpecError
 from exploreai.world.app import load_world
-from exploreai.world.spec import load_spec, parse_spec
+from exploreai.world.loader import load_spec, parse_spec
 
 ROOM = """\
 name: test-room

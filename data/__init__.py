@@ -1,0 +1,1 @@
+"""Data shipped with exploreai: the trained detector weights (installed as ``exploreai.data``)."""

@@ -1,0 +1,27 @@
+"""The built-in app namespaces: the registry's entries, outside the black-box packages.
+
+Each factory imports its engine on first use, by an import statement the import contract
+(``pyproject.toml``) sees: ``exploreai.app`` itself never imports an engine.
+"""
+
+from __future__ import annotations
+
+from .app.registry import register
+
+__all__ = ["make_world_app", "list_world_apps"]
+
+
+def make_world_app(name: str, **kwargs):
+    """``world:<scene>``: the embedded world (a built-in name, ``name@version`` or a spec path)."""
+    from .world.app import WorldApp
+
+    return WorldApp(name, **kwargs)
+
+
+def list_world_apps() -> list[str]:
+    from .world.app import list_world_apps as names
+
+    return names()
+
+
+register("world", make_world_app, list_world_apps)

@@ -1,0 +1,118 @@
+"""Near-view control: find the target's box in a frame, and turn and tilt until it is centred.
+
+The paper's near-view navigation: the controller uses the detector's box to estimate the
+target's screen-centre error and adjusts the view until the box centre falls within a
+tolerance, or reports the target lost.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..app import Action, Observation
+from ..perception import Detection, Detector
+from .motion import Driver
+
+__all__ = ["Target", "match_target", "centre_on", "aim_pitch"]
+
+
+@dataclass(frozen=True)
+class Target:
+    """What the tester walks to and looks at: a label, a ground position, a width, an aim height."""
+
+    label: str
+    x_m: float
+    z_m: float
+    width_m: float = 0.5
+    height_m: float = 0.8  # centre height used to aim the camera
+
+    @property
+    def xz(self) -> tuple[float, float]:
+        return (self.x_m, self.z_m)
+
+
+def match_target(dets: list[Detection], label: str, obs: Observation, target: Target | None = None) -> Detection | None:
+    """The detection of ``label`` nearest the image centre (the target once it is centred).
+
+    With depth and a ``target``, a detection showing only what lies beyond the target (a cabinet
+    in the next room, seen through a doorway) is another object of the label and confirms nothing.
+    """
+    w, h = obs.size
+    same = [d for d in dets if d.label == label]
+    if target is not None and obs.depth_m is not None:
+        slack = target.width_m / 2 + 0.75
+        same = [d for d in same if _near_target(obs, d, target, slack)]
+    if not same:
+        return None
+    return min(same, key=lambda d: math.hypot(d.centre[0] - w / 2, d.centre[1] - h / 2))
+
+
+def _near_target(obs: Observation, det: Detection, target: Target, slack_m: float) -> bool:
+    """False when everything the box shows lies well beyond the target (what it shows is
+    something behind: a cabinet in the next room). The nearest depth in the box is used, so a
+    thin sign's pole counts, and something in front of the target (it may hide part of it) is
+    no reason to doubt the detection."""
+    if obs.depth_m is None:
+        return True
+    x0, y0, x1, y1 = (int(round(v)) for v in det.box)
+    h, w = obs.depth_m.shape
+    patch = obs.depth_m[max(y0, 0):max(min(y1, h), y0 + 1), max(x0, 0):max(min(x1, w), x0 + 1)]
+    finite = patch[np.isfinite(patch)]
+    if not finite.size:
+        return True  # nothing measured: no reason to doubt it
+    nearest = float(np.percentile(finite, 5))
+    yaw, pitch = math.radians(obs.pose.yaw_deg), math.radians(obs.pose.pitch_deg)
+    ahead = ((target.x_m - obs.pose.x_m) * math.sin(yaw) + (target.z_m - obs.pose.z_m) * math.cos(yaw)) * math.cos(pitch) \
+        + (target.height_m - obs.pose.y_m) * math.sin(pitch)  # the target's planar depth
+    return nearest <= ahead + slack_m
+
+
+def centre_on(driver: Driver, detector: Detector, target: Target, phase: str = "near", tolerance_px: float = 0.06,
+              max_steps: int = 6) -> Detection | None:
+    """Turn and tilt until the target's box centre is within ``tolerance_px`` × width of the image centre."""
+    driver.face_point(target.x_m, target.z_m, phase)
+    aim_pitch(driver, target, phase)
+    det = None
+    for _ in range(max_steps):
+        obs = driver.obs
+        det = match_target(detector.detect(obs), target.label, obs, target)
+        if det is None:
+            # not where the typical height says: look level, then up, then down (a street sign's
+            # plate is above the eyes, a bottle on a low shelf below), as a tester would
+            for pitch in (0.0, 15.0, -25.0):
+                if abs(pitch - driver.pose.pitch_deg) < 5.0:
+                    continue
+                obs = driver.pitch_to(pitch, phase)
+                det = match_target(detector.detect(obs), target.label, obs, target)
+                if det is not None:
+                    break
+            else:
+                # look back at the target's height: the orbit's next frames (and their
+                # detections) would otherwise stare at the ground or the sky
+                aim_pitch(driver, target, phase)
+                return None
+        w, h = obs.size
+        err_u = det.centre[0] - w / 2
+        err_v = det.centre[1] - h / 2
+        if abs(err_u) <= tolerance_px * w and abs(err_v) <= tolerance_px * w:
+            return det
+        t = math.tan(math.radians(obs.hfov_deg) / 2)
+        yaw = math.degrees(math.atan(err_u / (w / 2) * t))
+        pitch = -math.degrees(math.atan(err_v / (w / 2) * t))
+        if abs(yaw) > 0.5:
+            driver.act(Action.turn(yaw), phase)
+        if abs(pitch) > 0.5:
+            driver.act(Action.look(pitch), phase)
+    # out of steps, the last turn or tilt unchecked: the box as the frame now shows it
+    obs = driver.obs
+    return match_target(detector.detect(obs), target.label, obs, target)
+
+
+def aim_pitch(driver: Driver, target: Target, phase: str) -> None:
+    """Tilt to look at the target's aim height from where the tester stands."""
+    dist = max(0.3, math.dist(driver.pose.xz, (target.x_m, target.z_m)))
+    pitch = math.degrees(math.atan2(target.height_m - driver.pose.y_m, dist))
+    driver.pitch_to(max(-45.0, min(30.0, pitch)), phase)

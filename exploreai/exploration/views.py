@@ -1,0 +1,153 @@
+"""The views an orbit captured: their records, and a tester's checks of each photo afterwards.
+
+After the orbit, each view is labelled with the side its camera really stood on
+(:func:`label_by_heading`); a side with no confirmed view takes the orbit frame nearest its
+bearing in which the target was made out (:func:`fill_from_frames`); an object set at an angle is
+squared up again from the footprint seen all round (:func:`refit_axis`). :func:`to_view` turns a
+shot into the EKB's :class:`~exploreai.ekb.records.View`. All pure: nothing here writes a file.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field, replace
+
+import numpy as np
+
+from ..app import Observation
+from ..ekb.records import View, Waypoint
+from ..perception import Detection, signature
+from ..perception.signature import crop
+from ..sides import SIDE_OFFSET_DEG, angle_diff, heading_to, nearest_side, side_bearing
+from .centre import Target, match_target
+from .face import square_axis, surface_points
+
+__all__ = ["Shot", "CaptureResult", "to_view", "label_by_heading", "fill_from_frames", "refit_axis", "FILL_DEG",
+           "REFIT_DEG", "SIDE_HEADING_DEG"]
+
+
+@dataclass(frozen=True)
+class Shot:
+    """One view as captured: the side it is taken for, the frame, the target's box in it (None:
+    the detector did not make the target out there), and the step count when it was taken."""
+
+    side: str
+    obs: Observation
+    det: Detection | None
+    step: int
+
+    @property
+    def confirmed(self) -> bool:
+        return self.det is not None
+
+    @property
+    def yaw_deg(self) -> float:
+        return self.obs.pose.yaw_deg
+
+
+@dataclass(frozen=True)
+class CaptureResult:
+    """What one orbit gave: the views kept (one per side), every capture in the order taken (a
+    view later replaced included: its ray still saw the target), which sides an orbit position
+    reached, the path, every position's frame with its detections, and the capture policy's notes."""
+
+    shots: tuple[Shot, ...] = ()
+    taken: tuple[Shot, ...] = ()
+    reached: dict[str, bool] = field(default_factory=dict)
+    waypoints: tuple[Waypoint, ...] = ()
+    blocked_steps: int = 0
+    axis_deg: float = 0.0  # the front's bearing from the target (squared up to its face)
+    frames: tuple[tuple[Observation, list[Detection]], ...] = ()
+    decisions: tuple[str, ...] = ()
+    centre_xz: tuple[float, float] | None = None  # the orbit's centre at its end (re-centred on the box rays)
+
+    def side(self, name: str) -> Shot | None:
+        return next((s for s in self.shots if s.side == name), None)
+
+
+def to_view(shot: Shot, crop_path: str = "", frame_path: str = "", recovered: bool = False) -> View:
+    """The EKB record of a shot: side, camera heading, step, confirmation and appearance signature."""
+    det = shot.det
+    sig = tuple(float(v) for v in signature(crop(shot.obs.rgb, det.box))) if det is not None else ()
+    return View(shot.side, shot.yaw_deg, float(shot.step), det is not None, float(det.confidence) if det else 0.0,
+                crop_path if det is not None else "", frame_path, sig, recovered)
+
+
+#: how far a view's camera heading may turn from its side's (looking at the target from that side)
+#: and still show that side: the nearest of four sides, as the views are scored
+SIDE_HEADING_DEG = 45.0
+
+
+def label_by_heading(result: CaptureResult) -> CaptureResult:
+    """Give each view the side its camera heading shows. Centring on the box turns the camera
+    towards the object as seen, not towards the orbit's centre: where the estimate was off, or a
+    capture at an angle was steep, a view taken for ``back`` may show the object's left. A tester
+    checks each photo against where it was taken; a side whose only view shows another side is
+    left missing, for self-verification."""
+    shots = []
+    for s in result.shots:
+        rel = angle_diff(result.axis_deg, (s.yaw_deg + 180.0) % 360)  # where the camera stood, from the front
+        if abs(angle_diff(SIDE_OFFSET_DEG[s.side], rel)) > SIDE_HEADING_DEG:
+            s = replace(s, side=nearest_side(rel))
+        shots.append(s)
+    return replace(result, shots=tuple(shots))
+
+
+#: how far from a side's bearing an orbit position's frame may stand to show that side instead
+FILL_DEG = 25.0
+
+
+def fill_from_frames(result: CaptureResult, label: str, target: Target, wanted, step: int) -> CaptureResult:
+    """A side with no confirmed view (the target not made out at its exact bearing, or the way
+    there blocked) takes the orbit position's frame nearest that bearing, within ``FILL_DEG``, in
+    which the detector did make the target out: the side seen at a slight angle."""
+    confirmed = {s.side for s in result.shots if s.confirmed}
+    shots, taken, reached = list(result.shots), list(result.taken), dict(result.reached)
+    for side in (s for s in wanted if s not in confirmed):
+        bearing = side_bearing(result.axis_deg, side)
+        best = None
+        for obs, found in result.frames:
+            off = abs(angle_diff(bearing, heading_to(target.x_m, target.z_m, *obs.pose.xz)))
+            if off <= FILL_DEG and (best is None or off < best[0]):
+                det = match_target(found, label, obs, target)
+                if det is not None:
+                    best = (off, obs, det)
+        if best is None:
+            continue
+        shot = Shot(side, best[1], best[2], step)
+        taken.append(shot)
+        shots = [s for s in shots if s.side != side] + [shot]
+        reached[side] = True
+    return replace(result, shots=tuple(shots), taken=tuple(taken), reached=reached)
+
+
+#: how far the footprint fitted from the whole orbit may turn the axis before the sides follow it
+REFIT_DEG = 15.0
+
+
+def refit_axis(result: CaptureResult, label: str, target: Target) -> CaptureResult:
+    """Square the sides up again to the footprint seen from the whole orbit.
+
+    One frame's surface may show no clear face (an armchair turned into a corner, seen at its
+    corner), and the orbit then took the scene's axes; from all round, the surface points of every
+    position's frame outline the footprint, and the corner fit on their union finds the object's
+    own axes. Where those turn the sides by more than ``REFIT_DEG``, the axis follows (the face
+    normal nearest the old front), and :func:`label_by_heading` labels the views again."""
+    pts = []
+    for obs, found in result.frames:
+        det = match_target(found, label, obs, target)
+        p = surface_points(obs, det) if det is not None else None
+        if p is not None:
+            pts.append(p)
+    if len(pts) < 4:
+        return result
+    allp = np.concatenate(pts)
+    near = allp[np.hypot(allp[:, 0] - target.x_m, allp[:, 1] - target.z_m) <= target.width_m / 2 + 0.3]
+    axis = square_axis(near) if len(near) >= 30 else None
+    if axis is None:
+        return result
+    new = min(((axis + 90.0 * k) % 360 for k in range(4)), key=lambda a: abs(angle_diff(a, result.axis_deg)))
+    if abs(angle_diff(new, result.axis_deg)) <= REFIT_DEG:
+        return result
+    note = f"sides squared up again to the footprint seen from all round: front at {new:.0f}° (was {result.axis_deg:.0f}°)"
+    return replace(result, axis_deg=new, decisions=(*result.decisions, note))
+

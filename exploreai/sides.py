@@ -1,0 +1,63 @@
+"""An object's four sides, compass bearings, and what completes a trace: one table for everyone.
+
+A side is named relative to the object's front: ``front`` is where the tester stood when it
+squared up to the object, ``right`` a quarter turn clockwise around it seen from above (the
+front's compass bearing + 90°, measured from the object), then ``back`` and ``left``. A view
+"shows" a side when the camera stands on it, looking back at the object.
+
+Bearings are compass headings in degrees: 0 faces ``+z``, 90 faces ``+x``.
+
+>>> nearest_side(100.0)
+'right'
+>>> side_seen(camera_yaw_deg=180.0, front_deg=0.0)  # looking south at an object facing north
+'front'
+>>> completes({"front", "back"}, ("front", "back"), 2)
+True
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Iterable
+
+__all__ = ["SIDE_OFFSET_DEG", "CLOCKWISE", "ANGLES", "OPPOSITE", "heading_to", "angle_diff", "side_bearing",
+           "nearest_side", "side_seen", "completes"]
+
+#: a side's compass offset from the front's bearing, clockwise from the front (the orbit's order)
+SIDE_OFFSET_DEG: dict[str, float] = {"front": 0.0, "right": 90.0, "back": 180.0, "left": 270.0}
+CLOCKWISE: tuple[str, ...] = tuple(SIDE_OFFSET_DEG)
+#: the paper's order (front, left, back, right): how capture policies list and report sides
+ANGLES: tuple[str, ...] = ("front", "left", "back", "right")
+OPPOSITE: dict[str, str] = {"front": "back", "back": "front", "left": "right", "right": "left"}
+
+
+def heading_to(x0: float, z0: float, x1: float, z1: float) -> float:
+    """Compass heading (degrees) from one ground point to another."""
+    return math.degrees(math.atan2(x1 - x0, z1 - z0)) % 360
+
+
+def angle_diff(a: float, b: float) -> float:
+    """Signed smallest rotation from heading ``a`` to heading ``b`` (degrees, + turns right)."""
+    return (b - a + 180.0) % 360.0 - 180.0
+
+
+def side_bearing(front_deg: float, side: str) -> float:
+    """The compass bearing, from the object, of the place to stand to see ``side``."""
+    return (front_deg + SIDE_OFFSET_DEG[side]) % 360
+
+
+def nearest_side(rel_deg: float) -> str:
+    """The side nearest a bearing given relative to the front's (ties go clockwise from the front)."""
+    return min(CLOCKWISE, key=lambda s: abs(angle_diff(SIDE_OFFSET_DEG[s], rel_deg)))
+
+
+def side_seen(camera_yaw_deg: float, front_deg: float) -> str:
+    """The side a camera looking along ``camera_yaw_deg`` at an object whose front faces
+    ``front_deg`` sees: the camera stands at the opposite bearing from the object."""
+    return nearest_side((camera_yaw_deg + 180.0 - front_deg) % 360.0)
+
+
+def completes(have: Iterable[str], expected: Iterable[str], required: int) -> bool:
+    """What completes a trace: at least ``required`` of the ``expected`` sides have a confirmed
+    view. A policy that requires nothing (no side reachable) completes nothing."""
+    return required > 0 and len(set(have) & set(expected)) >= required

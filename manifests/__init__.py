@@ -1,0 +1,1 @@
+"""The frozen evaluation manifests of the built-in scenes (installed as ``exploreai.manifests``)."""
