@@ -13,7 +13,7 @@ PY := $(VENV)/bin/python
 SITE = lib/python$(PYVER)/site-packages
 OUT ?= out
 
-.PHONY: setup demo test bench clean
+.PHONY: setup demo test bench lab notebooks clean
 
 setup: $(VENV)/.ready-$(KEY)
 
@@ -40,6 +40,16 @@ test: setup
 
 bench: setup
 	"$(PY)" benchmarks/render.py
+
+# JupyterLab on the project's environment; the kernel is registered as "exploreai" (in .venv)
+lab: setup
+	"$(PY)" -m ipykernel install --sys-prefix --name exploreai --display-name "exploreai" >/dev/null
+	PATH="$(CURDIR)/$(VENV)/bin:$(DEPS)/bin:$$PATH" "$(PY)" -m jupyterlab --ServerApp.root_dir="$(CURDIR)/notebooks"
+
+# re-run every notebook top to bottom and keep its outputs in the file (commit the result)
+notebooks: setup
+	PATH="$(CURDIR)/$(VENV)/bin:$(DEPS)/bin:$$PATH" "$(PY)" -m nbconvert --to notebook --execute --inplace \
+		--ExecutePreprocessor.kernel_name=python3 --ExecutePreprocessor.timeout=900 notebooks/*.ipynb
 
 clean:
 	rm -rf "$(VENV)" "$(OUT)" .pytest_cache

@@ -88,7 +88,13 @@ def _load_libusb() -> None:
 
 
 def load_open3d() -> ModuleType:
-    """Import and return open3d, loading libusb first (lazily, on first use)."""
+    """Import and return open3d, loading libusb first (lazily, on first use). open3d is the
+    optional reference renderer's (``pip install 'exploreai[reference]'``)."""
+    import importlib.util
+
+    if importlib.util.find_spec("open3d") is None:
+        raise EnvironmentSetupError("open3d is not installed: the embree reference backend needs it "
+                                    "(pip install 'exploreai[reference]'); the default raster backend does not")
     _load_libusb()
     import open3d
 

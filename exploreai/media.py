@@ -1,4 +1,4 @@
-"""Writing frames and videos (opencv, imported lazily). I/O lives here, not in the core."""
+"""Writing frames (opencv) and videos (the ffmpeg of imageio-ffmpeg), imported lazily. I/O lives here, not in the core."""
 
 from __future__ import annotations
 
@@ -98,19 +98,25 @@ class ImageWriter:
 
 
 class VideoWriter:
-    """An MP4 (``mp4v``) written frame by frame, so a long run never holds its frames in memory.
+    """An H.264 MP4 written frame by frame, so a long run never holds its frames in memory.
 
-    Encoding runs on a background thread (opencv releases the GIL while it encodes), so a run
-    renders its next frame while the last one is written; at most ``queue_frames`` wait. An
-    encoder error is raised by the next ``write`` or by ``close``.
+    Encoded by the ffmpeg that ships inside the ``imageio-ffmpeg`` wheel (libx264, yuv420p, the
+    index at the front): it plays in a browser, in Jupyter and on a code host, where opencv's
+    ``mp4v`` plays in none of them. Frames go to the encoder on a background thread (ffmpeg runs
+    as its own process), so a run renders its next frame while the last one is encoded; at most
+    ``queue_frames`` wait. An encoder error is raised by the next ``write`` or by ``close``.
     """
+
+    #: fast, small, one encoder thread: a run's video must not take the CPU from the run
+    OUTPUT_PARAMS = ("-preset", "ultrafast", "-crf", "28", "-threads", "1", "-movflags", "+faststart")
 
     def __init__(self, path: str | Path, fps: float = 5.0, queue_frames: int = 32) -> None:
         import queue
 
         self.path, self.fps = Path(path), fps
         self.frames = 0
-        self._writer = None
+        self._encoder = None
+        self._size: tuple[int, int] | None = None
         self._queue: "queue.Queue[np.ndarray | None]" = queue.Queue(maxsize=queue_frames)
         self._thread = None
         self._error: BaseException | None = None
@@ -118,27 +124,33 @@ class VideoWriter:
     def _open(self, rgb: np.ndarray) -> None:
         import threading
 
-        import cv2
+        import imageio_ffmpeg
 
         self.path.parent.mkdir(parents=True, exist_ok=True)
         h, w = rgb.shape[:2]
-        self._writer = cv2.VideoWriter(str(self.path), cv2.VideoWriter_fourcc(*"mp4v"), self.fps, (w, h))
-        if not self._writer.isOpened():
-            self._writer = None
-            raise ExploreAIError(f"{self.path}: opencv could not open a video writer")
+        if h % 2 or w % 2:
+            raise ExploreAIError(f"{self.path}: H.264 needs an even frame size (got {w}x{h})")
+        self._size = (w, h)
+        try:
+            self._encoder = imageio_ffmpeg.write_frames(
+                str(self.path), (w, h), fps=self.fps, codec="libx264", pix_fmt_in="rgb24", pix_fmt_out="yuv420p",
+                macro_block_size=2, quality=None, output_params=list(self.OUTPUT_PARAMS))
+            self._encoder.send(None)  # starts ffmpeg
+        except Exception as exc:
+            self._encoder = None
+            raise ExploreAIError(f"{self.path}: could not start the video encoder ({type(exc).__name__}: {exc})") \
+                from None
         self._thread = threading.Thread(target=self._encode, name="exploreai-video", daemon=True)
         self._thread.start()
 
     def _encode(self) -> None:
-        import cv2
-
         while True:
             rgb = self._queue.get()
             if rgb is None:
                 return
             if self._error is None:
                 try:
-                    self._writer.write(cv2.cvtColor(rgb, cv2.COLOR_RGB2BGR))
+                    self._encoder.send(np.ascontiguousarray(rgb))
                 except BaseException as exc:  # surfaced by the next write or close
                     self._error = exc
 
@@ -148,19 +160,25 @@ class VideoWriter:
             raise ExploreAIError(f"{self.path}: video encoding failed ({type(exc).__name__}: {exc})")
 
     def write(self, rgb: np.ndarray) -> None:
-        if self._writer is None:
+        if self._encoder is None:
             self._open(rgb)
+        elif rgb.shape[1::-1] != self._size:
+            raise ExploreAIError(f"{self.path}: every frame must be {self._size[0]}x{self._size[1]} "
+                                 f"(got {rgb.shape[1]}x{rgb.shape[0]})")
         self._raise()
         # an Observation's frame is read-only; a caller's own buffer may change after the call
         self._queue.put(rgb.copy() if rgb.flags.writeable else rgb)
         self.frames += 1
 
     def close(self) -> Path:
-        if self._writer is not None:
+        if self._encoder is not None:
             self._queue.put(None)
             self._thread.join()
-            self._writer.release()
-            self._writer = None
+            try:
+                self._encoder.close()  # waits for ffmpeg to finish the file
+            except BaseException as exc:
+                self._error = self._error or exc
+            self._encoder = None
             self._raise()
         return self.path
 
@@ -172,7 +190,7 @@ class VideoWriter:
 
 
 def write_video(path: str | Path, frames: Iterable[np.ndarray], fps: float = 5.0) -> Path:
-    """Encode RGB frames (all the same size) as an MP4 (``mp4v``)."""
+    """Encode RGB frames (all the same size) as an H.264 MP4."""
     with VideoWriter(path, fps) as video:
         for rgb in frames:
             video.write(rgb)

@@ -76,3 +76,48 @@ def test_demo_explores_and_prints_its_completeness(tmp_path):
     assert f"video: {tmp_path / 'demo' / 'run.mp4'}" in out.stdout
     assert "completeness vs the frozen manifest (10 targets, complete): object " in out.stdout
     assert (tmp_path / "demo" / "run.mp4").stat().st_size > 10_000
+
+
+def test_demo_replaces_only_a_run_folder(tmp_path):
+    """`--out ~/Documents` erases nothing: a folder that is not a run folder is refused, as is a file."""
+    precious = tmp_path / "Documents"
+    precious.mkdir()
+    (precious / "thesis.tex").write_text("years of work")
+    out = run("demo", "--out", str(precious), "--cycles", "1", "--width", "96", "--height", "54",
+              "--detector", "oracle")
+    assert out.returncode == 2 and "not an exploreai run folder" in out.stderr and "not replaced" in out.stderr
+    assert (precious / "thesis.tex").read_text() == "years of work"
+    (tmp_path / "file").write_text("x")
+    out = run("demo", "--out", str(tmp_path / "file"), "--cycles", "1", "--detector", "oracle")
+    assert out.returncode == 2 and "is not a folder" in out.stderr and (tmp_path / "file").read_text() == "x"
+
+
+def test_demo_replaces_an_earlier_run_and_explore_refuses_to(tmp_path):
+    import json
+
+    args = ["--cycles", "1", "--width", "96", "--height", "54", "--detector", "oracle"]
+    assert run("demo", "--out", str(tmp_path / "d"), *args).returncode == 0
+    first = json.loads((tmp_path / "d" / "run.json").read_text())["started_at"]
+    (tmp_path / "d" / "stale.txt").write_text("from the first run")
+    assert run("demo", "--out", str(tmp_path / "d"), *args).returncode == 0  # an earlier run folder: replaced
+    assert not (tmp_path / "d" / "stale.txt").exists() and (tmp_path / "d" / "run.json").exists()
+    assert first  # (the new run wrote its own run.json)
+    out = run("explore", "living-room", "--out", str(tmp_path / "d"), "--no-video", *args)
+    assert out.returncode == 2 and "exists and is not empty" in out.stderr  # explore never replaces
+
+
+def test_version_and_help_text_for_every_option():
+    out = run("--version")
+    assert out.returncode == 0 and out.stdout.strip().startswith("exploreai ")
+    for command in (("explore",), ("demo",), ("render",), ("tour",), ("score",), ("query",),
+                    ("manifest", "draft"), ("manifest", "freeze"), ("detector", "dataset"), ("detector", "train")):
+        text = run(*command, "--help").stdout
+        options = [line for line in text.splitlines() if line.strip().startswith("--")]
+        assert options, command
+        for line in options:  # an option line carries its help text on it (or wraps to the next line)
+            assert len(line.split("  ")) > 1 or line.strip().endswith(">"), (command, line)
+    assert "--ablate <planning|multiview|recording|verification>" in run("explore", "--help").stdout
+    # the manifest group's help promises only the commands it has
+    text = run("manifest", "--help").stdout
+    listed = {line.split()[0] for line in text.split("Commands:")[-1].splitlines() if line.startswith("  ")}
+    assert listed == {"draft", "freeze"} and "Draft and freeze" in text

@@ -33,6 +33,18 @@ def test_a_video_holds_every_frame_in_order(tmp_path):
     assert all(abs(r - 6 * k) < 8 for k, r in enumerate(reds)), reds
 
 
+def test_a_video_is_h264_in_yuv420p_so_browsers_play_it(tmp_path):
+    import imageio_ffmpeg
+
+    write_video(tmp_path / "v.mp4", [np.full((90, 160, 3), 40 * k, np.uint8) for k in range(6)], fps=5.0)
+    reader = imageio_ffmpeg.read_frames(str(tmp_path / "v.mp4"))
+    meta = next(reader)
+    reader.close()
+    assert meta["codec"] == "h264" and meta["pix_fmt"].startswith("yuv420p") and meta["size"] == (160, 90), meta
+    with pytest.raises(ExploreAIError, match="even frame size"):
+        write_video(tmp_path / "odd.mp4", [np.zeros((91, 160, 3), np.uint8)])
+
+
 def test_an_empty_video_is_an_error(tmp_path):
     with pytest.raises(ExploreAIError, match="no frames"):
         write_video(tmp_path / "none.mp4", [])

@@ -141,3 +141,24 @@ def test_ablations_switch_off_one_hook_each(brain):
     with pytest.raises(ExploreAIError, match="unknown hook 'perception'"):
         ablate(brain, "perception")
     assert make_brain("rules").name == "rules"
+
+
+def test_one_wrapper_per_hook_from_a_registry_and_every_other_decision_is_the_brains(brain):
+    from exploreai.brain import ABLATIONS, BrainWrapper
+
+    assert tuple(ABLATIONS) == HOOKS  # one wrapper per ablatable hook, chosen by its name
+    calls = {"interpret": ("inspect chairs", KNOWN), "capture_policy": ("shelf", {"front": True}),
+             "when_blocked": ("shelf", ("front",), ("back",), (), True), "record": ("chair", {"support": 2}),
+             "verify": (review(),)}
+    overridden = {"planning": {"rank"}, "multiview": {"capture_policy", "when_blocked"}, "recording": {"record"},
+                  "verification": {"verify"}}
+    for hook, wrapper in ABLATIONS.items():
+        ablated = ablate(brain, hook)
+        assert isinstance(ablated, wrapper) and isinstance(ablated, BrainWrapper) and ablated.brain is brain
+        assert ablated.name == f"rules-without-{hook}" and repr(ablated) == f"{wrapper.__name__}({brain!r})"
+        # the wrapper overrides exactly its hook's methods; every other call is the wrapped brain's
+        own = {m for m in vars(wrapper) if not m.startswith("_") and m != "hook"}
+        assert own == overridden[hook], (hook, own)
+        for method, args in calls.items():
+            if method not in own:
+                assert getattr(ablated, method)(*args) == getattr(brain, method)(*args), (hook, method)
