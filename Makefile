@@ -41,10 +41,13 @@ test: setup
 bench: setup
 	"$(PY)" benchmarks/render.py
 
-# JupyterLab on the project's environment; the kernel is registered as "exploreai" (in .venv)
+# JupyterLab on the project's environment; the kernel is registered as "exploreai" (in .venv).
+# LAB_ARGS adds options (e.g. LAB_ARGS="--no-browser --port 8899"); as root, --allow-root is added.
+LAB_ARGS ?=
 lab: setup
 	"$(PY)" -m ipykernel install --sys-prefix --name exploreai --display-name "exploreai" >/dev/null
-	PATH="$(CURDIR)/$(VENV)/bin:$(DEPS)/bin:$$PATH" "$(PY)" -m jupyterlab --ServerApp.root_dir="$(CURDIR)/notebooks"
+	PATH="$(CURDIR)/$(VENV)/bin:$(DEPS)/bin:$$PATH" "$(PY)" -m jupyterlab --ServerApp.root_dir="$(CURDIR)/notebooks" \
+		$(if $(filter 0,$(shell id -u)),--allow-root) $(LAB_ARGS)
 
 # re-run every notebook top to bottom and keep its outputs in the file (commit the result)
 notebooks: setup

@@ -15,6 +15,8 @@ from .brain import BRAINS, HOOKS
 from .errors import ExploreAIError
 from .runner import DETECTORS
 
+__all__ = ["app", "main"]
+
 # plain (not rich) help and errors: a usage error is a short block naming the option, the value
 # and the choices, readable in a CI log
 app = typer.Typer(add_completion=False, no_args_is_help=True, rich_markup_mode=None,

@@ -53,8 +53,8 @@ def test_the_registry_names_its_factories_so_the_contract_sees_them():
     assert g.direct_import_exists(importer="exploreai.apps", imported="exploreai.world.app")
     imported = g.find_upstream_modules("exploreai.app", as_package=True)  # what it imports
     assert not any(m.startswith(("exploreai.world", "exploreai.oracle")) for m in imported), imported
-    for namespace, entry in registry._REGISTRY.items():
-        assert callable(entry.factory), (namespace, entry.factory)
+    for namespace in registry.namespaces():
+        assert callable(registry.factory(namespace)), namespace
     with pytest.raises(ValueError, match="register the callable"):
         registry.register("sneaky", "exploreai.world.app:WorldApp")
 

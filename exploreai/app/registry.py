@@ -15,7 +15,7 @@ from typing import Any, Callable
 from ..errors import UnknownAppError
 from .protocol import App
 
-__all__ = ["register", "make", "registered", "namespaces"]
+__all__ = ["register", "make", "registered", "namespaces", "factory"]
 
 
 Factory = Callable[..., App] | str  # called as factory(name, **kwargs) -> App
@@ -54,6 +54,13 @@ def register(namespace: str, factory: Factory, lister: Lister | None = None) -> 
 
 def namespaces() -> tuple[str, ...]:
     return tuple(_REGISTRY)
+
+
+def factory(namespace: str) -> Factory:
+    """The factory registered for ``namespace`` (a callable, or a plug-in's entry point string)."""
+    if namespace not in _REGISTRY:
+        raise UnknownAppError(f"no app namespace {namespace!r}; registered: {', '.join(_REGISTRY) or 'none'}")
+    return _REGISTRY[namespace].factory
 
 
 def make(app_id: str, **kwargs: Any) -> App:

@@ -64,16 +64,20 @@ SELECT ?trace_id ?category (COALESCE(?final, ?first) AS ?status) ?views_required
   {filter}
 } GROUP BY ?t ?trace_id ?category ?first ?final ?views_required ?expected
   HAVING (COUNT(DISTINCT ?a) < ?views_required) ORDER BY ?trace_id""", ("category",), _missing_angles),
-    Preset("failed-paths", "traces whose navigation failed or was blocked", _PREFIX + """
-SELECT ?trace_id ?category ?outcome (GROUP_CONCAT(DISTINCT ?k; separator=",") AS ?failures) WHERE {
+    Preset("failed-paths", "traces whose navigation failed or was blocked (the first pass's or the recovery's walk)",
+           _PREFIX + """
+SELECT ?trace_id ?category ?outcome ?recovery_outcome (GROUP_CONCAT(DISTINCT ?k; separator=",") AS ?failures) WHERE {
   { SELECT DISTINCT ?t WHERE {
+      ?t a ekb:ObjectTrace .
       { ?t ekb:path ?p . ?p ekb:outcome ?o . FILTER(?o != "reached") }
+      UNION { ?t ekb:recovery/ekb:path ?p . ?p ekb:outcome ?o . FILTER(?o != "reached") }
       UNION { ?t ekb:hasFailure ?f . ?f ekb:kind ?fk . FILTER(?fk IN ("path_failure", "blocked", "target_lost")) } } }
-  OPTIONAL { ?t ekb:traceId ?trace_id } OPTIONAL { ?t ekb:category ?category }
+  ?t ekb:traceId ?trace_id ; ekb:category ?category .
   OPTIONAL { ?t ekb:path/ekb:outcome ?outcome }
+  OPTIONAL { ?t ekb:recovery/ekb:path/ekb:outcome ?recovery_outcome }
   OPTIONAL { ?t ekb:hasFailure/ekb:kind ?k . FILTER(?k IN ("path_failure", "blocked", "target_lost")) }
   {filter}
-} GROUP BY ?t ?trace_id ?category ?outcome ORDER BY ?trace_id""", ("category",)),
+} GROUP BY ?t ?trace_id ?category ?outcome ?recovery_outcome ORDER BY ?trace_id""", ("category",)),
     Preset("unconfirmed-views", "saved views the detector did not confirm", _PREFIX + """
 SELECT ?trace_id ?category ?angle ?yaw ?frame_path WHERE {
   ?v ekb:confirmed false ; ekb:angle ?angle ; ekb:yaw ?yaw .

@@ -16,7 +16,7 @@ import numpy as np
 from ..errors import SceneSpecError
 from .assets import asset
 from .geometry import Part, transform
-from .spec import SIDES, ObjectSpec, SceneSpec
+from .spec import COMPASS, ObjectSpec, SceneSpec
 
 __all__ = [
     "Placement", "WallPiece", "placements", "wall_pieces", "local_parts", "local_bounds",
@@ -280,7 +280,7 @@ def push_to_wall(base: SceneSpec, objects: list[ObjectSpec], obj: ObjectSpec, si
     """Move ``obj`` towards ``side`` until its back touches the nearest wall, facing away from it."""
     import dataclasses
 
-    dx, dz = SIDES[side]
+    dx, dz = COMPASS[side]
     yaw = math.degrees(math.atan2(-dx, -dz)) % 360
     moved = dataclasses.replace(obj, yaw_deg=yaw)
     pl = Placement(obj.id, obj.category, obj.variant, obj.position[0], 0.0, obj.position[1], yaw, 0)

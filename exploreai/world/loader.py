@@ -22,7 +22,7 @@ from ..errors import SceneSpecError
 from .assets import ASSETS, CATEGORIES
 from .layout import push_to_wall
 from .materials import MATERIALS
-from .spec import CHANGE_KINDS, SIDES, AreaSpec, Door, ObjectSpec, OnSupport, SceneSpec, WallSpec
+from .spec import CHANGE_KINDS, COMPASS, AreaSpec, Door, ObjectSpec, OnSupport, SceneSpec, WallSpec
 
 __all__ = ["load_spec", "parse_spec", "builtin_scenes", "builtin_versions", "scene_ref_path"]
 
@@ -362,8 +362,8 @@ class _Parser:
         elif kind == "push_to_wall":
             self.known(arg, {"object", "side"}, cpath)
             side = arg.get("side")
-            if side not in SIDES:
-                raise self.fail(f"{cpath}.side", f"must be one of: {', '.join(SIDES)}", side)
+            if side not in COMPASS:
+                raise self.fail(f"{cpath}.side", f"must be one of: {', '.join(COMPASS)}", side)
             if obj.on is not None:
                 raise self.fail(f"{cpath}.object", "stands on another object; push its support instead", obj.id)
             obj = push_to_wall(base, objects, obj, side, self.source, cpath)

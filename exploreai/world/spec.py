@@ -8,9 +8,10 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-__all__ = ["OnSupport", "ObjectSpec", "Door", "WallSpec", "AreaSpec", "SceneSpec", "SIDES", "CHANGE_KINDS"]
+__all__ = ["OnSupport", "ObjectSpec", "Door", "WallSpec", "AreaSpec", "SceneSpec", "COMPASS", "CHANGE_KINDS"]
 
-SIDES = {"north": (0.0, 1.0), "south": (0.0, -1.0), "east": (1.0, 0.0), "west": (-1.0, 0.0)}
+#: the compass sides of a scene (a push_to_wall change moves an object towards one), as unit (x, z) vectors
+COMPASS = {"north": (0.0, 1.0), "south": (0.0, -1.0), "east": (1.0, 0.0), "west": (-1.0, 0.0)}
 CHANGE_KINDS = ("remove", "add", "swap", "move", "rotate", "block", "push_to_wall")
 
 

@@ -102,3 +102,18 @@ def test_lost_views_counts_only_expected_angles():
                              expected=ExpectedViews(("back", "left"), 2, "wall")))
     rows = EKB.from_kb(kb).preset("lost-views")
     assert list(rows["trace_id"]) == ["t"] and rows["views_confirmed"][0] == 1 and rows["missing"][0] == "left"
+
+
+def test_a_failed_recovery_walk_is_its_traces_failed_path_not_an_anonymous_row():
+    """A recovery's own walk is a path too: where it failed, the row names the trace it was for."""
+    from exploreai.ekb import EKB, KnowledgeBase, NavigationPath, ObjectTrace, Recovery, RunInfo, Waypoint
+
+    kb = KnowledgeBase(RunInfo("r", "world:x", "x"))
+    walked = NavigationPath((Waypoint(0, 0, 0, "far", 1), Waypoint(1, 1, 0, "orbit", 2)), "reached", True)
+    kb.add_trace(ObjectTrace("t0", "chair", (1.0, 0.0, 1.0), "partial", path=walked))
+    kb.add_trace(ObjectTrace("t1", "table", (3.0, 0.0, 1.0), "completed", path=walked))
+    kb.add_recovery("t0", Recovery(True, "unresolved", "back", (), "back missing",
+                                   NavigationPath((Waypoint(1, 1, 0, "far", 3),), "failed")))
+    failed = EKB.from_kb(kb).preset("failed-paths")
+    assert failed[["trace_id", "category", "outcome", "recovery_outcome"]].values.tolist() == \
+        [["t0", "chair", "reached", "failed"]]
