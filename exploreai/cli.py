@@ -113,7 +113,8 @@ def tour(
 ) -> None:
     """Walk a scripted tour (360° sweep, then an obstacle-avoiding walk) and encode it."""
     from .app import make
-    from .exploration.tour import TourConfig, run_tour
+    from .exploration.tour import TourConfig
+    from .runner import run_tour
 
     with make(_app_id(scene)) as world_app:
         result = run_tour(world_app, frames_dir, out, TourConfig(walk_steps=steps))

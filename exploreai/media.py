@@ -155,8 +155,9 @@ class VideoWriter:
                     self._error = exc
 
     def _raise(self) -> None:
+        # the first failure stays: a video cut short must not close as if it were whole
         if self._error is not None:
-            exc, self._error = self._error, None
+            exc = self._error
             raise ExploreAIError(f"{self.path}: video encoding failed ({type(exc).__name__}: {exc})")
 
     def write(self, rgb: np.ndarray) -> None:

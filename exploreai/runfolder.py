@@ -16,7 +16,25 @@ import numpy as np
 from .ekb import KnowledgeBase, RunWriter
 from .errors import RunFolderError
 
-__all__ = ["FolderSink", "claim_folder", "is_run_folder"]
+__all__ = ["FolderSink", "claim_folder", "close_all", "is_run_folder"]
+
+
+def close_all(*closers):
+    """Call every closer, even after one fails; raise the first error, the later ones noted on it.
+    Returns the closers' results."""
+    results, first = [], None
+    for close in closers:
+        try:
+            results.append(close())
+        except Exception as exc:
+            results.append(None)
+            if first is None:
+                first = exc
+            else:
+                first.add_note(f"closing also failed: {type(exc).__name__}: {exc}")
+    if first is not None:
+        raise first
+    return results
 
 
 def is_run_folder(folder: Path) -> bool:
@@ -69,15 +87,11 @@ class FolderSink:
         self.run.checkpoint(kb)
 
     def close(self) -> Path | None:
-        """Wait for every image, metrics write and video frame; the video's path, if one was made."""
-        try:
-            self.images.close()
-        finally:
-            try:
-                self.run.close()
-            finally:
-                video = self.video.close() if self.video is not None and self.video.frames else None
-        return video
+        """Wait for every image, metrics write and video frame; the video's path, if one was made.
+        Each writer is closed even if another fails (the first failure is raised)."""
+        video = self.video if self.video is not None and self.video.frames else None
+        *_, path = close_all(self.images.close, self.run.close, video.close if video else (lambda: None))
+        return path
 
     def __repr__(self) -> str:
         return f"FolderSink({str(self.folder)!r})"

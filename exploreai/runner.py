@@ -14,7 +14,7 @@ from typing import Callable
 
 from .errors import ExploreAIError
 
-__all__ = ["RunResult", "explore", "prepare", "parse_task", "DETECTORS"]
+__all__ = ["RunResult", "TourResult", "explore", "prepare", "parse_task", "run_tour", "DETECTORS"]
 
 _log = logging.getLogger(__name__)
 
@@ -89,11 +89,10 @@ class Prepared:
     def close(self) -> Path | None:
         """Wait for the run folder's images, metrics and video; close the app if the run made it.
         Returns the video's path (None when no video was made)."""
-        try:
-            return self.sink.close()
-        finally:
-            if self.owns_app:
-                self.app.close()
+        from .runfolder import close_all
+
+        video, _ = close_all(self.sink.close, self.app.close if self.owns_app else (lambda: None))
+        return video
 
     def __enter__(self) -> "Prepared":
         return self
@@ -112,9 +111,15 @@ def prepare(app="living-room", *, out: str | Path, task: str = "complete", brain
     ``out`` must be new or empty; with ``replace``, an earlier run folder there is deleted first
     (anything else is refused)."""
     from .app import StreamFrames, make
+    from .brain import ablate as ablated
     from .exploration.engine import ExploreConfig, Explorer
     from .runfolder import FolderSink, claim_folder
 
+    # every argument checked before anything is made or an earlier run folder replaced
+    query, the_brain = parse_task(task), _brain(brain)
+    ablated(the_brain, ablate)
+    if isinstance(detector, str) and detector not in DETECTORS:
+        make_detector(detector, None)  # raises, naming the choices
     out = claim_folder(out, replace=replace)
     owns = isinstance(app, str)
     if owns:
@@ -124,13 +129,17 @@ def prepare(app="living-room", *, out: str | Path, task: str = "complete", brain
         world = make(app_id, width=width, height=height, **extra)
     else:
         world = app
-    det = make_detector(detector, world)  # the oracle needs the unwrapped app
-    sink = FolderSink(out, VIDEO_FPS if video else None)
+    try:
+        det = make_detector(detector, world)  # the oracle needs the unwrapped app
+        sink = FolderSink(out, VIDEO_FPS if video else None)
+    except BaseException:
+        if owns:
+            world.close()
+        raise
     driven = StreamFrames(world, sink.frame) if video else world
-    config = ExploreConfig(query=parse_task(task), grouped=grouped, max_scan_cycles=max_scan_cycles,
-                           step_budget=step_budget, seed=seed, ablate=ablate, run_id=run_id or out.name,
-                           max_wall_s=max_wall_s)
-    return Prepared(Explorer(driven, det, _brain(brain), config, sink=sink), world, sink, owns)
+    config = ExploreConfig(query=query, grouped=grouped, max_scan_cycles=max_scan_cycles, step_budget=step_budget,
+                           seed=seed, ablate=ablate, run_id=run_id or out.name, max_wall_s=max_wall_s)
+    return Prepared(Explorer(driven, det, the_brain, config, sink=sink), world, sink, owns)
 
 def explore(app="living-room", *, out: str | Path, task: str = "complete", brain="rules", detector="yolo",
             grouped: bool = True, max_scan_cycles: int = 30, step_budget: int = 6000, seed: int = 0,
@@ -161,8 +170,13 @@ def explore(app="living-room", *, out: str | Path, task: str = "complete", brain
                 steps = event.detail.get("steps", 0)
             if on_event is not None:
                 on_event(event, run.explorer)
-    finally:
-        video_path = run.close()
+    except BaseException as exc:  # the run's own error is the one raised; a failed close is noted on it
+        try:
+            run.close()
+        except Exception as close_exc:
+            exc.add_note(f"closing the run folder also failed: {type(close_exc).__name__}: {close_exc}")
+        raise
+    video_path = run.close()
     from .ekb import load
 
     ekb = load(out)
@@ -180,3 +194,34 @@ def score_run(ekb, manifest: str | Path | None = None):
             return None
         manifest = path
     return score(ekb, load_manifest(manifest))
+
+
+@dataclass(frozen=True)
+class TourResult:
+    frames: int
+    blocked: int
+    frames_dir: Path | None
+    video: Path | None
+
+
+def run_tour(app, out_dir: str | Path | None = None, video: str | Path | None = None, config=None,
+             fps: float = 5.0, frame_every: int = 6) -> TourResult:
+    """The scripted tour (:func:`exploreai.exploration.tour.scripted_tour`) of ``app``: every
+    ``frame_every``-th frame as a PNG under ``out_dir``, every frame into the video (streamed)."""
+    from .exploration.tour import TourConfig, scripted_tour
+    from .media import VideoWriter, write_png
+
+    out = Path(out_dir) if out_dir is not None else None
+    writer = VideoWriter(video, fps) if video is not None else None
+    blocked = count = 0
+    try:
+        for obs in scripted_tour(app, config or TourConfig()):
+            blocked += obs.blocked
+            if out is not None and count % frame_every == 0:
+                write_png(out / f"frame_{count:04d}.png", obs.rgb)
+            if writer is not None:
+                writer.write(obs.rgb)
+            count += 1
+    finally:
+        path = writer.close() if writer is not None else None
+    return TourResult(count, blocked, out, path)

@@ -20,15 +20,14 @@ from __future__ import annotations
 import math
 from typing import Iterable
 
-__all__ = ["SIDE_OFFSET_DEG", "CLOCKWISE", "ANGLES", "OPPOSITE", "heading_to", "angle_diff", "side_bearing",
-           "nearest_side", "side_seen", "completes"]
+__all__ = ["SIDE_OFFSET_DEG", "CLOCKWISE", "ANGLES", "heading_to", "angle_diff", "side_bearing", "nearest_side",
+           "nearest_quarter", "side_seen", "completes"]
 
 #: a side's compass offset from the front's bearing, clockwise from the front (the orbit's order)
 SIDE_OFFSET_DEG: dict[str, float] = {"front": 0.0, "right": 90.0, "back": 180.0, "left": 270.0}
 CLOCKWISE: tuple[str, ...] = tuple(SIDE_OFFSET_DEG)
 #: the paper's order (front, left, back, right): how capture policies list and report sides
 ANGLES: tuple[str, ...] = ("front", "left", "back", "right")
-OPPOSITE: dict[str, str] = {"front": "back", "back": "front", "left": "right", "right": "left"}
 
 
 def heading_to(x0: float, z0: float, x1: float, z1: float) -> float:
@@ -49,6 +48,12 @@ def side_bearing(front_deg: float, side: str) -> float:
 def nearest_side(rel_deg: float) -> str:
     """The side nearest a bearing given relative to the front's (ties go clockwise from the front)."""
     return min(CLOCKWISE, key=lambda s: abs(angle_diff(SIDE_OFFSET_DEG[s], rel_deg)))
+
+
+def nearest_quarter(axis_deg: float, towards_deg: float) -> float:
+    """Of ``axis_deg`` and its quarter turns, the bearing nearest ``towards_deg`` (which of a box's
+    four face normals looks that way)."""
+    return min(((axis_deg + 90.0 * k) % 360 for k in range(4)), key=lambda a: abs(angle_diff(a, towards_deg)))
 
 
 def side_seen(camera_yaw_deg: float, front_deg: float) -> str:

@@ -72,3 +72,15 @@ def test_image_writer_writes_in_the_background_and_names_a_failed_file(tmp_path)
     with pytest.raises(ExploreAIError, match="file/x.png"):  # the failure stays reported
         images.close()
     assert not (tmp_path / "y.png").exists()
+
+
+def test_an_encoder_failure_stays_reported_until_close(tmp_path):
+    video = VideoWriter(tmp_path / "v.mp4", fps=5.0)
+    video.write(np.zeros((90, 160, 3), np.uint8))
+    with pytest.raises(ExploreAIError, match="every frame must be 160x90"):
+        video.write(np.zeros((80, 160, 3), np.uint8))
+    video._error = RuntimeError("ffmpeg died")  # as the encoder thread records a failure
+    with pytest.raises(ExploreAIError, match="ffmpeg died"):
+        video.write(np.zeros((90, 160, 3), np.uint8))
+    with pytest.raises(ExploreAIError, match="ffmpeg died"):  # not swallowed by the first report
+        video.close()

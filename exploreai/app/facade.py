@@ -23,13 +23,13 @@ class Opaque:
 
     __slots__ = ("_info", "_reset", "_act", "_close")
 
-    def __init__(self, info: AppInfo, reset: Callable[..., Observation], act: Callable[[Action], Observation],
-                 close: Callable[[], None]) -> None:
+    def __init__(self, info: Callable[[], AppInfo], reset: Callable[..., Observation],
+                 act: Callable[[Action], Observation], close: Callable[[], None]) -> None:
         self._info, self._reset, self._act, self._close = info, reset, act, close
 
     @property
     def info(self) -> AppInfo:
-        return self._info
+        return self._info()
 
     def reset(self, *, seed: int | None = None) -> Observation:
         return self._reset(seed=seed)
@@ -47,14 +47,16 @@ class Opaque:
         self.close()
 
     def __repr__(self) -> str:
-        return f"Opaque({self._info.app_id!r})"
+        return f"Opaque({self._info().app_id!r})"
 
 
 def opaque(app: App) -> Opaque:
     """``app`` behind a facade of the four protocol calls (an :class:`Opaque` is returned as it is)."""
     if isinstance(app, Opaque):
         return app
-    info = app.info
+
+    def info() -> AppInfo:
+        return app.info
 
     def reset(*, seed: int | None = None) -> Observation:
         return app.reset(seed=seed)

@@ -36,7 +36,7 @@ class Documented:
     trace: ObjectTrace
     images: tuple[Image, ...]
     capture: CaptureResult | None
-    frame_paths: tuple[str | None, ...] = ()  # per ``capture.taken`` shot: its kept frame's path, or None
+    frame_paths: tuple[str | None, ...] = ()  # per ``capture.taken`` shot: the path its frame is kept at, or None
 
 
 def keep_views(key: str, shots, recovered: bool = False) -> tuple[list[View], list[Image], list[str]]:
@@ -156,6 +156,8 @@ def document(kit: Kit, driver: Driver, cand: Candidate, trace_id: str, selected:
                             returned=outcome == "reached"),
         views=tuple(views), expected=ExpectedViews(policy.angles, policy.required, "; ".join([policy.reason, *notes])),
         failures=tuple(failures), rationale=rationale)
-    paths = tuple(next((p for s, p in zip(shots, kept_paths) if s is t), None) for t in result.taken) \
+    # the frame of each capture taken, where a kept view shows it (a relabelled view is a new
+    # record of the same frame): a group's near-view scan refers to it instead of writing it again
+    paths = tuple(next((p for s, p in zip(shots, kept_paths) if s.obs is t.obs), None) for t in result.taken) \
         if result is not None else ()
     return Documented(trace, tuple(images), result, paths)

@@ -287,7 +287,7 @@ class Explorer:
                 kb.add_recovery(tid, Recovery(False, "not_attempted", "", (), decision.reason))
                 yield _event("recover", {"trace": tid, "retry": False, "reason": decision.reason})
                 continue
-            done = recover_trace(self._kit, state.driver, trace, decision, state.scan_states)
+            done = recover_trace(self._kit, state.driver, trace, decision, state.nearest_scan_state)
             for path, rgb in done.images:
                 self.sink.image(path, rgb)
             kb.add_recovery(tid, done.recovery, done.views)

@@ -16,7 +16,7 @@ import numpy as np
 from ..app import Observation
 from ..perception import Detection
 from ..rays import pixel_ray
-from ..sides import angle_diff, heading_to
+from ..sides import heading_to, nearest_quarter
 
 __all__ = ["ANGLED", "surface_points", "face_bearing", "square_axis", "SQUARE_AXIS_CONTRAST", "SIGHT_MASK_DEG"]
 
@@ -94,7 +94,7 @@ def face_bearing(obs: Observation, det: Detection, rng_seed: int = 0, corner: bo
     if axis is None:
         return None
     # of the four normals of that pair of directions, the one facing the camera
-    return min(((axis + 90.0 * k) % 360 for k in range(4)), key=lambda a: abs(angle_diff(a, towards)))
+    return nearest_quarter(axis, towards)
 
 
 #: how much more sharply the points line up along the best pair of directions than along a typical one

@@ -20,7 +20,7 @@ from typing import Callable
 from ..app import Action, Observation
 from ..brain.types import OrbitDecision
 from ..perception import Detection, Detector
-from ..rays import crossing, view_ray
+from ..rays import cross_rays, view_ray
 from ..sides import CLOCKWISE, angle_diff, heading_to, side_bearing
 from .centre import Target, centre_on, match_target
 from .face import ANGLED, face_bearing
@@ -44,7 +44,7 @@ class _Centre:
     """The orbit's centre, re-estimated from the rays through the target's box in the frames so far.
 
     Once the orbit has come ``MIN_TURN_DEG`` round from the first of three or more rays, they are
-    crossed (:func:`exploreai.rays.crossing`). A crossing
+    crossed (:func:`exploreai.rays.cross_rays`). A crossing
     far from the estimate the orbit began with (more than half the target's width, at least 0.5 m)
     is not trusted: the boxes may belong to a neighbour of the same label. The circle moves only
     for a correction of ``MOVE_M`` or more (a box's centre is not exactly the object's)."""
@@ -66,11 +66,11 @@ class _Centre:
         first = self.rays[0].yaw_deg
         if len(self.rays) < 3 or max(abs(angle_diff(first, r.yaw_deg)) for r in self.rays) < self.MIN_TURN_DEG:
             return
-        found = crossing(self.rays, min_spread_deg=0.0)
-        if found is None or math.dist(found.xz, self.start.xz) > max(0.5, self.start.width_m / 2):
+        xz = cross_rays((r.origin, r.direction) for r in self.rays)
+        if xz is None or math.dist(xz, self.start.xz) > max(0.5, self.start.width_m / 2):
             return
-        if math.dist(found.xz, self.target.xz) >= self.MOVE_M:
-            self.target = replace(self.start, x_m=found.xz[0], z_m=found.xz[1])
+        if math.dist(xz, self.target.xz) >= self.MOVE_M:
+            self.target = replace(self.start, x_m=xz[0], z_m=xz[1])
 
 
 class _Orbit:

@@ -11,6 +11,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 from functools import partial
+from typing import Callable
 
 from ..brain import VerifyDecision
 from ..ekb import NavigationPath, ObjectTrace, Recovery
@@ -55,8 +56,9 @@ def documented_twin(trace: ObjectTrace, traces) -> ObjectTrace | None:
 
 
 def recover_trace(kit: Kit, driver: Driver, trace: ObjectTrace, decision: VerifyDecision,
-                  scan_states: list[tuple[float, float]]) -> Recovered:
-    """One self-verification attempt at ``trace`` (the hook chose to retry it from ``decision.side``)."""
+                  home: Callable[[], tuple[float, float]]) -> Recovered:
+    """One self-verification attempt at ``trace`` (the hook chose to retry it from ``decision.side``);
+    afterwards the agent walks back to ``home()``, the scan state nearest where the attempt ended."""
     exp = trace.expected
     angles, required = (exp.angles, exp.required) if exp is not None else ((), 2)
     confirmed = {v.angle for v in trace.views if v.confirmed}
@@ -76,8 +78,7 @@ def recover_trace(kit: Kit, driver: Driver, trace: ObjectTrace, decision: Verify
         shots, ok = _recover_orbit(kit, driver, target, r, trace)
         added, images, _ = keep_views(key, shots, recovered=True)
     # back to the nearest scan state, as after every capture; the walk is the recovery's path
-    base = min(scan_states, key=lambda p: math.dist(p, driver.pose.xz))
-    back = driver.go_to(*base, within_m=0.3, phase="return")
+    back = driver.go_to(*home(), within_m=0.3, phase="return")
     path = NavigationPath(tuple(driver.waypoints[first_wp:]), "reached" if added else "failed",
                           returned=bool(added) and back == "reached")
     recovery = Recovery(True, "recovered" if ok else "unresolved", decision.side, tuple(v.angle for v in added),

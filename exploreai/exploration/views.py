@@ -1,10 +1,10 @@
 """The views an orbit captured: their records, and a tester's checks of each photo afterwards.
 
-After the orbit, each view is labelled with the side its camera really stood on
-(:func:`label_by_heading`); a side with no confirmed view takes the orbit frame nearest its
-bearing in which the target was made out (:func:`fill_from_frames`); an object set at an angle is
-squared up again from the footprint seen all round (:func:`refit_axis`). :func:`to_view` turns a
-shot into the EKB's :class:`~exploreai.ekb.records.View`. All pure: nothing here writes a file.
+After the orbit, in this order: an object set at an angle is squared up again from the footprint
+seen all round (:func:`refit_axis`); each view is labelled with the side its camera really stood on
+(:func:`label_by_heading`); a side with no confirmed view takes the orbit frame nearest its bearing
+in which the target was made out (:func:`fill_from_frames`). :func:`to_view` turns a shot into the
+EKB's :class:`~exploreai.ekb.records.View`. All pure: nothing here writes a file.
 """
 
 from __future__ import annotations
@@ -17,7 +17,7 @@ from ..app import Observation
 from ..ekb.records import View, Waypoint
 from ..perception import Detection, signature
 from ..perception.signature import crop
-from ..sides import SIDE_OFFSET_DEG, angle_diff, heading_to, nearest_side, side_bearing
+from ..sides import SIDE_OFFSET_DEG, angle_diff, heading_to, nearest_quarter, nearest_side, side_bearing
 from .centre import Target, match_target
 from .face import square_axis, surface_points
 
@@ -46,9 +46,10 @@ class Shot:
 
 @dataclass(frozen=True)
 class CaptureResult:
-    """What one orbit gave: the views kept (one per side), every capture in the order taken (a
-    view later replaced included: its ray still saw the target), which sides an orbit position
-    reached, the path, every position's frame with its detections, and the capture policy's notes."""
+    """What one orbit gave: the views kept (one per side as captured; relabelled by heading, two
+    may show one side), every capture in the order taken (a view later replaced included: its ray
+    still saw the target), which sides an orbit position reached, the path, every position's frame
+    with its detections, and the capture policy's notes."""
 
     shots: tuple[Shot, ...] = ()
     taken: tuple[Shot, ...] = ()
@@ -59,9 +60,6 @@ class CaptureResult:
     frames: tuple[tuple[Observation, list[Detection]], ...] = ()
     decisions: tuple[str, ...] = ()
     centre_xz: tuple[float, float] | None = None  # the orbit's centre at its end (re-centred on the box rays)
-
-    def side(self, name: str) -> Shot | None:
-        return next((s for s in self.shots if s.side == name), None)
 
 
 def to_view(shot: Shot, crop_path: str = "", frame_path: str = "", recovered: bool = False) -> View:
@@ -145,7 +143,7 @@ def refit_axis(result: CaptureResult, label: str, target: Target) -> CaptureResu
     axis = square_axis(near) if len(near) >= 30 else None
     if axis is None:
         return result
-    new = min(((axis + 90.0 * k) % 360 for k in range(4)), key=lambda a: abs(angle_diff(a, result.axis_deg)))
+    new = nearest_quarter(axis, result.axis_deg)
     if abs(angle_diff(new, result.axis_deg)) <= REFIT_DEG:
         return result
     note = f"sides squared up again to the footprint seen from all round: front at {new:.0f}° (was {result.axis_deg:.0f}°)"

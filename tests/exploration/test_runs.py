@@ -139,3 +139,31 @@ def test_a_run_that_fails_midway_still_closes_its_folder(tmp_path):
     for path in ekb.query("PREFIX ekb: <urn:exploreai:ekb:> SELECT ?p WHERE { ?f ekb:path ?p }")["p"]:
         if str(path).endswith(".png"):
             assert (tmp_path / "run" / str(path)).exists(), path
+
+
+def test_bad_arguments_are_refused_before_an_earlier_run_folder_is_replaced(tmp_path):
+    exploreai.explore("living-room", out=tmp_path / "r", detector="oracle", max_scan_cycles=1, width=96, height=54,
+                      video=False)
+    with pytest.raises(ExploreAIError, match="unknown hook 'perception'"):
+        exploreai.explore("living-room", out=tmp_path / "r", detector="oracle", ablate="perception", replace=True)
+    with pytest.raises(ExploreAIError, match="detector 'magic'"):
+        exploreai.explore("living-room", out=tmp_path / "r", detector="magic", replace=True)
+    assert (tmp_path / "r" / "run.json").exists()  # the earlier run is still there
+
+
+def test_closing_keeps_the_first_error_and_notes_the_rest():
+    from exploreai.runfolder import close_all
+
+    closed = []
+
+    def fails(name):
+        def close():
+            closed.append(name)
+            raise OSError(f"{name} failed")
+        return close
+
+    with pytest.raises(OSError, match="images failed") as err:
+        close_all(fails("images"), lambda: closed.append("metrics"), fails("video"))
+    assert closed == ["images", "metrics", "video"]  # every writer was closed
+    assert any("video failed" in note for note in err.value.__notes__)
+    assert close_all(lambda: 1, lambda: None) == [1, None]
