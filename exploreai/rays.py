@@ -40,10 +40,11 @@ def pixel_ray(pose: Pose, u: float, v: float, width: int, height: int, hfov_deg:
 
 @dataclass(frozen=True)
 class Ray:
-    """A line of sight on the ground plane: where the camera stood, a unit direction, its heading."""
+    """A line of sight on the ground plane: where the camera stood, a unit direction, its heading.
+    Plain floats: rays are made and crossed per sighting, where numpy's small arrays cost most."""
 
-    origin: np.ndarray  # (x, z) metres
-    direction: np.ndarray  # unit (dx, dz)
+    origin: tuple[float, float]  # (x, z) metres
+    direction: tuple[float, float]  # unit (dx, dz)
     yaw_deg: float  # the camera's heading when it looked
 
 
@@ -58,17 +59,18 @@ def view_ray(obs, det) -> Ray | None:
     n = float(np.linalg.norm(v))
     if n < 1e-6:
         return None
-    return Ray(np.array(obs.pose.xz), v / n, obs.pose.yaw_deg)
+    u = v / n
+    return Ray((obs.pose.x_m, obs.pose.z_m), (float(u[0]), float(u[1])), obs.pose.yaw_deg)
 
 
-def cross_rays(rays: Iterable[tuple[np.ndarray, np.ndarray]]) -> tuple[float, float] | None:
+def cross_rays(rays: Iterable[tuple[Sequence[float], Sequence[float]]]) -> tuple[float, float] | None:
     """The ground point nearest (least squares) to rays given as (origin, unit direction) in x, z;
     None where they are parallel."""
     a, b = np.zeros((2, 2)), np.zeros(2)
-    for c, u in rays:
-        m = np.eye(2) - np.outer(u, u)
+    for (ox, oz), (dx, dz) in rays:
+        m = np.array([[1.0 - dx * dx, -dx * dz], [-dx * dz, 1.0 - dz * dz]])  # the projector off the ray
         a += m
-        b += m @ c
+        b += m @ np.array([ox, oz])
     try:
         x, z = np.linalg.solve(a, b)
     except np.linalg.LinAlgError:
@@ -81,13 +83,28 @@ def spread_deg(yaws: Sequence[float]) -> float:
     return max((abs(angle_diff(a, b)) for a in yaws for b in yaws), default=0.0)
 
 
+def _spread_at_least(yaws: Sequence[float], min_deg: float) -> bool:
+    """Whether two of the headings lie ``min_deg`` or more apart (stops at the first such pair)."""
+    return min_deg <= 0 or any(abs(angle_diff(a, b)) >= min_deg for i, a in enumerate(yaws) for b in yaws[i + 1:])
+
+
 @dataclass(frozen=True)
 class Crossing:
-    """Where rays cross, how far they pass from it (RMS), and how many there were."""
+    """Where rays cross, and the rays: how many, and how far they pass from it (RMS)."""
 
     xz: tuple[float, float]
-    rms_m: float
-    rays: int
+    crossed: tuple[Ray, ...]
+
+    @property
+    def rays(self) -> int:
+        return len(self.crossed)
+
+    @property
+    def rms_m(self) -> float:
+        """How far the rays pass from the crossing, root mean square (metres)."""
+        px, pz = self.xz
+        off = [abs((px - r.origin[0]) * r.direction[1] - (pz - r.origin[1]) * r.direction[0]) for r in self.crossed]
+        return math.sqrt(sum(o * o for o in off) / len(off))
 
     @property
     def agreed(self) -> bool:
@@ -97,13 +114,9 @@ class Crossing:
 
 
 def crossing(rays: Sequence[Ray], min_rays: int = 2, min_spread_deg: float = 30.0) -> Crossing | None:
-    """Where ``rays`` cross, if there are ``min_rays`` of them and their headings spread at least
-    ``min_spread_deg`` (rays from nearly one heading cross anywhere along their common line)."""
-    if len(rays) < min_rays or spread_deg([r.yaw_deg for r in rays]) < min_spread_deg:
+    """Where ``rays`` cross, if there are ``min_rays`` of them and two of their headings lie at least
+    ``min_spread_deg`` apart (rays from nearly one heading cross anywhere along their common line)."""
+    if len(rays) < min_rays or not _spread_at_least([r.yaw_deg for r in rays], min_spread_deg):
         return None
     xz = cross_rays((r.origin, r.direction) for r in rays)
-    if xz is None:
-        return None
-    p = np.array(xz)
-    off = [float(np.linalg.norm((np.eye(2) - np.outer(r.direction, r.direction)) @ (p - r.origin))) for r in rays]
-    return Crossing(xz, float(np.sqrt(np.mean(np.square(off)))), len(rays))
+    return Crossing(xz, tuple(rays)) if xz is not None else None

@@ -6,7 +6,7 @@ Layout::
     README.md         how to read it without the tool
     graph/0001.ttl    the EKB graph, one Turtle file per checkpoint (written atomically)
     metrics.duckdb    per-target metrics and coverage over time
-    frames/ views/    images referenced from the graph; video.mp4 when the run made one
+    scans/ views/     images referenced from the graph; run.mp4, the run's video, when it made one
 
 A killed run loads up to its last complete checkpoint: each chunk is written to a temporary
 name and renamed, so a chunk on disk is always whole.
@@ -39,7 +39,8 @@ This folder is an Exploration Knowledge Base (EKB): what one exploration run of 
 - `graph/*.ttl` — the knowledge graph in Turtle, one file per checkpoint; read them in order
   (any RDF tool works). The vocabulary is `urn:exploreai:ekb:` (see docs/ekb-schema.md).
 - `metrics.duckdb` — tables `targets` (one row per object trace) and `coverage` (over time).
-- `frames/`, `views/` — images the graph refers to by relative path.
+- `scans/`, `views/` — images the graph refers to by relative path; `run.mp4` — the run's video
+  (H.264), when it made one.
 
 With exploreai: `exploreai.load(folder)` or `exploreai query FOLDER --preset lost-views`.
 """
@@ -159,9 +160,9 @@ def read_graph(folder: Path) -> Graph:
 
 
 def copy_media(src: Path, dest: Path) -> None:
-    for name in ("frames", "views", "scans"):
+    for name in ("scans", "views"):
         if (src / name).is_dir():
             shutil.copytree(src / name, dest / name, dirs_exist_ok=True)
-    for name in ("video.mp4",):
+    for name in ("run.mp4",):
         if (src / name).exists():
             shutil.copy2(src / name, dest / name)

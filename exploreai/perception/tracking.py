@@ -277,7 +277,7 @@ class Tracker:
     def _triangulate(self, c: Candidate, sightings: list[Sighting] | None = None) -> tuple[float, float] | None:
         """Least-squares intersection of the sightings' ground-plane bearing rays, where they
         spread at least ``min_parallax_deg``."""
-        rays = [Ray(np.array((s.pose.x_m, s.pose.z_m)), np.array(s.bearing_xz),
-                    math.degrees(math.atan2(*s.bearing_xz))) for s in (sightings or c.sightings)]
+        rays = [Ray((s.pose.x_m, s.pose.z_m), s.bearing_xz, math.degrees(math.atan2(*s.bearing_xz)))
+                for s in (sightings or c.sightings)]
         found = crossing(rays, min_spread_deg=self.min_parallax_deg)
         return found.xz if found is not None else None

@@ -9,9 +9,9 @@ from exploreai import load
 from exploreai.ekb import RunWriter
 from exploreai.ekb.records import ExpectedViews, ObjectTrace, RunInfo
 from exploreai.ekb.graph import KnowledgeBase
-from tests.fixtures.ekb import living_room_fixture
 from exploreai.ekb.vocab import EKB, ontology_text
 from exploreai.errors import RunFolderError
+from tests.fixtures.ekb import living_room_fixture
 
 
 @pytest.fixture
@@ -26,8 +26,13 @@ def triples(graph):
 
 
 def test_round_trip_is_lossless(run_dir, tmp_path):
+    for media in ("scans/s0f0.png", "views/sofa_front.png", "run.mp4"):  # what a run folder holds beside the graph
+        (run_dir / media).parent.mkdir(parents=True, exist_ok=True)
+        (run_dir / media).write_bytes(b"media")
     first = load(run_dir)
     copy = first.save(tmp_path / "copy")
+    for media in ("scans/s0f0.png", "views/sofa_front.png", "run.mp4"):
+        assert (copy / media).read_bytes() == b"media", media
     second = load(copy)
     assert len(first.graph) > 1000
     assert triples(first.graph) == triples(second.graph)
