@@ -12,24 +12,33 @@ from __future__ import annotations
 import math
 import random
 
+import numpy as np
+
 from ..world.assets import ASSETS
 from ..world.layout import Placement, _overlap, footprint, local_bounds
 from ..world.spec import AreaSpec, ObjectSpec, OnSupport, SceneSpec, WallSpec
 
-__all__ = ["random_layout"]
+__all__ = ["random_layout", "Placer", "finish", "indoor_room", "outdoor_lot", "GROUNDS", "WALLS"]
 
 _FLOORS = ["floor_tiles", "floor_wood", "floor_dark", "carpet", "marble"]
-_WALLS = ["plaster", "plaster_blue", "plaster_green", "brick", "concrete"]
-_GROUNDS = ["grass", "asphalt", "sidewalk", "parking_lot", "concrete"]
+WALLS = ["plaster", "plaster_blue", "plaster_green", "brick", "concrete"]
+GROUNDS = ["grass", "asphalt", "sidewalk", "parking_lot", "concrete"]
 
 
-class _Placer:
-    """Rejection sampling of non-overlapping footprints inside a rectangle."""
+class Placer:
+    """Rejection sampling of non-overlapping footprints inside a rectangle; ``ids(prefix)`` names
+    objects ``<prefix>_<n>`` with one counter per layout."""
 
     def __init__(self, rng: random.Random, bounds: tuple[float, float, float, float], margin: float) -> None:
         self.rng, self.bounds, self.margin = rng, bounds, margin
         self.rects: list = []
         self.objects: list[ObjectSpec] = []
+        self.ids = _id_maker()
+
+    def block(self, rect: tuple[float, float, float, float]) -> None:
+        """Keep objects off a rectangle ``x0, z0, x1, z1`` (an inner wall, a doorway)."""
+        x0, z0, x1, z1 = rect
+        self.rects.append(np.array([[x0, z0], [x1, z0], [x1, z1], [x0, z1]], np.float64))
 
     def fits(self, category: str, variant: str, x: float, z: float, yaw: float, pad: float = 0.05) -> bool:
         pl = Placement("?", category, variant, x, 0.0, z, yaw, 0)
@@ -66,14 +75,15 @@ class _Placer:
         return None
 
     def against_wall(self, oid: str, category: str, variant: str | None = None, tries: int = 30,
-                     elevation: float = 0.0, blocking: bool = True) -> ObjectSpec | None:
-        """Back against a random side of the bounds (walls have 0.075 m half thickness)."""
+                     elevation: float = 0.0, blocking: bool = True, back_gap: float = 0.0) -> ObjectSpec | None:
+        """Back against a random side of the bounds (walls have 0.075 m half thickness), or
+        ``back_gap`` out from it."""
         rng = self.rng
         variant = variant or rng.choice(list(ASSETS[category]))
         lo, hi = local_bounds(category, variant)
         back = -float(lo[2])
         x0, z0, x1, z1 = self.bounds
-        face = 0.075 + 0.02
+        face = 0.075 + 0.02 + back_gap
         for _ in range(tries):
             side = rng.choice("NSEW")
             if side == "N":
@@ -101,10 +111,12 @@ def _id_maker():
     return lambda prefix: f"{prefix}_{next(counter)}"
 
 
-def _indoor(rng: random.Random, seed: int) -> SceneSpec:
+def indoor_room(rng: random.Random, seed: int, name: str = "random") -> SceneSpec:
+    """A room: tables with chairs, shelves of bottles, a counter with stools and glasses, sofas,
+    beds, cabinets with a tv or lamp, frames on the walls."""
     w, d = rng.uniform(6, 13), rng.uniform(5, 10)
     bounds = (0.0, 0.0, round(w, 2), round(d, 2))
-    p = _Placer(rng, bounds, margin=0.1)
+    p = Placer(rng, bounds, margin=0.1)
     nid = _id_maker()
 
     for _ in range(rng.randint(0, 3)):  # shelves with bottles / books
@@ -159,16 +171,17 @@ def _indoor(rng: random.Random, seed: int) -> SceneSpec:
                 p.try_place(nid(cat), cat, variant)
     for _ in range(rng.randint(0, 3)):
         p.against_wall(nid("frame"), "picture_frame", elevation=rng.uniform(1.0, 1.6), blocking=False)
-    walls = (WallSpec(((0, 0), (bounds[2], 0), (bounds[2], bounds[3]), (0, bounds[3]), (0, 0)), rng.choice(_WALLS),
+    walls = (WallSpec(((0, 0), (bounds[2], 0), (bounds[2], bounds[3]), (0, bounds[3]), (0, 0)), rng.choice(WALLS),
                       3.2, 0.15),)
     areas = (AreaSpec("floor", bounds, rng.choice(_FLOORS)),)
-    return _finish(rng, seed, p, bounds, "indoor", areas, walls)
+    return finish(rng, seed, p, bounds, "indoor", areas, walls, name)
 
 
-def _outdoor(rng: random.Random, seed: int) -> SceneSpec:
+def outdoor_lot(rng: random.Random, seed: int, name: str = "random") -> SceneSpec:
+    """An outdoor lot: vehicles, trees, buildings, street furniture, maybe a road."""
     w, d = rng.uniform(30, 50), rng.uniform(25, 40)
     bounds = (0.0, 0.0, round(w, 2), round(d, 2))
-    p = _Placer(rng, bounds, margin=1.0)
+    p = Placer(rng, bounds, margin=1.0)
     nid = _id_maker()
 
     areas = []
@@ -181,15 +194,16 @@ def _outdoor(rng: random.Random, seed: int) -> SceneSpec:
     for cat, (lo, hi) in counts.items():
         for _ in range(rng.randint(lo, hi)):
             p.try_place(nid(cat), cat)
-    return _finish(rng, seed, p, bounds, "outdoor", tuple(areas), ())
+    return finish(rng, seed, p, bounds, "outdoor", tuple(areas), (), name)
 
 
-def _finish(rng, seed, p: _Placer, bounds, env, areas, walls) -> SceneSpec:
+def finish(rng, seed, p: Placer, bounds, env, areas, walls, name: str = "random") -> SceneSpec:
+    """The scene ``<name>-<seed>`` of what ``p`` placed: light, ground, and a spawn where the body fits."""
     from ..world.layout import occupancy
 
     sun = (rng.uniform(-0.8, 0.8), rng.uniform(0.5, 1.0), rng.uniform(-0.8, 0.8))
-    spec = SceneSpec(name=f"random-{seed}", bounds=bounds, spawn=(0.0, 0.0, 0.0), objects=tuple(p.objects),
-                     environment=env, areas=areas, walls=walls, ground=rng.choice(_GROUNDS),
+    spec = SceneSpec(name=f"{name}-{seed}", bounds=bounds, spawn=(0.0, 0.0, 0.0), objects=tuple(p.objects),
+                     environment=env, areas=areas, walls=walls, ground=rng.choice(GROUNDS),
                      ceiling_m=round(rng.uniform(2.6, 3.4), 2), sun=sun, ambient=round(rng.uniform(0.25, 0.45), 3),
                      source=f"<random layout {seed}>")
     grid = occupancy(spec)
@@ -205,4 +219,4 @@ def _finish(rng, seed, p: _Placer, bounds, env, areas, walls) -> SceneSpec:
 def random_layout(seed: int) -> SceneSpec:
     """A random valid layout; ~60% indoor rooms, the rest outdoor lots."""
     rng = random.Random(seed)
-    return _indoor(rng, seed) if rng.random() < 0.6 else _outdoor(rng, seed)
+    return indoor_room(rng, seed) if rng.random() < 0.6 else outdoor_lot(rng, seed)

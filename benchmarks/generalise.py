@@ -1,0 +1,152 @@
+"""Generalisation: complete (and target) exploration of randomised places nobody tuned on.
+
+    python benchmarks/generalise.py [--layouts 24] [--seed 70000] [--kinds room cafe ...] [--jobs 2]
+                                    [--targets] [--detector yolo|oracle] [--out runs/generalise] [--json]
+
+Draws ``--layouts`` places from the wider generator (``exploreai.training.places``: rooms, cafés,
+offices, garages, outdoor lots, plazas and streets, round-robin), place ``i`` from seed
+``--seed + i``; drafts each one's manifest from ground truth with the manifest tool and freezes it;
+explores it with the shipped detector and the rules brain (640×360, depth, seed 0), and scores the
+run against the frozen manifest. ``--targets`` also runs one target query per place, for a category
+present in it, and reports the share of the query's targets completed. Reports mean, worst and
+per-kind completeness, per-category misses, steps and wall time.
+
+Goal (issue 17): mean >= 0.95 / 0.95 and worst >= 0.85 in complete mode, >= 0.95 of query targets in
+target mode, on seeds never used in tuning (docs/exploration.md lists the ones that were).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import statistics
+import time
+from collections import Counter
+from concurrent.futures import ProcessPoolExecutor
+from pathlib import Path
+
+#: a word the rules brain maps to exactly one category, per category (for the target query)
+QUERY_WORDS = {"car": "cars", "truck": "trucks", "bus": "buses", "chair": "chairs", "stool": "stools",
+               "table": "tables", "sofa": "sofas", "shelf": "shelves", "bottle": "bottles", "glass": "glasses",
+               "cabinet": "cabinets", "bed": "beds", "lamp": "lamps", "plant": "plants", "tv": "tvs",
+               "picture_frame": "paintings", "traffic_cone": "cones", "bench": "benches", "tree": "trees",
+               "hydrant": "hydrants", "street_sign": "signs", "building": "buildings", "bar_counter": "counter",
+               "traffic_light": "traffic lights"}
+
+
+def _query_category(manifest, seed: int) -> str | None:
+    """A category of the place's targets to query: the one with the most targets (ties by name)."""
+    counts = Counter(t.category for t in manifest.targets if t.category in QUERY_WORDS)
+    if not counts:
+        return None
+    return sorted(counts.items(), key=lambda kv: (-kv[1], kv[0]))[0][0]
+
+
+def run_place(job: dict) -> dict:
+    """One place: draft and freeze its manifest, explore it (complete, then the target query), score."""
+    import exploreai  # noqa: F401  (the offline environment first)
+    from exploreai.evaluation import score
+    from exploreai.evaluation.manifest import draft_manifest, freeze, save_manifest
+    from exploreai.runner import explore
+    from exploreai.training.places import random_place
+    from exploreai.world.app import WorldApp
+
+    spec = random_place(job["seed"], job["kind"])
+    manifest = freeze(draft_manifest(spec), notes="drafted by benchmarks/generalise.py, not reviewed")
+    save_manifest(manifest, Path(job["out"]) / f"{spec.name}.manifest.yaml")  # to look at afterwards
+    row = {"seed": job["seed"], "kind": job["kind"], "targets": len(manifest.targets)}
+    modes = [("complete", "complete")]
+    category = _query_category(manifest, job["seed"])
+    if job["targets"] and category is not None:
+        modes.append(("target", f"target:inspect the {QUERY_WORDS[category]}"))
+    for mode, task in modes:
+        t0 = time.perf_counter()
+        app = WorldApp(spec, width=640, height=360, depth=True)
+        try:
+            result = explore(app, out=Path(job["out"]) / f"{spec.name}-{mode}", task=task, detector=job["detector"],
+                             video=False, replace=True)
+        finally:
+            app.close()
+        s = score(result.ekb, manifest)
+        summary = s.summary()
+        missed = Counter(d.category for d in s.detail if not d.completed)
+        if mode == "complete":
+            row.update({k: summary[k] for k in ("object", "view", "path", "log")},
+                       steps=result.steps, traces=summary["traces"], wall_s=round(time.perf_counter() - t0, 1),
+                       missed=dict(missed))
+        else:
+            row.update(query=task, query_category=category, query_targets=summary["targets"],
+                       query_completed=summary["completed"], query_steps=result.steps)
+    return row
+
+
+def main() -> None:
+    from exploreai.training.places import KINDS
+
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--layouts", type=int, default=24)
+    ap.add_argument("--seed", type=int, default=70000, help="place i is drawn from seed SEED + i")
+    ap.add_argument("--kinds", nargs="+", default=list(KINDS), choices=list(KINDS))
+    ap.add_argument("--jobs", type=int, default=1, help="places explored at once (processes)")
+    ap.add_argument("--targets", action="store_true", help="also one target query per place")
+    ap.add_argument("--detector", default="yolo", choices=("yolo", "oracle"))
+    ap.add_argument("--out", type=Path, default=Path("runs/generalise"))
+    ap.add_argument("--json", action="store_true")
+    args = ap.parse_args()
+
+    jobs = [{"seed": args.seed + i, "kind": args.kinds[i % len(args.kinds)], "targets": args.targets,
+             "detector": args.detector, "out": str(args.out)} for i in range(args.layouts)]
+    t0 = time.perf_counter()
+    rows = []
+    with ProcessPoolExecutor(max_workers=max(1, args.jobs)) as pool:
+        for row in pool.map(run_place, jobs):
+            rows.append(row)
+            if not args.json:
+                print(json.dumps(row), flush=True)
+    report = summarise(rows, args, time.perf_counter() - t0)
+    print(json.dumps(report, indent=2) if args.json else format_report(report))
+
+
+def summarise(rows: list[dict], args, wall_s: float) -> dict:
+    def stats(sel: list[dict]) -> dict:
+        return {"places": len(sel), "object": round(statistics.mean(r["object"] for r in sel), 4),
+                "view": round(statistics.mean(r["view"] for r in sel), 4),
+                "worst_object": round(min(r["object"] for r in sel), 4),
+                "worst_view": round(min(r["view"] for r in sel), 4),
+                "steps": round(statistics.mean(r["steps"] for r in sel)),
+                "wall_s": round(statistics.mean(r["wall_s"] for r in sel), 1)}
+
+    missed = Counter()
+    for r in rows:
+        missed.update(r["missed"])
+    report = {"seeds": [r["seed"] for r in rows], "detector": args.detector, "all": stats(rows),
+              "kinds": {k: stats([r for r in rows if r["kind"] == k]) for k in dict.fromkeys(r["kind"] for r in rows)},
+              "missed_by_category": dict(missed.most_common()), "wall_s": round(wall_s, 1), "runs": rows}
+    queried = [r for r in rows if "query_targets" in r]
+    if queried:
+        report["target"] = {"queries": len(queried),
+                            "share_completed": round(sum(r["query_completed"] for r in queried)
+                                                     / max(1, sum(r["query_targets"] for r in queried)), 4),
+                            "all_completed": sum(r["query_completed"] == r["query_targets"] for r in queried)}
+    return report
+
+
+def format_report(report: dict) -> str:
+    a = report["all"]
+    lines = [f"{a['places']} places, seeds {report['seeds'][0]}..{report['seeds'][-1]} ({report['detector']} "
+             f"detector), {report['wall_s']:.0f} s",
+             f"mean object {a['object']:.3f}  view {a['view']:.3f}   worst object {a['worst_object']:.3f}  "
+             f"view {a['worst_view']:.3f}   steps {a['steps']}"]
+    for kind, k in report["kinds"].items():
+        lines.append(f"  {kind:<7} {k['places']:>2} places  object {k['object']:.3f}  view {k['view']:.3f}  "
+                     f"worst {k['worst_object']:.3f} / {k['worst_view']:.3f}  steps {k['steps']}")
+    lines.append("missed targets by category: " + ", ".join(f"{c} {n}" for c, n in report["missed_by_category"].items()))
+    if "target" in report:
+        t = report["target"]
+        lines.append(f"target queries: {t['share_completed']:.3f} of query targets completed; "
+                     f"{t['all_completed']}/{t['queries']} queries complete")
+    return "\n".join(lines)
+
+
+if __name__ == "__main__":
+    main()
