@@ -126,14 +126,14 @@ class Explorer:
     def steps(self) -> Iterator[Event]:
         """The run, one event per decision; the sink has the final checkpoint when ``done`` is yielded."""
         cfg = self.config
-        kit = self._kit = Kit(self.detector, self.brain, cfg.orbit_steps, cfg.approach_margin_m)
+        kit = Kit(self.detector, self.brain, cfg.orbit_steps, cfg.approach_margin_m)
         task = self.brain.interpret(cfg.query, tuple(self.detector.classes))
         grouped = cfg.grouped and task.grouped
         anchors = frozenset(cats[0] for _, cats in task.groups if cats) if grouped else frozenset()
-        self._limit = limited = StepLimit(self.app, cfg.step_budget)
+        limited = StepLimit(self.app, cfg.step_budget)
         app = WallClockLimit(limited, cfg.max_wall_s) if cfg.max_wall_s is not None else limited
         kb = KnowledgeBase(_run_info(cfg, self.app.info.app_id, task, self.brain, self.detector))
-        state = self.state = RunState(task, kb, Driver.start(app, seed=cfg.seed), Tracker(), anchors)
+        state = self.state = RunState(kit, task, kb, Driver.start(app, seed=cfg.seed), Tracker(), limited, anchors)
         state.scan_states.append(state.driver.pose.xz)
         self._sweep(state)
         yield _event("sweep", {"cycle": 0, "candidates": len(state.tracker.candidates)})
@@ -164,7 +164,7 @@ class Explorer:
         yield _event("done", {"traces": len(kb.traces), "steps": state.driver.steps})
 
     def _sweep(self, state: RunState) -> None:
-        swept = sweep(self._kit, state.driver, state.tracker, state.cycle, self.config.sweep_steps)
+        swept = sweep(state.kit, state.driver, state.tracker, state.cycle, self.config.sweep_steps)
         state.det_ids.update(swept.det_ids)
         state.scans.append(swept.scan)
         for path, rgb in swept.images:
@@ -213,7 +213,7 @@ class Explorer:
         tid = f"t{len(kb.traces):03d}-{cand.id}"
         selected = SelectedTarget(chosen.reason, chosen.score, state.cycle, chosen.terms)
         try:
-            doc = document(self._kit, driver, cand, tid, selected, state.support(cand), cand.label in state.anchors)
+            doc = document(state.kit, driver, cand, tid, selected, state.support(cand), cand.label in state.anchors)
         except BudgetExhausted as exc:  # the target in hand is recorded, not dropped
             kb.add_trace(ObjectTrace(tid, cand.label, cand.position, "failed", selected=selected,
                                      failures=(Failure("budget_exhausted", str(exc), driver.steps),)))
@@ -222,7 +222,7 @@ class Explorer:
             self.sink.image(path, rgb)
         trace = doc.trace
         if self.config.grouped and state.task.grouped:
-            grouped = group_members(self._kit, driver, state.tracker, state.task, doc, cand, state.cycle,
+            grouped = group_members(state.kit, driver, state.tracker, state.task, doc, cand, state.cycle,
                                     state.documented, state.support)
             state.det_ids.update(grouped.det_ids)
             for path, rgb in grouped.images:
@@ -257,7 +257,7 @@ class Explorer:
         state.cycle += 1
         self._sweep(state)
         traces = kb.traces.values()
-        kb.add_coverage(CoveragePoint(driver.steps, self._kit.clock(), len(kb.traces),
+        kb.add_coverage(CoveragePoint(driver.steps, state.kit.clock(), len(kb.traces),
                                       sum(t.status == "completed" for t in traces), sum(len(t.views) for t in traces),
                                       driver.steps))
         self.sink.checkpoint(kb)
@@ -281,13 +281,13 @@ class Explorer:
             confirmed = {v.angle for v in trace.views if v.confirmed}
             missing = tuple(a for a in (exp.angles if exp else ()) if a not in confirmed)
             review = TraceReview(tid, trace.category, trace.status, missing, (), trace.failures[0].kind
-                                 if trace.failures else "", 1, self._limit.steps_left)
+                                 if trace.failures else "", 1, state.budget.steps_left)
             decision = self.brain.verify(review)
             if not decision.retry:
                 kb.add_recovery(tid, Recovery(False, "not_attempted", "", (), decision.reason))
                 yield _event("recover", {"trace": tid, "retry": False, "reason": decision.reason})
                 continue
-            done = recover_trace(self._kit, state.driver, trace, decision, state.nearest_scan_state)
+            done = recover_trace(state.kit, state.driver, trace, decision, state.nearest_scan_state)
             for path, rgb in done.images:
                 self.sink.image(path, rgb)
             kb.add_recovery(tid, done.recovery, done.views)

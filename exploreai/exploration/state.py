@@ -12,6 +12,7 @@ import time
 from dataclasses import dataclass, field
 from typing import NamedTuple
 
+from ..app import StepLimit
 from ..brain import Brain, CandidateInfo, Task
 from ..ekb import KnowledgeBase, Scan
 from ..perception import Detector, Tracker
@@ -57,10 +58,12 @@ def same_object_m(c: Candidate) -> float:
 class RunState:
     """The loop's state between phases (see the module docstring)."""
 
+    kit: Kit
     task: Task
     kb: KnowledgeBase
     driver: Driver
     tracker: Tracker
+    budget: StepLimit  # the app's step budget (``steps_left``)
     anchors: frozenset[str]  # the categories that anchor a functional group in this run
     scans: list[Scan] = field(default_factory=list)
     scan_states: list[tuple[float, float]] = field(default_factory=list)  # where sweeps were made
