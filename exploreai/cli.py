@@ -129,8 +129,9 @@ def explore(
     brain: BrainChoice = typer.Option("rules", help="the decision brain"),
     detector: DetectorChoice = typer.Option("yolo", help="yolo (the shipped weights) or oracle (upper-bound ablation only)"),
     grouped: bool = typer.Option(True, "--grouped/--ungrouped", help="functional groups as one trace"),
-    budget: int = typer.Option(6000, help="step budget (inputs sent to the app)"),
-    cycles: int = typer.Option(30, help="maximum scan cycles"),
+    budget: int = typer.Option(12_000, help="step budget: the most inputs sent to the app (a hard cap)"),
+    cycles: Optional[int] = typer.Option(None, help="a cap on scan cycles (default: none; the run ends when "
+                                                    "nothing is left to document)"),
     wall_s: Optional[float] = typer.Option(None, "--wall-s", help="optional wall-clock budget in seconds"),
     seed: int = typer.Option(0, help="the run's seed (the app's reset)"),
     ablate: Optional[HookChoice] = typer.Option(None, help="switch one decision hook off (the paper's RQ2 ablation)"),
@@ -165,7 +166,8 @@ def _explore_with_progress(run_explore, scene: str, kwargs: dict, quiet: bool = 
     state = {"cycle": 0, "traces": 0, "completed": 0, "views": 0, "failed": 0, "last": "sweep"}
 
     def line() -> str:
-        return (f"cycle {state['cycle']}/{kwargs['max_scan_cycles']}  traces {state['completed']} completed / "
+        cap = kwargs.get("max_scan_cycles")
+        return (f"cycle {state['cycle']}{f'/{cap}' if cap else ''}  traces {state['completed']} completed / "
                 f"{state['traces']}  views {state['views']}  failures {state['failed']}  [{state['last']}]")
 
     live = Live(line(), console=console, refresh_per_second=4, transient=True)
@@ -201,14 +203,14 @@ def demo(out: Path = typer.Option(Path("out/demo"), help="the run folder (an ear
                                                         "anything else is refused)"),
          scene: str = typer.Option("living-room", help="a built-in scene"),
          detector: DetectorChoice = typer.Option("yolo", help="yolo (the shipped weights) or oracle"),
-         cycles: int = typer.Option(30, help="maximum scan cycles"),
+         cycles: Optional[int] = typer.Option(None, help="a cap on scan cycles (default: none)"),
          width: int = typer.Option(640, help="frame width in pixels"),
          height: int = typer.Option(360, help="frame height in pixels")) -> None:
     """The main job on the embedded world: a complete exploration, scored against the frozen manifest."""
     from .runner import explore as run_explore
 
     _explore_with_progress(run_explore, scene, dict(out=out, detector=detector.value, max_scan_cycles=cycles,
-                                                    step_budget=6000, width=width, height=height, replace=True))
+                                                    width=width, height=height, replace=True))
 
 
 detector = typer.Typer(no_args_is_help=True, rich_markup_mode=None, help="Build the detector's dataset and train it.")

@@ -3,7 +3,8 @@
 ``Explorer(app, detector, brain, config, sink).steps()`` yields an :class:`Event` after every
 decision so a notebook can pause and look; ``run()`` drives it to the end. The loop: a seed sweep,
 then rank → select or skip → document (approach, centre, orbit, reverse) → group → return to the
-scan state → rescan, until the scan cycles or the step budget are spent; then the
+scan state → rescan, until nothing is left (or a budget is spent: the step budget, a cap on scan
+cycles where one is set); then the
 RecoverMissingTrace pass. Each skill (:mod:`.scan`, :mod:`.document`, :mod:`.group`,
 :mod:`.recover`) returns records and images; the loop folds them into one :class:`RunState`, the
 EKB, and the :class:`~exploreai.exploration.sink.Sink` the runner owns. The engine opens no file.
@@ -41,8 +42,10 @@ _log = logging.getLogger(__name__)
 @dataclass(frozen=True)
 class ExploreConfig:
     query: str = ""  # "" = complete exploration; otherwise the target query ("inspect cars")
-    max_scan_cycles: int = 30
-    step_budget: int = 6000
+    # budgets that follow the place: no cap on scan cycles by default (the run ends when nothing
+    # is left to document or sweep from), and a hard cap on the inputs sent, the user's to set
+    max_scan_cycles: int | None = None
+    step_budget: int = 12_000
     max_wall_s: float | None = None  # optional wall-clock budget (a run using it is not reproducible)
     sweep_steps: int = 12
     orbit_steps: int = 36
@@ -83,7 +86,7 @@ def _run_info(cfg: ExploreConfig, app_id: str, task, brain: Brain, detector) -> 
     version = app_id.split("@", 1)[1] if "@" in app_id else "base"
     return RunInfo(cfg.run_id, app_id, scene, version, task.mode, task.query, task.categories,
                    cfg.grouped and task.grouped, brain.name, detector=detector.name,
-                   score_weights=cfg.weights.as_tuple(), max_scan_cycles=cfg.max_scan_cycles,
+                   score_weights=cfg.weights.as_tuple(), max_scan_cycles=cfg.max_scan_cycles or 0,
                    step_budget=cfg.step_budget, seed=cfg.seed, started_at=time.strftime("%Y-%m-%dT%H:%M:%S"),
                    risk_notes=task.risk_notes)
 
@@ -138,7 +141,7 @@ class Explorer:
         self._sweep(state)
         yield _event("sweep", {"cycle": 0, "candidates": len(state.tracker.candidates)})
         try:
-            while state.cycle < cfg.max_scan_cycles:
+            while cfg.max_scan_cycles is None or state.cycle < cfg.max_scan_cycles:
                 step = self._select(state)
                 if step == "stop":
                     break
@@ -186,7 +189,7 @@ class Explorer:
                 kb.add_skip(Skip(f"k{len(state.skipped)}", r.candidate, labels[r.candidate], r.reason, state.cycle))
         chosen = next((r for r in ranked if r.selected), None)
         scouting = state.task.mode == "complete" and state.scouted < cfg.explore_sweeps and \
-            state.cycle < cfg.max_scan_cycles // 3
+            (cfg.max_scan_cycles is None or state.cycle < cfg.max_scan_cycles // 3)
         if scouting:
             state.scouted += 1
         if chosen is not None and not scouting:

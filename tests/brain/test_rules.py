@@ -113,7 +113,9 @@ def test_verification_decisions(brain):
     assert not brain.verify(review(budget_left=0)).retry
     assert not brain.verify(review(attempts=2)).retry
     assert not brain.verify(review(missing_angles=(), status="completed")).retry
-    assert brain.verify(review(missing_angles=(), failure="target_lost")).retry
+    lost = brain.verify(review(missing_angles=(), status="failed", failure="target_lost"))
+    assert not lost.retry and "not made out up close" in lost.reason  # nearly always a false detection
+    assert brain.verify(review(missing_angles=(), status="failed", failure="no_confirmation")).retry
     no_way = brain.verify(review(missing_angles=(), status="failed", failure="path_failure"))
     assert not no_way.retry and "no way" in no_way.reason
 
