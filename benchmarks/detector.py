@@ -33,13 +33,19 @@ from exploreai.training.layouts import random_layout
 from exploreai.world.app import load_world
 
 HELD_OUT_SEED = 5_000_000  # never used by `detector dataset` (train from 0, validation from 1,000,000)
+#: the wider generator's held-out places (rooms, cafés, offices, garages, lots, plazas, streets):
+#: never used by a dataset nor by the generalisation benchmark (which starts at 70,000)
+HELD_OUT_PLACES_SEED = 6_000_000
 
 
-def held_out_frames(n: int, per_layout: int = 8, seed: int = 11):
+def held_out_frames(n: int, per_layout: int = 8, seed: int = 11, places: bool = False):
+    from exploreai.training.places import KINDS, random_place
+
     rng = random.Random(seed)
-    frames, layout = [], HELD_OUT_SEED
+    frames, layout = [], HELD_OUT_PLACES_SEED if places else HELD_OUT_SEED
     while len(frames) < n:
-        world = load_world(random_layout(layout))
+        spec = random_place(layout, KINDS[layout % len(KINDS)]) if places else random_layout(layout)
+        world = load_world(spec)
         oracle = WorldOracle(world)
         for pose in sample_poses(world, rng, min(per_layout, n - len(frames))):
             res = oracle.frame(pose)
@@ -142,12 +148,14 @@ def main() -> None:
     ap.add_argument("--weights", default=str(default_weights()))
     ap.add_argument("--imgsz", type=int, default=384)
     ap.add_argument("--frames", type=int, default=320)
+    ap.add_argument("--places", action="store_true",
+                    help="held-out frames from the wider generator of places (issue 17) instead of random_layout")
     ap.add_argument("--json", action="store_true")
     args = ap.parse_args()
 
     # the model's own mAP, with the standard per-class NMS (no cross-label suppression)
     detector = YoloDetector(args.weights, imgsz=args.imgsz, conf=0.001, cross_label_iou=None).load()
-    frames = held_out_frames(args.frames)
+    frames = held_out_frames(args.frames, places=args.places)
     predictions = [detector.detect_frame(rgb) for rgb, _ in frames]
     report = {"weights": args.weights, "sha256": detector.sha256(), "imgsz": args.imgsz, "frames": len(frames)}
     report.update(evaluate(frames, predictions))

@@ -224,6 +224,8 @@ def detector_dataset(
     seed: int = typer.Option(0, help="the layouts' and cameras' seed"),
     val_fraction: float = typer.Option(0.15, help="share of frames from held-out layouts"),
     builtin_share: float = typer.Option(0.3, help="share of training frames from the six built-in scenes"),
+    places_share: float = typer.Option(0.0, help="share of the randomised layouts drawn from the wider generator "
+                                                 "of places (cafés, offices, garages, plazas, streets, ...)"),
 ) -> None:
     """Render oracle-labelled frames from the built-in scenes and randomised layouts."""
     from rich.progress import Progress
@@ -233,7 +235,7 @@ def detector_dataset(
     with Progress() as bar:
         task = bar.add_task("rendering", total=images)
         info = build_dataset(out, images, seed=seed, val_fraction=val_fraction, builtin_share=builtin_share,
-                             progress=lambda done, total: bar.update(task, completed=done))
+                             places_share=places_share, progress=lambda done, total: bar.update(task, completed=done))
     typer.echo(f"{info.images['train']} train / {info.images['val']} val frames, "
                f"{info.boxes['train']} / {info.boxes['val']} boxes -> {Path(out) / 'data.yaml'}")
 

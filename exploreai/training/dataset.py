@@ -23,6 +23,7 @@ from ..world.app import World, load_world
 from ..world.assets import CATEGORIES
 from ..world.loader import builtin_scenes
 from .layouts import random_layout
+from .places import KINDS, random_place
 
 __all__ = ["DETECTOR_CLASSES", "MIN_AREA_RATIO", "Box", "frame_boxes", "sample_poses", "DatasetInfo",
            "build_dataset", "VAL_SEED_OFFSET"]
@@ -109,6 +110,7 @@ class DatasetInfo:
     frames_per_layout: int
     builtin_share: float
     layouts: dict[str, list[str]]  # scene / layout names per split
+    places_share: float = 0.0  # share of the randomised layouts drawn from the wider generator of places
 
 
 def _write_split_frame(root: Path, split: str, name: str, rgb: np.ndarray, boxes: list[Box], w: int, h: int) -> None:
@@ -123,10 +125,20 @@ def _write_split_frame(root: Path, split: str, name: str, rgb: np.ndarray, boxes
     (root / "labels" / split / f"{name}.txt").write_text("\n".join(lines) + ("\n" if lines else ""))
 
 
+#: a dataset's places are drawn from seeds 3,000,000 + its layout seeds (train below 4,000,000,
+#: validation above): never the generalisation benchmark's (70,000 on) nor the detector
+#: benchmark's held-out places (6,000,000 on)
+PLACES_SEED_OFFSET = 3_000_000
+
+
 def build_dataset(out: str | Path, images: int, *, seed: int = 0, val_fraction: float = 0.15,
                   width: int = 640, height: int = 360, frames_per_layout: int = 8,
-                  builtin_share: float = 0.3, progress=None) -> DatasetInfo:
-    """Render ``images`` labelled frames into ``out`` (YOLO layout with ``data.yaml``)."""
+                  builtin_share: float = 0.3, places_share: float = 0.0, progress=None) -> DatasetInfo:
+    """Render ``images`` labelled frames into ``out`` (YOLO layout with ``data.yaml``).
+
+    The frames not from the built-in scenes come from randomised layouts; ``places_share`` of
+    those layouts are drawn from the wider generator of places instead (rooms, cafés, offices,
+    garages, lots, plazas, streets, in turn: :mod:`exploreai.training.places`). Splits are by layout."""
     root = Path(out)
     for split in ("train", "val"):
         (root / "images" / split).mkdir(parents=True, exist_ok=True)
@@ -143,15 +155,20 @@ def build_dataset(out: str | Path, images: int, *, seed: int = 0, val_fraction: 
             jobs.append(("train", load_world(name), k))
     for split, count, offset in (("train", n_train - n_builtin, 0), ("val", n_val, VAL_SEED_OFFSET)):
         layout = seed * 10_000 + offset
+        drawn = 0
         while count > 0:
             k = min(frames_per_layout, count)
+            # every 1/places_share-th layout a place of the wider generator, the kinds in turn
+            place = places_share > 0 and int((drawn + 1) * places_share) > int(drawn * places_share)
             try:
-                world = load_world(random_layout(layout))
+                world = load_world(random_place(PLACES_SEED_OFFSET + layout, KINDS[drawn % len(KINDS)]) if place
+                                   else random_layout(layout))
             except SceneSpecError:  # a rare unlucky draw; the next seed is another layout
                 layout += 1
                 continue
             jobs.append((split, world, k))
             layout += 1
+            drawn += 1
             count -= k
     counts = {"train": 0, "val": 0}
     box_counts = {"train": 0, "val": 0}
@@ -173,6 +190,6 @@ def build_dataset(out: str | Path, images: int, *, seed: int = 0, val_fraction: 
     (root / "data.yaml").write_text(f"path: {root.resolve()}\ntrain: images/train\nval: images/val\nnames:\n{names}\n")
     layouts = {split: sorted({w.spec.name for s, w, _ in jobs if s == split}) for split in ("train", "val")}
     info = DatasetInfo(str(root), counts, box_counts, per_class, seed, width, height, frames_per_layout, builtin_share,
-                       layouts)
+                       layouts, places_share)
     (root / "dataset.json").write_text(json.dumps(asdict(info), indent=2))
     return info

@@ -190,3 +190,18 @@ def test_stepping_round_aims_30_degrees_short_of_the_side_and_centres_again_afte
     assert abs(heading_to(0.0, 0.0, *goals[-1]) - 310.0) < 1e-6
     # no input given (no way planned): the view from where it stands is kept
     assert recover.step_round(kit, Refused(0), target, 0.0, 70.0, old) is old
+
+
+def test_with_no_cycle_cap_a_run_ends_when_nothing_is_left_and_a_cap_still_stops_it():
+    app = make("world:parking", width=160, height=90, depth=True)
+    explorer = Explorer(app, OracleDetector(oracle_for(app)), RulesBrain(), ExploreConfig(run_id="free"))
+    events = list(explorer.steps())
+    kinds = [e.kind for e in events]
+    assert "budget" not in kinds and kinds[-1] == "done"  # ended by itself, not by a budget
+    cycles = max(e.detail["cycle"] for e in events if e.kind == "sweep")
+    assert explorer.driver.steps < ExploreConfig().step_budget and cycles >= 3
+    capped = Explorer(app, OracleDetector(oracle_for(app)), RulesBrain(), ExploreConfig(run_id="capped",
+                                                                                          max_scan_cycles=2))
+    capped_cycles = max(e.detail["cycle"] for e in capped.steps() if e.kind == "sweep")
+    assert capped_cycles == 2 and capped.driver.steps < explorer.driver.steps
+    app.close()

@@ -49,3 +49,15 @@ def test_build_dataset_writes_yolo_files(tmp_path):
     assert "bar" in info.layouts["train"] or "cabin" in info.layouts["train"]
 
 
+
+
+def test_a_dataset_can_draw_its_layouts_from_the_wider_generator_of_places(tmp_path):
+    info = build_dataset(tmp_path / "ds", 12, seed=3, frames_per_layout=2, builtin_share=0.0, places_share=0.5,
+                         width=320, height=180)
+    names = info.layouts["train"] + info.layouts["val"]
+    places = [n for n in names if not n.startswith("random-")]
+    assert places and len(places) < len(names)  # half the layouts are places, the rest random layouts
+    assert {n.split("-")[0] for n in places} <= {"room", "cafe", "office", "garage", "lot", "plaza", "street"}
+    # a dataset's places come from their own seeds: never the generalisation benchmark's (70,000 on)
+    assert all(int(n.rsplit("-", 1)[1]) >= 3_000_000 for n in places)
+    assert not set(info.layouts["val"]) & set(info.layouts["train"]) and info.places_share == 0.5
