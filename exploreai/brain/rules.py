@@ -197,13 +197,6 @@ class RulesBrain:
             # estimates past the walkable ground), each costing a long walk
             return VerifyDecision(False, "", f"{review.failure.replace('_', ' ')}: no way there was found; "
                                              "not retried")
-        if not review.missing_angles and review.failure == "target_lost":
-            # reached, and the detector did not make the target out up close, at any tilt nor from
-            # further back: a false detection, nearly always. Of 240 such traces in twenty YOLO
-            # runs (the six scenes and fourteen generalisation places, session 10) one retry
-            # completed a target, and their retries cost 5,900 steps in the fourteen places
-            return VerifyDecision(False, "", "target lost: not made out up close, at any tilt or from "
-                                             "further back; not retried")
         open_sides = [a for a in review.missing_angles if a not in review.blocked_angles]
         if open_sides:
             return VerifyDecision(True, open_sides[0], f"{open_sides[0]} view missing and not known to be blocked")

@@ -60,6 +60,7 @@ class Sighting:
     width_m: float  # rough object width from the box and the range
     method: str  # depth | ground | size | none
     frame_size: tuple[int, int]  # (width, height) pixels
+    height_m: float = 0.0  # the box's height at its range, when measured (depth or ground) and not cut by the frame
 
 
 @dataclass
@@ -88,6 +89,12 @@ class Candidate:
     @property
     def width_m(self) -> float:
         return float(statistics.median([s.width_m for s in self.sightings])) if self.sightings else 0.0
+
+    @property
+    def height_m(self) -> float:
+        """The object's height as its whole, ranged sightings show it (median); 0 when none does."""
+        seen = [s.height_m for s in self.sightings if s.height_m > 0]
+        return float(statistics.median(seen)) if seen else 0.0
 
 
 def box_depth(obs: Observation, box) -> float | None:
@@ -155,10 +162,14 @@ class Tracker:
             p = np.array([pose.x_m, pose.y_m, pose.z_m]) + depth * ray
             point, method = (float(p[0]), float(p[1]), float(p[2])), "size"
         width = (x1 - x0) / w * 2 * t * depth if depth else 0.0
+        # what the object's height is, seen from here (a floor lamp is twice a desk lamp's): only a
+        # box the frame does not cut, ranged by depth or by its ground contact (not by a size prior)
+        height = (y1 - y0) / (w / 2) * t * depth if depth and method in ("depth", "ground") and y0 > 1 and \
+            y1 < h - 1 else 0.0
         if point is not None and method in ("depth", "ground"):
             push = SURFACE_TO_CENTRE_M.get(det.label, 0.0)
             point = (point[0] + push * bx / norm, point[1], point[2] + push * bz / norm)
-        return Sighting(self.frames, pose, det, (bx / norm, bz / norm), point, width, method, (w, h))
+        return Sighting(self.frames, pose, det, (bx / norm, bz / norm), point, width, method, (w, h), height)
 
     def update(self, obs: Observation, detections: list[Detection]) -> list[Candidate]:
         """Add one observation's detections; returns the candidates they were assigned to."""

@@ -113,9 +113,9 @@ def test_verification_decisions(brain):
     assert not brain.verify(review(budget_left=0)).retry
     assert not brain.verify(review(attempts=2)).retry
     assert not brain.verify(review(missing_angles=(), status="completed")).retry
-    lost = brain.verify(review(missing_angles=(), status="failed", failure="target_lost"))
-    assert not lost.retry and "not made out up close" in lost.reason  # nearly always a false detection
-    assert brain.verify(review(missing_angles=(), status="failed", failure="no_confirmation")).retry
+    # a target the near view lost is retried from the far side (a car between its neighbours in a
+    # garage is made out from there)
+    assert brain.verify(review(missing_angles=(), status="failed", failure="target_lost")).retry
     no_way = brain.verify(review(missing_angles=(), status="failed", failure="path_failure"))
     assert not no_way.retry and "no way" in no_way.reason
 
