@@ -143,3 +143,34 @@ def test_the_lower_quartile_is_numpys_to_the_bit():
         if rng.random() < 0.3:
             a = np.round(a, 1)  # ties, as on a flat wall
         assert _lower_quartile(a) == float(np.percentile(a, 25))
+
+
+def test_a_candidate_knows_the_height_its_whole_ranged_sightings_show():
+    """living-room's floor lamp is 1.7 m tall, where a lamp's typical height is 1.0 m: the approach
+    steps back far enough to fit what was measured, so the near view shows the whole lamp."""
+    from types import SimpleNamespace
+
+    from exploreai.app import Pose, make
+    from exploreai.evaluation.oracle_detector import OracleDetector
+    from exploreai.exploration.centre import Target
+    from exploreai.exploration.navigate import approach_radius
+    from exploreai.oracle import oracle_for
+
+    with make("world:living-room", width=320, height=180, depth=True) as app:
+        detector = OracleDetector(oracle_for(app))
+        tracker = Tracker()
+        for x, z in ((4.0, 3.0), (4.5, 2.6)):  # looking at the lamp (6.4, 5.4) from 3-4 m
+            yaw = math.degrees(math.atan2(6.4 - x, 5.4 - z)) % 360
+            obs = app.place(Pose(x, 1.6, z, yaw, 0.0))
+            tracker.update(obs, [d for d in detector.detect(obs) if d.label == "lamp"])
+        lamp = next(c for c in tracker.candidates if c.label == "lamp")
+        # within 30% of the true 1.7 m (the range of a thin lamp is the box's near depth quartile,
+        # which reaches past its pole: measured 1.96 m here), and well above the 1.0 m prior
+        assert abs(lamp.height_m - 1.7) < 0.3 * 1.7, lamp.height_m
+        driver = SimpleNamespace(obs=obs)
+        measured = approach_radius(driver, Target("lamp", 6.4, 5.4, 0.4, 0.8, lamp.height_m), 0.9)
+        prior = approach_radius(driver, Target("lamp", 6.4, 5.4, 0.4, 0.8), 0.9)
+        assert measured > prior + 0.3  # the whole 1.7 m in the frame, not the 1.0 m a lamp usually is
+    # a box the frame cuts measures nothing (its height is only a lower bound)
+    cut = Tracker().sighting(obs, Detection("lamp", 0.9, (100.0, 0.0, 120.0, 90.0)))
+    assert cut.height_m == 0.0
