@@ -42,8 +42,8 @@ def main() -> None:
                     help="none and/or hooks to switch off: planning multiview recording verification")
     ap.add_argument("--width", type=int, default=640)
     ap.add_argument("--height", type=int, default=360)
-    ap.add_argument("--cycles", type=int, default=None, help="a cap on scan cycles (default: none)")
-    ap.add_argument("--budget", type=int, default=12_000, help="the step budget (a hard cap)")
+    ap.add_argument("--cycles", type=int, default=30, help="a cap on scan cycles (0: none)")
+    ap.add_argument("--budget", type=int, default=6000, help="the step budget (a hard cap)")
     ap.add_argument("--ungrouped", action="store_true")
     ap.add_argument("--rgb-only", action="store_true", help="do not use the depth image")
     ap.add_argument("--out", type=Path, default=Path("runs/bench"))
@@ -65,7 +65,7 @@ def main() -> None:
             app, detector = Timed(world), TimedDetector(make_detector(args.detector, world))
             try:
                 result = explore(app, out=folder, detector=detector, grouped=not args.ungrouped,
-                                 ablate=None if ablation == "none" else ablation, max_scan_cycles=args.cycles,
+                                 ablate=None if ablation == "none" else ablation, max_scan_cycles=args.cycles or None,
                                  step_budget=args.budget, video=args.video, replace=True)
             finally:
                 world.close()
@@ -109,7 +109,7 @@ def target_runs(args) -> None:
         for k, query in enumerate(QUERIES[scene]):
             folder = args.out / f"{scene}-{args.detector}-target{k}"
             result = explore(scene, out=folder, task=f"target:{query}", detector=args.detector, width=args.width,
-                             height=args.height, max_scan_cycles=args.cycles, step_budget=args.budget, video=False,
+                             height=args.height, max_scan_cycles=args.cycles or None, step_budget=args.budget, video=False,
                              depth=not args.rgb_only, replace=True)
             s = result.summary()
             row = {"scene": scene, "query": query, "categories": result.ekb.run.get("targetCategory"),

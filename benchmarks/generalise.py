@@ -1,7 +1,8 @@
 """Generalisation: complete (and target) exploration of randomised places nobody tuned on.
 
     python benchmarks/generalise.py [--layouts 24] [--seed 70000] [--kinds room cafe ...] [--jobs 2]
-                                    [--targets] [--detector yolo|oracle] [--out runs/generalise] [--json]
+                                    [--targets] [--detector yolo|oracle] [--cycles 30] [--budget 6000]
+                                    [--out runs/generalise] [--json]
 
 Draws ``--layouts`` places from the wider generator (``exploreai.training.places``: rooms, cafés,
 offices, garages, outdoor lots, plazas and streets, round-robin), place ``i`` from seed
@@ -64,7 +65,8 @@ def run_place(job: dict) -> dict:
         app = WorldApp(spec, width=640, height=360, depth=True)
         try:
             result = explore(app, out=Path(job["out"]) / f"{spec.name}-{mode}", task=task, detector=job["detector"],
-                             video=False, replace=True)
+                             video=False, replace=True, max_scan_cycles=job["cycles"] or None,
+                             step_budget=job["budget"])
         finally:
             app.close()
         s = score(result.ekb, manifest)
@@ -90,12 +92,15 @@ def main() -> None:
     ap.add_argument("--jobs", type=int, default=1, help="places explored at once (processes)")
     ap.add_argument("--targets", action="store_true", help="also one target query per place")
     ap.add_argument("--detector", default="yolo", choices=("yolo", "oracle"))
+    ap.add_argument("--cycles", type=int, default=30, help="a cap on scan cycles (0: none)")
+    ap.add_argument("--budget", type=int, default=6000, help="the step budget")
     ap.add_argument("--out", type=Path, default=Path("runs/generalise"))
     ap.add_argument("--json", action="store_true")
     args = ap.parse_args()
 
     jobs = [{"seed": args.seed + i, "kind": args.kinds[i % len(args.kinds)], "targets": args.targets,
-             "detector": args.detector, "out": str(args.out)} for i in range(args.layouts)]
+             "detector": args.detector, "out": str(args.out), "cycles": args.cycles, "budget": args.budget}
+            for i in range(args.layouts)]
     t0 = time.perf_counter()
     rows = []
     with ProcessPoolExecutor(max_workers=max(1, args.jobs)) as pool:

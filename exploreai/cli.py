@@ -129,9 +129,9 @@ def explore(
     brain: BrainChoice = typer.Option("rules", help="the decision brain"),
     detector: DetectorChoice = typer.Option("yolo", help="yolo (the shipped weights) or oracle (upper-bound ablation only)"),
     grouped: bool = typer.Option(True, "--grouped/--ungrouped", help="functional groups as one trace"),
-    budget: int = typer.Option(12_000, help="step budget: the most inputs sent to the app (a hard cap)"),
-    cycles: Optional[int] = typer.Option(None, help="a cap on scan cycles (default: none; the run ends when "
-                                                    "nothing is left to document)"),
+    budget: int = typer.Option(6000, help="step budget: the most inputs sent to the app (a hard cap)"),
+    cycles: Optional[int] = typer.Option(30, help="a cap on scan cycles; 0: none (the run ends when nothing is "
+                                                  "left to document)"),
     wall_s: Optional[float] = typer.Option(None, "--wall-s", help="optional wall-clock budget in seconds"),
     seed: int = typer.Option(0, help="the run's seed (the app's reset)"),
     ablate: Optional[HookChoice] = typer.Option(None, help="switch one decision hook off (the paper's RQ2 ablation)"),
@@ -148,7 +148,7 @@ def explore(
 
     summary = _explore_with_progress(run_explore, scene, dict(
         out=out, task=task, brain=brain.value, detector=detector.value, grouped=grouped, step_budget=budget,
-        max_scan_cycles=cycles, seed=seed, ablate=ablate.value if ablate else None, width=width, height=height,
+        max_scan_cycles=cycles or None, seed=seed, ablate=ablate.value if ablate else None, width=width, height=height,
         video=video, depth=depth, max_wall_s=wall_s),
         quiet=as_json)
     if as_json:
@@ -203,13 +203,13 @@ def demo(out: Path = typer.Option(Path("out/demo"), help="the run folder (an ear
                                                         "anything else is refused)"),
          scene: str = typer.Option("living-room", help="a built-in scene"),
          detector: DetectorChoice = typer.Option("yolo", help="yolo (the shipped weights) or oracle"),
-         cycles: Optional[int] = typer.Option(None, help="a cap on scan cycles (default: none)"),
+         cycles: Optional[int] = typer.Option(30, help="a cap on scan cycles; 0: none"),
          width: int = typer.Option(640, help="frame width in pixels"),
          height: int = typer.Option(360, help="frame height in pixels")) -> None:
     """The main job on the embedded world: a complete exploration, scored against the frozen manifest."""
     from .runner import explore as run_explore
 
-    _explore_with_progress(run_explore, scene, dict(out=out, detector=detector.value, max_scan_cycles=cycles,
+    _explore_with_progress(run_explore, scene, dict(out=out, detector=detector.value, max_scan_cycles=cycles or None,
                                                     width=width, height=height, replace=True))
 
 

@@ -102,7 +102,7 @@ class Prepared:
 
 
 def prepare(app="living-room", *, out: str | Path, task: str = "complete", brain="rules", detector="yolo",
-            grouped: bool = True, max_scan_cycles: int | None = None, step_budget: int = 12_000, seed: int = 0,
+            grouped: bool = True, max_scan_cycles: int | None = 30, step_budget: int = 6000, seed: int = 0,
             ablate: str | None = None, width: int = 640, height: int = 360, video: bool = True,
             run_id: str | None = None, depth: bool = True, max_wall_s: float | None = None,
             replace: bool = False) -> Prepared:
@@ -142,7 +142,7 @@ def prepare(app="living-room", *, out: str | Path, task: str = "complete", brain
     return Prepared(Explorer(driven, det, the_brain, config, sink=sink), world, sink, owns)
 
 def explore(app="living-room", *, out: str | Path, task: str = "complete", brain="rules", detector="yolo",
-            grouped: bool = True, max_scan_cycles: int | None = None, step_budget: int = 12_000, seed: int = 0,
+            grouped: bool = True, max_scan_cycles: int | None = 30, step_budget: int = 6000, seed: int = 0,
             ablate: str | None = None, width: int = 640, height: int = 360, video: bool = True,
             manifest: str | Path | None = None, on_event: Callable | None = None,
             run_id: str | None = None, depth: bool = True, max_wall_s: float | None = None,

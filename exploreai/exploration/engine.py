@@ -42,10 +42,12 @@ _log = logging.getLogger(__name__)
 @dataclass(frozen=True)
 class ExploreConfig:
     query: str = ""  # "" = complete exploration; otherwise the target query ("inspect cars")
-    # budgets that follow the place: no cap on scan cycles by default (the run ends when nothing
-    # is left to document or sweep from), and a hard cap on the inputs sent, the user's to set
-    max_scan_cycles: int | None = None
-    step_budget: int = 12_000
+    # None: no cap on scan cycles (the run ends when nothing is left to document or sweep from).
+    # The default stays the paper's 30 cycles and 6,000 steps: lifted, the six scenes scored less
+    # (bar's 218 traces and their recoveries ran into 12,000 steps) though the places of the
+    # generalisation benchmark scored more (docs/exploration.md, session 10)
+    max_scan_cycles: int | None = 30
+    step_budget: int = 6000
     max_wall_s: float | None = None  # optional wall-clock budget (a run using it is not reproducible)
     sweep_steps: int = 12
     orbit_steps: int = 36

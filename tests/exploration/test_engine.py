@@ -194,7 +194,8 @@ def test_stepping_round_aims_30_degrees_short_of_the_side_and_centres_again_afte
 
 def test_with_no_cycle_cap_a_run_ends_when_nothing_is_left_and_a_cap_still_stops_it():
     app = make("world:parking", width=160, height=90, depth=True)
-    explorer = Explorer(app, OracleDetector(oracle_for(app)), RulesBrain(), ExploreConfig(run_id="free"))
+    explorer = Explorer(app, OracleDetector(oracle_for(app)), RulesBrain(),
+                        ExploreConfig(run_id="free", max_scan_cycles=None))
     events = list(explorer.steps())
     kinds = [e.kind for e in events]
     assert "budget" not in kinds and kinds[-1] == "done"  # ended by itself, not by a budget
