@@ -28,7 +28,6 @@ class Target:
     z_m: float
     width_m: float = 0.5
     height_m: float = 0.8  # centre height used to aim the camera
-    seen_height_m: float = 0.0  # the object's height as the scans measured it (0: not measured)
 
     @property
     def xz(self) -> tuple[float, float]:

@@ -95,7 +95,7 @@ def aim_target(cand: Candidate, anchor: bool, eye_m: float) -> Target:
     aim = tall / 2 + (cand.position[1] if cand.method == "depth" else 0)
     if cand.method == "depth" and anchor and tall > eye_m:
         aim = cand.position[1]
-    return Target(cand.label, cand.position[0], cand.position[2], max(cand.width_m, 0.3), aim, cand.height_m)
+    return Target(cand.label, cand.position[0], cand.position[2], max(cand.width_m, 0.3), aim)
 
 
 def document(kit: Kit, driver: Driver, cand: Candidate, trace_id: str, selected: SelectedTarget,
@@ -150,7 +150,7 @@ def document(kit: Kit, driver: Driver, cand: Candidate, trace_id: str, selected:
     position = trace_position(cand.position, found.xz if found else None, result.centre_xz if result else None,
                               width, agreed=bool(found and found.agreed))
     trace = ObjectTrace(
-        trace_id, cand.label, position, status, (width, target.seen_height_m, width), detections=support[0],
+        trace_id, cand.label, position, status, (width, cand.height_m, width), detections=support[0],
         scans=support[1],
         selected=selected,
         path=NavigationPath(tuple(driver.waypoints[first_wp:]), outcome if outcome != "reached" or views else "failed",

@@ -22,13 +22,14 @@ MAX_FIT_RADIUS_M = 5.0
 
 
 def approach_radius(driver: Driver, target: Target, margin_m: float) -> float:
-    """``margin_m`` beyond the target's half width, or far enough back for its height to fit the
-    frame (a tester steps back from a street sign to see all of it): its category's typical
-    height, or the height the scans measured where that is more (a floor lamp, a tall plant)."""
+    """``margin_m`` beyond the target's half width, or far enough back for its typical height to
+    fit the frame (a tester steps back from a street sign to see all of it). (Fitting the height
+    the scans measured instead, where it is more, was tried in session 10 and not kept: the
+    generalisation places scored no better, docs/exploration.md.)"""
     obs = driver.obs
     w, h = obs.size
     vfov = 2 * math.atan(math.tan(math.radians(obs.hfov_deg) / 2) * h / w)
-    fit = max(HEIGHT_PRIOR_M.get(target.label, 0.8), target.seen_height_m) / 2 / math.tan(vfov / 2)
+    fit = HEIGHT_PRIOR_M.get(target.label, 0.8) / 2 / math.tan(vfov / 2)
     return max(target.width_m / 2 + margin_m, min(fit, MAX_FIT_RADIUS_M))
 
 

@@ -64,7 +64,7 @@ def recover_trace(kit: Kit, driver: Driver, trace: ObjectTrace, decision: Verify
     confirmed = {v.angle for v in trace.views if v.confirmed}
     missing = tuple(a for a in angles if a not in confirmed)
     target = Target(trace.category, trace.position[0], trace.position[2], max(trace.extent_m[0], 0.3),
-                    HEIGHT_PRIOR_M.get(trace.category, 0.8) / 2, trace.extent_m[1])
+                    HEIGHT_PRIOR_M.get(trace.category, 0.8) / 2)
     r = approach_radius(driver, target, kit.approach_margin_m)
     confirmed_views = [v for v in trace.views if v.confirmed]
     first_wp = len(driver.waypoints)

@@ -146,14 +146,10 @@ def test_the_lower_quartile_is_numpys_to_the_bit():
 
 
 def test_a_candidate_knows_the_height_its_whole_ranged_sightings_show():
-    """living-room's floor lamp is 1.7 m tall, where a lamp's typical height is 1.0 m: the approach
-    steps back far enough to fit what was measured, so the near view shows the whole lamp."""
-    from types import SimpleNamespace
-
+    """living-room's floor lamp is 1.7 m tall, where a lamp's typical height is 1.0 m: the tracker
+    measures it (the trace's extent records it)."""
     from exploreai.app import Pose, make
     from exploreai.evaluation.oracle_detector import OracleDetector
-    from exploreai.exploration.centre import Target
-    from exploreai.exploration.navigate import approach_radius
     from exploreai.oracle import oracle_for
 
     with make("world:living-room", width=320, height=180, depth=True) as app:
@@ -167,10 +163,6 @@ def test_a_candidate_knows_the_height_its_whole_ranged_sightings_show():
         # within 30% of the true 1.7 m (the range of a thin lamp is the box's near depth quartile,
         # which reaches past its pole: measured 1.96 m here), and well above the 1.0 m prior
         assert abs(lamp.height_m - 1.7) < 0.3 * 1.7, lamp.height_m
-        driver = SimpleNamespace(obs=obs)
-        measured = approach_radius(driver, Target("lamp", 6.4, 5.4, 0.4, 0.8, lamp.height_m), 0.9)
-        prior = approach_radius(driver, Target("lamp", 6.4, 5.4, 0.4, 0.8), 0.9)
-        assert measured > prior + 0.3  # the whole 1.7 m in the frame, not the 1.0 m a lamp usually is
     # a box the frame cuts measures nothing (its height is only a lower bound)
     cut = Tracker().sighting(obs, Detection("lamp", 0.9, (100.0, 0.0, 120.0, 90.0)))
     assert cut.height_m == 0.0
