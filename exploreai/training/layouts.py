@@ -18,7 +18,7 @@ from ..world.assets import ASSETS
 from ..world.layout import Placement, _overlap, footprint, local_bounds
 from ..world.spec import AreaSpec, ObjectSpec, OnSupport, SceneSpec, WallSpec
 
-__all__ = ["random_layout", "Placer", "finish", "indoor_room", "outdoor_lot", "GROUNDS", "WALLS"]
+__all__ = ["random_layout", "Placer", "chair_beside", "finish", "indoor_room", "outdoor_lot", "GROUNDS", "WALLS"]
 
 _FLOORS = ["floor_tiles", "floor_wood", "floor_dark", "carpet", "marble"]
 WALLS = ["plaster", "plaster_blue", "plaster_green", "brick", "concrete"]
@@ -105,6 +105,18 @@ class Placer:
         return None
 
 
+def chair_beside(p: Placer, nid, rng: random.Random, table: ObjectSpec, side: int, jitter_deg: float) -> None:
+    """A chair at side ``side`` (0-3, quarter turns from its front) of ``table``, facing it, where it fits."""
+    (tx, tz), base = table.position, table.yaw_deg
+    a = math.radians(base + 90 * side)
+    dist = rng.uniform(0.75, 0.95)
+    cx, cz = tx + dist * math.sin(a), tz + dist * math.cos(a)
+    yaw = (base + 90 * side + 180) % 360 + rng.uniform(-jitter_deg, jitter_deg)
+    variant = "ladder" if rng.random() < 0.75 else "armchair"
+    if p.fits("chair", variant, cx, cz, yaw, pad=0.0):
+        p.add(nid("chair"), "chair", variant, cx, cz, yaw)
+
+
 def _id_maker():
     """Object ids ``<prefix>_<n>`` with one counter per layout."""
     counter = iter(range(1, 1_000_000))
@@ -139,17 +151,9 @@ def indoor_room(rng: random.Random, seed: int, name: str = "random") -> SceneSpe
         table = p.try_place(nid("table"), "table")
         if table is None:
             continue
-        tx, tz = table.position
-        base = table.yaw_deg
         for k in range(4):
             if rng.random() < 0.75:
-                a = math.radians(base + 90 * k)
-                dist = rng.uniform(0.75, 0.95)
-                cx, cz = tx + dist * math.sin(a), tz + dist * math.cos(a)
-                yaw = (base + 90 * k + 180) % 360 + rng.uniform(-15, 15)
-                variant = "ladder" if rng.random() < 0.75 else "armchair"
-                if p.fits("chair", variant, cx, cz, yaw, pad=0.0):
-                    p.add(nid("chair"), "chair", variant, cx, cz, yaw)
+                chair_beside(p, nid, rng, table, k, 15.0)
         for _ in range(rng.randint(0, 2)):
             cat = rng.choice(["bottle", "glass"])
             p.on(nid(cat), cat, rng.choice(list(ASSETS[cat])), table, 0,

@@ -15,7 +15,7 @@ import math
 import random
 
 from ..world.spec import AreaSpec, Door, ObjectSpec, SceneSpec, WallSpec
-from .layouts import GROUNDS, WALLS, Placer, finish, indoor_room, outdoor_lot
+from .layouts import WALLS, Placer, chair_beside, finish, indoor_room, outdoor_lot
 
 __all__ = ["KINDS", "random_place", "targets_of"]
 
@@ -43,16 +43,8 @@ def _table_set(p: Placer, nid, rng: random.Random, chairs: tuple[int, int] = (2,
     table = p.try_place(nid("table"), "table", yaw=rng.choice([0.0, 90.0, rng.uniform(0, 360)]), region=region)
     if table is None:
         return
-    (tx, tz), base = table.position, table.yaw_deg
-    sides = rng.sample(range(4), rng.randint(*chairs))
-    for k in sides:
-        a = math.radians(base + 90 * k)
-        d = rng.uniform(0.75, 0.95)
-        cx, cz = tx + d * math.sin(a), tz + d * math.cos(a)
-        yaw = (base + 90 * k + 180) % 360 + rng.uniform(-12, 12)
-        variant = "ladder" if rng.random() < 0.75 else "armchair"
-        if p.fits("chair", variant, cx, cz, yaw, pad=0.0):
-            p.add(nid("chair"), "chair", variant, cx, cz, yaw)
+    for k in rng.sample(range(4), rng.randint(*chairs)):
+        chair_beside(p, nid, rng, table, k, 12.0)
     for _ in range(rng.randint(0, 2)):
         cat = rng.choice(["bottle", "glass", "lamp"])
         variant = "desk" if cat == "lamp" else rng.choice(["wine", "beer"] if cat == "bottle" else ["wine", "tumbler"])
