@@ -139,6 +139,8 @@ def explore(
     height: int = typer.Option(360, help="frame height in pixels (16..720)"),
     video: bool = typer.Option(True, "--video/--no-video", help="a 5 FPS video of the run (run.mp4)"),
     depth: bool = typer.Option(True, "--depth/--rgb-only", help="use the app's depth image when it has one"),
+    manifest: Optional[Path] = typer.Option(None, help="a frozen manifest to score the run against (default: the "
+                                                       "built-in scene's, when there is one)"),
     as_json: bool = typer.Option(False, "--json", help="print the summary as JSON"),
 ) -> None:
     """Explore an app: sweep, select, approach, orbit, verify; writes the EKB run folder and scores it."""
@@ -149,7 +151,7 @@ def explore(
     summary = _explore_with_progress(run_explore, scene, dict(
         out=out, task=task, brain=brain.value, detector=detector.value, grouped=grouped, step_budget=budget,
         max_scan_cycles=cycles or None, seed=seed, ablate=ablate.value if ablate else None, width=width, height=height,
-        video=video, depth=depth, max_wall_s=wall_s),
+        video=video, depth=depth, max_wall_s=wall_s, manifest=manifest),
         quiet=as_json)
     if as_json:
         typer.echo(json.dumps(summary, indent=2))
@@ -192,9 +194,12 @@ def _explore_with_progress(run_explore, scene: str, kwargs: dict, quiet: bool = 
         if result.video is not None:
             typer.echo(f"video: {result.video}")
         if result.score is not None:
-            typer.echo(f"completeness vs the frozen manifest ({summary['targets']} targets, {summary['mode']}): "
-                       f"object {summary['object']:.3f}  view {summary['view']:.3f}  path {summary['path']:.3f}  "
-                       f"log {summary['log']:.3f}")
+            typer.echo(f"completeness vs the frozen manifest ({summary['targets']} targets, {summary['mode']}, "
+                       f"{summary['scorer']}): object {summary['object']:.3f}  view {summary['view']:.3f}  "
+                       f"path {summary['path']:.3f}  log {summary['log']:.3f}")
+            if "heading_object" in summary:
+                typer.echo(f"  (crediting views by camera heading alone: object {summary['heading_object']:.3f}  "
+                           f"view {summary['heading_view']:.3f})")
     return summary
 
 
@@ -308,30 +313,116 @@ def manifest_freeze(draft: Path = typer.Argument(..., help="a reviewed draft"),
 @app.command()
 def score(run_dir: Path = typer.Argument(..., help="a run folder"),
           manifest: Optional[Path] = typer.Option(None, help="frozen manifest (default: manifests/<scene>.yaml)"),
+          scene: Optional[Path] = typer.Option(None, help="the spec file the run explored, when it has moved "
+                                                          "(default: the path the run recorded)"),
+          audit: bool = typer.Option(False, "--audit", help="per target: which views were credited, and why "
+                                                            "each other view was refused"),
+          heading_only: bool = typer.Option(False, "--heading-only", help="credit views by camera heading alone "
+                                                                          "(the old scorer; no ground truth used)"),
           as_json: bool = typer.Option(False, "--json", help="print JSON"),
           detail: bool = typer.Option(False, help="per-target rows")) -> None:
-    """Object / view / path / log completeness of a run against a frozen manifest."""
+    """Object / view / path / log completeness of a run against a frozen manifest.
+
+    World runs are audited: a side counts only where re-rendering the view's recorded camera
+    pose shows the target in its recorded box, from that side (see docs/evaluation.md)."""
     import json
 
     from .ekb import load
-    from .evaluation.manifest import load_manifest, manifest_path
+    from .evaluation.manifest import load_manifest
     from .evaluation.score import score as score_run
 
     ekb = load(run_dir)
-    run = ekb.run
-    path = manifest or manifest_path(run.get("scene", ""), run.get("sceneVersion", "base"))
-    result = score_run(ekb, load_manifest(path))
+    path = manifest or _default_manifest(ekb)
+    m = load_manifest(path)
+    checks = ()
+    if heading_only:
+        result, scorer = score_run(ekb, m), "heading-only"
+    else:
+        from .evaluation.audit import audit as audit_run, oracle_for_run
+
+        try:
+            oracle = oracle_for_run(ekb, scene)
+        except ExploreAIError as exc:
+            raise typer.BadParameter(f"{exc} (score it --heading-only)") from exc
+        audited = audit_run(ekb, m, oracle)
+        result, scorer, checks = audited.score, "audited", audited.checks
     if as_json:
-        payload = result.summary()
+        payload = {**result.summary(), "scorer": scorer}
         if detail:
             payload["detail"] = result.rows()
+        if audit:
+            payload["views"] = [_check_row(c) for c in checks]
         typer.echo(json.dumps(payload, indent=2))
         return
     s = result.summary()
-    typer.echo(f"{ekb.run_id} vs {path}: {s['targets']} targets ({s['mode']}), {s['traces']} traces")
+    typer.echo(f"{ekb.run_id} vs {path}: {s['targets']} targets ({s['mode']}), {s['traces']} traces, {scorer}")
     typer.echo(f"object {s['object']:.3f}  view {s['view']:.3f}  path {s['path']:.3f}  log {s['log']:.3f}")
     if detail:
         _print_table(result.rows())
+    if audit:
+        _print_audit(result, checks)
+
+
+def _default_manifest(ekb) -> Path:
+    """The built-in frozen manifest of the run's scene version, or a usage error saying what to pass."""
+    from .evaluation.manifest import manifest_path
+
+    run = ekb.run
+    scene, version = run.get("scene", ""), run.get("sceneVersion", "base")
+    path = manifest_path(scene, version)
+    if not path.exists():
+        ref = scene if version == "base" else f"{scene}@{version}"
+        raise typer.BadParameter(f"no built-in manifest for {ref!r}: give one (`exploreai manifest draft SPEC --out M`, "
+                                 "review it, `exploreai manifest freeze M`)", param_hint="--manifest")
+    return path
+
+
+def _check_row(c) -> dict:
+    return {"target": c.target, "trace": c.trace, "angle": c.angle, "side": c.side, "credited": c.credited,
+            "reason": c.reason, "iou": round(c.iou, 3), "visible": round(c.visible, 3), "area": round(c.area, 5),
+            "frame": c.frame_path, "recovered": c.recovered}
+
+
+def _print_audit(result, checks) -> None:
+    """Per target: its credited sides and each view's verdict."""
+    by_target: dict[str, list] = {}
+    for c in checks:
+        by_target.setdefault(c.target, []).append(c)
+    for t in result.detail:
+        mark = "complete" if t.completed else "INCOMPLETE"
+        head = f"{t.target} ({t.category}): {t.views_captured}/{t.views_required} {mark}"
+        typer.echo(head + ("" if t.trace else "  (no trace matched)"))
+        for c in by_target.get(t.target, []):
+            verdict = "credited" if c.credited else "refused "
+            side = f"shows {c.side}" if c.side else "side ?"
+            why = "" if c.credited else f": {c.reason}"
+            typer.echo(f"    {verdict} {c.angle:>5} view ({side}, IoU {c.iou:.2f}, visible {c.visible:.0%}) "
+                       f"{c.frame_path}{why}")
+
+
+@app.command()
+def views(run_dir: Path = typer.Argument(..., help="a run folder"),
+          target: str = typer.Option(..., help="a manifest target id (see `score --audit`)"),
+          out: Path = typer.Option(..., help="the contact sheet to write (PNG)"),
+          manifest: Optional[Path] = typer.Option(None, help="frozen manifest (default: manifests/<scene>.yaml)"),
+          scene: Optional[Path] = typer.Option(None, help="the spec file the run explored, when it has moved"),
+          refused: bool = typer.Option(False, "--refused", help="also the views the audit refused")) -> None:
+    """A contact sheet of a target's credited views: the crop, the full frame with its box, the side."""
+    from .ekb import load
+    from .evaluation.audit import audit as audit_run, oracle_for_run
+    from .evaluation.manifest import load_manifest
+    from .evaluation.sheet import contact_sheet
+
+    ekb = load(run_dir)
+    m = load_manifest(manifest or _default_manifest(ekb))
+    if target not in {t.id for t in m.targets}:
+        raise typer.BadParameter(f"{target!r} is not a target of {m.source} (its targets: "
+                                 f"{', '.join(t.id for t in m.targets[:12])}{', ...' if len(m.targets) > 12 else ''})",
+                                 param_hint="--target")
+    audited = audit_run(ekb, m, oracle_for_run(ekb, scene))
+    chosen = [c for c in audited.checks if c.target == target and (c.credited or refused)]
+    n = contact_sheet(ekb.folder, chosen, out, title=f"{ekb.run_id}: {target}")
+    typer.echo(f"{n} views of {target} -> {out}")
 
 
 @app.command()

@@ -31,12 +31,17 @@ class RunResult:
     video: Path | None
     steps: int
     wall_s: float
+    audit: object | None = None  # exploreai.evaluation.audit.Audit: ``score`` is its audited score
 
     def summary(self) -> dict:
         out = {"run": self.ekb.run_id, "folder": str(self.folder), "traces": len(self.ekb.traces()),
                "steps": self.steps, "wall_s": round(self.wall_s, 1)}
         if self.score is not None:
             out.update({k: round(v, 4) if isinstance(v, float) else v for k, v in self.score.summary().items()})
+            out["scorer"] = "audited" if self.audit is not None else "heading-only"
+        if self.audit is not None:
+            h = self.audit.heading_only.summary()
+            out.update({"heading_object": h["object"], "heading_view": h["view"]})
         return out
 
 def parse_task(task: str) -> str:
@@ -52,7 +57,13 @@ def parse_task(task: str) -> str:
     return text
 
 def _app_id(scene: str) -> str:
-    return scene if ":" in scene and not Path(scene).exists() else f"world:{scene}"
+    """An app id: as given (``world:bar``), a built-in scene's (``world:bar``), or a spec file's by
+    its absolute path (so the run can be scored, and its ground truth found, from anywhere)."""
+    if ":" in scene and not Path(scene).exists():
+        return scene
+    if scene.endswith((".yaml", ".yml")) or "/" in scene:
+        return f"world:{Path(scene).resolve()}"
+    return f"world:{scene}"
 
 def make_detector(kind, app):
     """A detector by name (``"yolo"``, ``"oracle"`` for the unwrapped world ``app``) or as given."""
@@ -180,20 +191,36 @@ def explore(app="living-room", *, out: str | Path, task: str = "complete", brain
     from .ekb import load
 
     ekb = load(out)
-    result = RunResult(Path(out), ekb, score_run(ekb, manifest), video_path, steps, time.perf_counter() - t0)
+    scored, audited = score_run(ekb, manifest)
+    result = RunResult(Path(out), ekb, scored, video_path, steps, time.perf_counter() - t0, audited)
     _log.info("run %s: %s", out, result.summary())
     return result
 
-def score_run(ekb, manifest: str | Path | None = None):
-    """Score against ``manifest`` or the frozen manifest of the run's scene (None when there is none)."""
+def score_run(ekb, manifest: str | Path | None = None, scene: str | Path | None = None):
+    """``(score, audit)`` of a run against ``manifest`` or the frozen manifest of the run's scene
+    (``(None, None)`` when there is none, or when the built-in manifest of that name describes
+    other content than the run's build: a spec file of the user's own named like a built-in).
+    Runs of the embedded world are audited (:mod:`exploreai.evaluation.audit`): ``score`` is then
+    the audited score and ``audit`` carries the heading-only one and every view's check; other
+    apps have no ground truth to audit against, and get the heading-only score."""
     from .evaluation import load_manifest, manifest_path, score
+    from .evaluation.audit import audit, oracle_for_run
 
+    run = ekb.run
     if manifest is None:
-        path = manifest_path(ekb.run.get("scene", ""), ekb.run.get("sceneVersion", "base"))
+        path = manifest_path(run.get("scene", ""), run.get("sceneVersion", "base"))
         if not Path(path).exists():
-            return None
-        manifest = path
-    return score(ekb, load_manifest(manifest))
+            return None, None
+        m = load_manifest(path)
+        if run.get("buildSha256") and m.scene_sha256 and m.scene_sha256 != run.get("buildSha256"):
+            _log.info("not scored: the built-in manifest %s describes other content than the run's build", path)
+            return None, None
+    else:
+        m = load_manifest(manifest)
+    if str(run.get("appId", "")).startswith("world:") or scene is not None:
+        result = audit(ekb, m, oracle_for_run(ekb, scene))
+        return result.score, result
+    return score(ekb, m), None
 
 
 @dataclass(frozen=True)

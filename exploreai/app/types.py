@@ -132,3 +132,6 @@ class AppInfo:
     hfov_deg: float
     has_depth: bool
     controls: tuple[Control, ...] = field(default=tuple(Control))
+    name: str = ""  # the app's (or scene's) name, as it reports it
+    version: str = ""  # its version ("base" for the first)
+    build: str = ""  # a checksum of the build, where the app reports one

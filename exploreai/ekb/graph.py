@@ -116,7 +116,9 @@ class KnowledgeBase:
                (s, EKB.detector, r.detector), (s, EKB.weightsSha256, r.weights_sha256),
                (s, EKB.scoreWeights, ",".join(f"{w:g}" for w in r.score_weights)),
                (s, EKB.maxScanCycles, r.max_scan_cycles), (s, EKB.stepBudget, r.step_budget),
-               (s, EKB.seed, r.seed), (s, EKB.configJson, r.config_json), (s, EKB.riskNotes, r.risk_notes)]
+               (s, EKB.seed, r.seed), (s, EKB.configJson, r.config_json), (s, EKB.riskNotes, r.risk_notes),
+               (s, EKB.buildSha256, r.build_sha256), (s, EKB.frameWidth, r.width or None),
+               (s, EKB.frameHeight, r.height or None), (s, EKB.hfovDeg, float(r.hfov_deg) if r.hfov_deg else None)]
         if r.started_at:
             out.append((s, EKB.startedAt, Literal(r.started_at, datatype=XSD.dateTime)))
         out += [(s, EKB.targetCategory, c) for c in r.target_categories]
@@ -161,9 +163,21 @@ class KnowledgeBase:
                 (vi, EKB.yaw, float(v.yaw_deg)), (vi, EKB.tSeconds, float(v.t_s)), (vi, EKB.confirmed, v.confirmed),
                 (vi, EKB.confidence, float(v.confidence)), (vi, EKB.cropPath, v.crop_path),
                 (vi, EKB.framePath, v.frame_path), (vi, EKB.recovered, v.recovered),
-                (vi, EKB.signature, " ".join(f"{x:.5g}" for x in v.signature)),
+                (vi, EKB.signature, " ".join(f"{x:.5g}" for x in v.signature)), (vi, EKB.step, int(v.step)),
                 # one hop from the trace, for fast queries (views never change, so this stays true)
-                (trace_iri, EKB.confirmedAngle, v.angle if v.confirmed else None)]
+                (trace_iri, EKB.confirmedAngle, v.angle if v.confirmed else None)] + self._camera_triples(vi, v)
+
+    @staticmethod
+    def _camera_triples(vi: URIRef, v: View) -> list[Triple]:
+        """Where the view's camera stood and looked, and the target's box in its frame."""
+        out: list[Triple] = []
+        if v.camera is not None:
+            x, y, z, yaw, pitch = (float(c) for c in v.camera)
+            out += [(vi, EKB.cameraX, x), (vi, EKB.cameraY, y), (vi, EKB.cameraZ, z), (vi, EKB.cameraYaw, yaw),
+                    (vi, EKB.cameraPitch, pitch)]
+        if v.box is not None:
+            out += [(vi, p, float(b)) for p, b in zip((EKB.boxX0, EKB.boxY0, EKB.boxX1, EKB.boxY1), v.box)]
+        return out
 
     def add_trace(self, trace: ObjectTrace, parent: URIRef | None = None) -> URIRef:
         """Append an object trace with everything hanging off it (members become traces too)."""

@@ -44,6 +44,10 @@ class RunInfo:
     started_at: str = ""  # ISO 8601
     config_json: str = "{}"  # the full run configuration, as recorded
     risk_notes: str = ""
+    build_sha256: str = ""  # the explored build's checksum, as the app reported it (a world: its scene's)
+    width: int = 0  # the frames' size in pixels and the camera's horizontal field of view
+    height: int = 0
+    hfov_deg: float = 0.0
 
 
 @dataclass(frozen=True)
@@ -117,6 +121,13 @@ class NavigationPath:
 
 @dataclass(frozen=True)
 class View:
+    """One saved view of a trace: the side it was taken for, where the camera stood and looked,
+    and the target's box in the saved frame, so a reviewer (or the audited scorer) can check
+    what the frame shows. ``yaw_deg`` is the heading the target was seen along (the camera's
+    heading for a captured view; for a group member, the heading from the camera to the
+    member); ``camera`` is the camera's pose ``(x, y, z, yaw, pitch)``; ``t_s`` is seconds since
+    the run started and ``step`` the app's input count."""
+
     angle: str  # front | left | back | right
     yaw_deg: float
     t_s: float
@@ -126,6 +137,9 @@ class View:
     frame_path: str = ""
     signature: tuple[float, ...] = ()  # appearance signature (see perception)
     recovered: bool = False  # captured by self-verification
+    step: int = 0
+    camera: tuple[float, float, float, float, float] | None = None  # (x, y, z, yaw, pitch) of the frame
+    box: tuple[float, float, float, float] | None = None  # the target's box in the frame (pixels)
 
 
 @dataclass(frozen=True)

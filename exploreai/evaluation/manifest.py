@@ -20,6 +20,7 @@ import yaml
 
 from ..errors import ManifestError
 from ..sides import SIDE_OFFSET_DEG
+from ..world.spec import scene_sha256
 
 __all__ = ["MANIFEST_FORMAT", "ManifestTarget", "Manifest", "load_manifest", "save_manifest", "freeze",
            "draft_manifest", "DraftConfig", "manifest_path", "manifests_dir", "scene_sha256"]
@@ -189,14 +190,6 @@ def manifest_path(scene: str, version: str = "base") -> Path:
 
 
 # --- drafting from ground truth ------------------------------------------------------------------
-def scene_sha256(spec) -> str:
-    """A hash of a scene version's objects (what a manifest is a manifest of)."""
-    objs = [[o.id, o.category, o.variant, list(o.position), o.yaw_deg, o.elevation_m,
-             None if o.on is None else [o.on.object, o.on.level, list(o.on.offset)]] for o in spec.objects]
-    blob = json.dumps({"bounds": list(spec.bounds), "objects": objs}, sort_keys=True).encode()
-    return hashlib.sha256(blob).hexdigest()
-
-
 def _connected_free(grid, spawn: tuple[float, float]) -> np.ndarray:
     """Free cells connected to the spawn cell."""
     import cv2

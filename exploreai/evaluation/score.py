@@ -22,12 +22,13 @@ from ..ekb.artifact import EKB
 from ..sides import side_seen
 from .manifest import Manifest
 
-__all__ = ["Observation", "TargetScore", "Score", "observations", "match", "score", "check_manifest_fits"]
+__all__ = ["Observation", "TargetScore", "Score", "observations", "match", "score", "totals", "check_manifest_fits"]
 
 _TRACES = """PREFIX ekb: <urn:exploreai:ekb:>
-SELECT ?t ?trace_id ?category ?x ?z ?status ?parent ?outcome ?returned ?phases ?angles ?yaws
+SELECT ?t ?trace_id ?category ?x ?y ?z ?status ?parent ?outcome ?returned ?phases ?angles ?yaws
        ?r_outcome ?r_returned ?r_phases ?scans ?detections ?selected ?rationale ?expects ?recovery WHERE {
   ?t a ekb:ObjectTrace ; ekb:traceId ?trace_id ; ekb:category ?category ; ekb:x ?x ; ekb:z ?z ; ekb:status ?first .
+  OPTIONAL { ?t ekb:y ?y }
   OPTIONAL { ?t ekb:finalStatus ?final } BIND(COALESCE(?final, ?first) AS ?status)
   OPTIONAL { ?parent ekb:member ?t }
   OPTIONAL { ?t ekb:path ?p . ?p ekb:outcome ?outcome . OPTIONAL { ?p ekb:returned ?returned } }
@@ -61,6 +62,7 @@ class Observation:
     path_ok: bool
     log_ok: bool
     yaws: tuple[float, ...] = ()  # camera headings of the confirmed views (what scoring credits)
+    y: float | None = None  # the trace's height (the audited scorer matches in 3-D)
 
 
 @dataclass(frozen=True)
@@ -101,10 +103,12 @@ def _py(v):
     return None if v is None else v.toPython()
 
 
-def observations(ekb: EKB) -> list[Observation]:
+def observations(ekb: EKB, inherit: bool = True) -> list[Observation]:
+    """Every trace as scoring sees it. With ``inherit``, a group member takes its group's views
+    and path as its own (the heading-only scorer); without, it keeps only its own (the audit)."""
     rows = {}
     for r in ekb.graph.query(_TRACES):
-        rows[str(r.t)] = {k: _py(getattr(r, k)) for k in ("trace_id", "category", "x", "z", "status", "outcome",
+        rows[str(r.t)] = {k: _py(getattr(r, k)) for k in ("trace_id", "category", "x", "y", "z", "status", "outcome",
                                                              "returned", "phases", "angles", "scans", "detections",
                                                              "selected", "rationale", "expects", "recovery",
                                                              "yaws", "r_outcome", "r_returned", "r_phases")}
@@ -132,13 +136,13 @@ def observations(ekb: EKB) -> list[Observation]:
         angles, path_ok, log_ok = evidence(row)
         headings = yaws(row)
         parent = rows.get(row["parent"]) if row["parent"] else None
-        if parent is not None:  # a member of a grouped trace: the group's capture documents it
+        if parent is not None and inherit:  # a member of a grouped trace: the group's capture documents it
             p_angles, p_path, p_log = evidence(parent)
             angles, path_ok = angles | p_angles, path_ok or p_path
             log_ok = log_ok or (p_log and bool(row["detections"]))
             headings = headings or yaws(parent)  # its own views' headings when it has them
         out.append(Observation(row["trace_id"], row["category"], float(row["x"]), float(row["z"]), row["status"],
-                               angles, path_ok, log_ok, headings))
+                               angles, path_ok, log_ok, headings, None if row["y"] is None else float(row["y"])))
     return out
 
 
@@ -155,8 +159,9 @@ def sides_captured(o: Observation, t) -> frozenset[str]:
     return frozenset(side_seen(y, t.yaw_deg) for y in o.yaws)
 
 
-def match(manifest: Manifest, obs: list[Observation]) -> dict[str, tuple[Observation, float]]:
-    """Optimal one-to-one assignment of traces to targets of the same category within tolerance."""
+def match(manifest: Manifest, obs: list[Observation], fits=None) -> dict[str, tuple[Observation, float]]:
+    """Optimal one-to-one assignment of traces to targets of the same category within tolerance
+    on the ground plane (and, where given, ``fits(observation, target)``: the audit's height)."""
     from scipy.optimize import linear_sum_assignment
 
     targets = manifest.targets
@@ -167,7 +172,7 @@ def match(manifest: Manifest, obs: list[Observation]) -> dict[str, tuple[Observa
     for i, t in enumerate(targets):
         tol = max(manifest.tolerance_m, 0.5 * max(t.size[0], t.size[2]))
         for j, o in enumerate(obs):
-            if o.category != t.category:
+            if o.category != t.category or (fits is not None and not fits(o, t)):
                 continue
             d = math.hypot(o.x - t.position[0], o.z - t.position[2])
             if d <= tol:
@@ -185,9 +190,14 @@ def check_manifest_fits(ekb: EKB, manifest: Manifest) -> None:
         raise ManifestError(manifest.source, "status", f"is {manifest.status!r}: only frozen manifests score runs "
                                                        "(review the draft, then `exploreai manifest freeze`)")
     scene, version = run.get("scene"), run.get("sceneVersion", "base")
+    ref = scene if version == "base" else f"{scene}@{version}"
     if (manifest.scene, manifest.version) != (scene, version):
-        ref = scene if version == "base" else f"{scene}@{version}"
         raise ManifestError(manifest.source, "scene", f"describes {manifest.ref!r} but the run explored {ref!r}")
+    build = run.get("buildSha256", "")
+    if build and manifest.scene_sha256 and build != manifest.scene_sha256:
+        raise ManifestError(manifest.source, "scene_sha256",
+                            f"is {manifest.scene_sha256[:12]}… but the run explored a build of {ref!r} with other "
+                            f"content ({build[:12]}…): the scene changed since the manifest was drafted")
 
 
 def score(ekb: EKB, manifest: Manifest, check: bool = True) -> Score:
@@ -211,6 +221,11 @@ def score(ekb: EKB, manifest: Manifest, check: bool = True) -> Score:
         detail.append(TargetScore(t.id, t.category, o.trace_id if o else None, None if dist is None else round(dist, 3),
                                   captured, t.required, completed, bool(o and completed and o.path_ok),
                                   bool(o and completed and o.log_ok)))
+    return totals(tuple(detail), len(obs), mode)
+
+
+def totals(detail: tuple[TargetScore, ...], traces: int, mode: str) -> Score:
+    """The four completeness figures over per-target results."""
     n = len(detail)
     done = [d for d in detail if d.completed]
     required = sum(d.views_required for d in detail)
@@ -219,4 +234,4 @@ def score(ekb: EKB, manifest: Manifest, check: bool = True) -> Score:
         view=sum(d.views_captured for d in detail) / required if required else 0.0,
         path=sum(d.path_ok for d in done) / len(done) if done else 0.0,
         log=sum(d.log_ok for d in done) / len(done) if done else 0.0,
-        targets=n, completed=len(done), traces=len(obs), mode=mode, detail=tuple(detail))
+        targets=n, completed=len(done), traces=traces, mode=mode, detail=tuple(detail))

@@ -39,9 +39,9 @@ class Documented:
     frame_paths: tuple[str | None, ...] = ()  # per ``capture.taken`` shot: the path its frame is kept at, or None
 
 
-def keep_views(key: str, shots, recovered: bool = False) -> tuple[list[View], list[Image], list[str]]:
+def keep_views(key: str, shots, recovered: bool = False, t_s: float = 0.0) -> tuple[list[View], list[Image], list[str]]:
     """The EKB views of ``shots`` with their crop and frame images under ``views/`` (named by
-    ``key`` and side), and each shot's frame path."""
+    ``key`` and side), and each shot's frame path; ``t_s`` is the run's clock as they are kept."""
     views, images, paths, used = [], [], [], set()
     for i, shot in enumerate(shots):
         name = f"{key}_{shot.side}" if f"{key}_{shot.side}" not in used else f"{key}_{shot.side}_{i}"
@@ -50,7 +50,7 @@ def keep_views(key: str, shots, recovered: bool = False) -> tuple[list[View], li
         if shot.det is not None:
             images.append((crop_path, crop(shot.obs.rgb, shot.det.box)))
         images.append((frame_path, shot.obs.rgb))
-        views.append(to_view(shot, crop_path, frame_path, recovered))
+        views.append(to_view(shot, crop_path, frame_path, recovered, t_s))
         paths.append(frame_path)
     return views, images, paths
 
@@ -135,7 +135,7 @@ def document(kit: Kit, driver: Driver, cand: Candidate, trace_id: str, selected:
         failures.append(Failure("path_failure" if outcome == "failed" else "blocked",
                                 f"could not reach {goal[0]:.1f},{goal[1]:.1f}", driver.steps))
     shots: tuple[Shot, ...] = result.shots if result is not None else ()
-    views, images, kept_paths = keep_views(cand.id, shots)
+    views, images, kept_paths = keep_views(cand.id, shots, t_s=kit.clock())
     policy = kit.brain.capture_policy(cand.label, reached)
     confirmed = {v.angle for v in views if v.confirmed} & set(policy.angles)
     complete = completes(confirmed, policy.angles, policy.required)

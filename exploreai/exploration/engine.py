@@ -20,7 +20,7 @@ import time
 from dataclasses import dataclass, field
 from typing import Iterator
 
-from ..app import App, StepLimit, WallClockLimit, opaque
+from ..app import App, AppInfo, StepLimit, WallClockLimit, opaque
 from ..brain import Brain, RankContext, ScoreWeights, TraceReview, ablate
 from ..ekb import CoveragePoint, Failure, KnowledgeBase, ObjectTrace, Recovery, RunInfo, SelectedTarget, Skip
 from ..errors import BudgetExhausted
@@ -83,14 +83,18 @@ def _event(kind: str, detail: dict) -> Event:
     return Event(kind, detail)
 
 
-def _run_info(cfg: ExploreConfig, app_id: str, task, brain: Brain, detector) -> RunInfo:
-    scene = app_id.split(":", 1)[-1].split("@")[0]
-    version = app_id.split("@", 1)[1] if "@" in app_id else "base"
+def _run_info(cfg: ExploreConfig, info: AppInfo, task, brain: Brain, detector) -> RunInfo:
+    """What the run records of itself: the app's id, its name and version as the app reports them
+    (else read off the id: ``world:bar@blocked-door``), its build checksum and camera."""
+    app_id = info.app_id
+    scene = info.name or app_id.split(":", 1)[-1].split("@")[0]
+    version = info.version or (app_id.split("@", 1)[1] if "@" in app_id else "base")
     return RunInfo(cfg.run_id, app_id, scene, version, task.mode, task.query, task.categories,
                    cfg.grouped and task.grouped, brain.name, detector=detector.name,
                    score_weights=cfg.weights.as_tuple(), max_scan_cycles=cfg.max_scan_cycles or 0,
                    step_budget=cfg.step_budget, seed=cfg.seed, started_at=time.strftime("%Y-%m-%dT%H:%M:%S"),
-                   risk_notes=task.risk_notes)
+                   risk_notes=task.risk_notes, build_sha256=info.build, width=info.width, height=info.height,
+                   hfov_deg=info.hfov_deg)
 
 
 class Explorer:
@@ -137,7 +141,7 @@ class Explorer:
         anchors = frozenset(cats[0] for _, cats in task.groups if cats) if grouped else frozenset()
         limited = StepLimit(self.app, cfg.step_budget)
         app = WallClockLimit(limited, cfg.max_wall_s) if cfg.max_wall_s is not None else limited
-        kb = KnowledgeBase(_run_info(cfg, self.app.info.app_id, task, self.brain, self.detector))
+        kb = KnowledgeBase(_run_info(cfg, self.app.info, task, self.brain, self.detector))
         state = self.state = RunState(kit, task, kb, Driver.start(app, seed=cfg.seed), Tracker(), limited, anchors)
         state.scan_states.append(state.driver.pose.xz)
         self._sweep(state)

@@ -25,6 +25,7 @@ from .motion import Driver
 from .scan import frame_rec
 from .sink import Image
 from .state import Kit, Spot
+from .views import camera_of
 
 __all__ = ["Grouped", "group_members", "distinct", "same_object", "GROUP_REACH_M", "ON_TOP_REACH_M",
            "MEMBER_SIDE_DEG"]
@@ -104,13 +105,14 @@ def _near_view_scan(kit: Kit, driver: Driver, tracker: Tracker, doc: Documented,
     for k, (obs, path, found) in enumerate(shots):
         found = kit.detector.detect(obs) if found is None else found  # the orbit looked at its positions
         here = [d for d in found if d.label in member_labels]
-        detections.append((obs, here))
         if not here:
+            detections.append((obs, here, None))
             continue
         fid = f"g{cycle}f{len(frames)}"
         if path is None:
             path = f"scans/{fid}.png"
             images.append((path, obs.rgb))
+        detections.append((obs, here, path))
         if k < squarely:
             for i, d in enumerate(here):
                 det_ids[(tracker.frames, d.label, d.box)] = (f"{fid}d{i}", f"g{cycle}")
@@ -124,9 +126,9 @@ def _near_view_scan(kit: Kit, driver: Driver, tracker: Tracker, doc: Documented,
 def _member_views(kit: Kit, c: Candidate, detections, front_bearing: float) -> tuple[list[View], set[str]]:
     """A member's best view per side (the frame nearest the side's bearing that shows it), and the
     sides the group's orbit stood on, whether it was made out there or not."""
-    best: dict[str, tuple] = {}  # side -> (offset from the side's bearing, frame, detection)
+    best: dict[str, tuple] = {}  # side -> (offset from the side's bearing, frame, detection, its saved path)
     passed: set[str] = set()
-    for obs, found in detections:
+    for obs, found, path in detections:
         from_bearing = heading_to(c.position[0], c.position[2], obs.pose.x_m, obs.pose.z_m)
         rel = angle_diff(front_bearing, from_bearing)
         side = nearest_side(rel)
@@ -137,14 +139,15 @@ def _member_views(kit: Kit, c: Candidate, detections, front_bearing: float) -> t
         det = _projected(c, obs, found)
         if det is None or (side in best and best[side][0] <= off):
             continue
-        best[side] = (off, obs, det)
+        best[side] = (off, obs, det, path)
     views = []
     for side in (a for a in CLOCKWISE if a in best):
-        _, obs, det = best[side]
+        _, obs, det, path = best[side]
         # the heading along which the member was seen (the camera aims at the anchor)
         seen_along = heading_to(obs.pose.x_m, obs.pose.z_m, c.position[0], c.position[2])
-        views.append(View(side, seen_along, kit.clock(), True, float(det.confidence), "", "",
-                          tuple(float(v) for v in signature(crop(obs.rgb, det.box)))))
+        views.append(View(side, seen_along, kit.clock(), True, float(det.confidence), "", path or "",
+                          tuple(float(v) for v in signature(crop(obs.rgb, det.box))), step=int(obs.step),
+                          camera=camera_of(obs), box=tuple(float(v) for v in det.box)))
     return views, passed
 
 

@@ -72,11 +72,11 @@ def recover_trace(kit: Kit, driver: Driver, trace: ObjectTrace, decision: Verify
     if confirmed_views:
         shots = _recover_sides(kit, driver, target, r, confirmed_views, decision.side, missing,
                                required - len(confirmed & set(angles)))
-        added, images, _ = keep_views(key, shots, recovered=True)
+        added, images, _ = keep_views(key, shots, recovered=True, t_s=kit.clock())
         ok = bool(added) and completes(confirmed | {v.angle for v in added}, angles, required)
     else:
         shots, ok = _recover_orbit(kit, driver, target, r, trace)
-        added, images, _ = keep_views(key, shots, recovered=True)
+        added, images, _ = keep_views(key, shots, recovered=True, t_s=kit.clock())
     # back to the nearest scan state, as after every capture; the walk is the recovery's path
     back = driver.go_to(*home(), within_m=0.3, phase="return")
     path = NavigationPath(tuple(driver.waypoints[first_wp:]), "reached" if added else "failed",

@@ -21,7 +21,7 @@ from ..sides import SIDE_OFFSET_DEG, angle_diff, heading_to, nearest_quarter, ne
 from .centre import Target, match_target
 from .face import square_axis, surface_points
 
-__all__ = ["Shot", "CaptureResult", "to_view", "label_by_heading", "fill_from_frames", "refit_axis", "FILL_DEG",
+__all__ = ["Shot", "CaptureResult", "to_view", "camera_of", "label_by_heading", "fill_from_frames", "refit_axis", "FILL_DEG",
            "REFIT_DEG", "SIDE_HEADING_DEG"]
 
 
@@ -62,12 +62,20 @@ class CaptureResult:
     centre_xz: tuple[float, float] | None = None  # the orbit's centre at its end (re-centred on the box rays)
 
 
-def to_view(shot: Shot, crop_path: str = "", frame_path: str = "", recovered: bool = False) -> View:
-    """The EKB record of a shot: side, camera heading, step, confirmation and appearance signature."""
+def camera_of(obs: Observation) -> tuple[float, float, float, float, float]:
+    """A frame's camera pose as a view records it: ``(x, y, z, yaw, pitch)``."""
+    p = obs.pose
+    return (float(p.x_m), float(p.y_m), float(p.z_m), float(p.yaw_deg), float(p.pitch_deg))
+
+
+def to_view(shot: Shot, crop_path: str = "", frame_path: str = "", recovered: bool = False, t_s: float = 0.0) -> View:
+    """The EKB record of a shot: side, camera pose, the target's box, step and time, confirmation
+    and appearance signature."""
     det = shot.det
     sig = tuple(float(v) for v in signature(crop(shot.obs.rgb, det.box))) if det is not None else ()
-    return View(shot.side, shot.yaw_deg, float(shot.step), det is not None, float(det.confidence) if det else 0.0,
-                crop_path if det is not None else "", frame_path, sig, recovered)
+    return View(shot.side, shot.yaw_deg, float(t_s), det is not None, float(det.confidence) if det else 0.0,
+                crop_path if det is not None else "", frame_path, sig, recovered, step=int(shot.step),
+                camera=camera_of(shot.obs), box=tuple(float(v) for v in det.box) if det is not None else None)
 
 
 #: how far a view's camera heading may turn from its side's (looking at the target from that side)

@@ -36,6 +36,10 @@ class Oracle(Protocol):
         """(H, W) int32 object instance id per pixel for a camera pose (0 = none)."""
         ...
 
+    def silhouette(self, object_id: str, pose: Pose) -> np.ndarray:
+        """(H, W) bool: the object's pixels for a camera pose with nothing else in the scene."""
+        ...
+
     def mesh(self, object_id: str) -> tuple[np.ndarray, np.ndarray]:
         """World-space ``(vertices (N, 3), triangles (M, 3))`` of one object."""
         ...

@@ -7,10 +7,13 @@ import numpy as np
 from ..app.types import Pose
 from ..world.app import World, WorldApp, load_world
 from ..world.layout import local_bounds, placements, world_parts
-from ..world.render import Renderer
+from ..world.raster import face_normals, rasterise
+from ..world.render import Renderer, camera_basis
 from .protocol import GroundTruthObject
 
 __all__ = ["WorldOracle", "oracle_for"]
+
+_MISS = np.uint32(0xFFFFFFFF)  # the rasteriser's "no triangle" id
 
 
 class WorldOracle:
@@ -20,6 +23,8 @@ class WorldOracle:
         self.world = world
         self.width, self.height, self.hfov_deg = width, height, hfov_deg
         self._renderer: Renderer | None = None
+        self._solo: dict[str, tuple[np.ndarray, np.ndarray]] = {}
+        self._ids: dict[str, int] | None = None
 
     @classmethod
     def from_scene(cls, ref: str, **kwargs) -> "WorldOracle":
@@ -48,6 +53,28 @@ class WorldOracle:
     def frame(self, pose: Pose):
         """RGB, depth and instance ids of one pose in a single cast (dataset generation)."""
         return self._render(pose)
+
+    def silhouette(self, object_id: str, pose: Pose) -> np.ndarray:
+        """(H, W) bool: the object's pixels with nothing else in the scene (its unoccluded silhouette)."""
+        g = self.world.geometry
+        if object_id not in self._solo:
+            iid = self._instances()[object_id]
+            tris = g.triangles[g.tri_instance == iid].astype(np.int64)
+            self._solo[object_id] = (tris, face_normals(g.vertices, tris))
+        tris, normals = self._solo[object_id]
+        t_hit = np.empty((self.height, self.width), np.float32)
+        prim = np.empty((self.height, self.width), np.uint32)
+        if len(tris):
+            rasterise(g.vertices, tris, normals, camera_basis(pose), np.float32([pose.x_m, pose.y_m, pose.z_m]),
+                      self.width, self.height, self.hfov_deg, t_hit, prim)
+        else:
+            prim.fill(_MISS)
+        return prim != _MISS
+
+    def _instances(self) -> dict[str, int]:
+        if self._ids is None:
+            self._ids = {pl.id: pl.instance_id for pl in placements(self.world.spec).values()}
+        return self._ids
 
     def mesh(self, object_id: str) -> tuple[np.ndarray, np.ndarray]:
         pl = placements(self.world.spec)[object_id]

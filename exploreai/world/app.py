@@ -20,7 +20,7 @@ from .compile import SceneGeometry, compile_scene
 from .layout import OccupancyGrid, validate_layout
 from .render import Renderer
 from .loader import builtin_scenes, builtin_versions, load_spec
-from .spec import SceneSpec
+from .spec import SceneSpec, scene_sha256
 
 __all__ = ["World", "WorldApp", "load_world", "list_world_apps"]
 
@@ -72,6 +72,7 @@ class WorldApp(AppBase):
         self.spawn_jitter_m = spawn_jitter_m
         self._world: World | None = None
         self._renderer: Renderer | None = None
+        self._build: str | None = None
         self._pose: Pose | None = None
         self._step = 0
 
@@ -85,7 +86,11 @@ class WorldApp(AppBase):
 
     @property
     def info(self) -> AppInfo:
-        return AppInfo(self.app_id, self.width, self.height, self.hfov_deg, self.depth)
+        spec = self._open().spec
+        if self._build is None:
+            self._build = scene_sha256(spec)
+        return AppInfo(self.app_id, self.width, self.height, self.hfov_deg, self.depth, name=spec.name,
+                       version=spec.version, build=self._build)
 
     def _open(self) -> World:
         if self._world is None:

@@ -6,9 +6,11 @@
 
 from __future__ import annotations
 
+import hashlib
+import json
 from dataclasses import dataclass
 
-__all__ = ["OnSupport", "ObjectSpec", "Door", "WallSpec", "AreaSpec", "SceneSpec", "COMPASS", "CHANGE_KINDS"]
+__all__ = ["OnSupport", "ObjectSpec", "Door", "WallSpec", "AreaSpec", "SceneSpec", "COMPASS", "CHANGE_KINDS", "scene_sha256"]
 
 #: the compass sides of a scene (a push_to_wall change moves an object towards one), as unit (x, z) vectors
 COMPASS = {"north": (0.0, 1.0), "south": (0.0, -1.0), "east": (1.0, 0.0), "west": (-1.0, 0.0)}
@@ -89,3 +91,12 @@ class SceneSpec:
             if obj.id == object_id:
                 return obj
         raise KeyError(object_id)
+
+
+def scene_sha256(spec: SceneSpec) -> str:
+    """A hash of a scene version's objects and bounds: what a manifest is a manifest of, and the
+    build checksum a world app reports (two spec files with the same content hash the same)."""
+    objs = [[o.id, o.category, o.variant, list(o.position), o.yaw_deg, o.elevation_m,
+             None if o.on is None else [o.on.object, o.on.level, list(o.on.offset)]] for o in spec.objects]
+    blob = json.dumps({"bounds": list(spec.bounds), "objects": objs}, sort_keys=True).encode()
+    return hashlib.sha256(blob).hexdigest()

@@ -58,15 +58,23 @@ def test_target_exploration_scores_the_query_subset(manifest):
 def test_score_cli_json_and_detail(tmp_path):
     folder = tmp_path / "run"
     RunWriter(folder).checkpoint(living_room_fixture())
-    out = subprocess.run([sys.executable, "-m", "exploreai", "score", str(folder), "--json"], capture_output=True,
-                         text=True)
+    out = subprocess.run([sys.executable, "-m", "exploreai", "score", str(folder), "--json", "--heading-only"],
+                         capture_output=True, text=True)
     assert out.returncode == 0, out.stderr
     payload = json.loads(out.stdout)
-    assert {"object", "view", "path", "log"} <= set(payload)
+    assert {"object", "view", "path", "log"} <= set(payload) and payload["scorer"] == "heading-only"
     assert payload["object"] == 0.6 and payload["view"] == round(16 / 26, 4)
-    out = subprocess.run([sys.executable, "-m", "exploreai", "score", str(folder), "--detail"], capture_output=True,
-                         text=True)
+    out = subprocess.run([sys.executable, "-m", "exploreai", "score", str(folder), "--detail", "--heading-only"],
+                         capture_output=True, text=True)
     assert out.returncode == 0 and "armchair_east" in out.stdout and "object 0.600" in out.stdout
+    # the fixture's views record no camera pose: the audit (the default for world runs) credits none
+    out = subprocess.run([sys.executable, "-m", "exploreai", "score", str(folder), "--json", "--audit"],
+                         capture_output=True, text=True)
+    assert out.returncode == 0, out.stderr
+    payload = json.loads(out.stdout)
+    assert payload["scorer"] == "audited" and payload["object"] == 0.0 and payload["view"] == 0.0
+    assert payload["views"] and {v["reason"] for v in payload["views"]} == {
+        "no camera pose or box recorded (a run from before views recorded them)"}
 
 
 def test_scoring_refuses_drafts_and_other_scenes(tmp_path):
