@@ -33,12 +33,16 @@ def test_registry_makes_world_apps_lazily():
         assert app.info.app_id == "world:living-room"
 
 
-@pytest.mark.parametrize("bad", ["nothing", "nosuch:bar", "world:"])
-def test_unknown_app_ids_are_clear(bad):
+@pytest.mark.parametrize("bad, message", [
+    ("nothing", "app id must look like 'namespace:name' (got 'nothing')"),
+    ("nosuch:bar", "no app namespace 'nosuch'; registered: world"),
+    ("world:", "app id must look like 'namespace:name' (got 'world:')"),
+])
+def test_unknown_app_ids_are_clear(bad, message):
     with pytest.raises(UnknownAppError) as err:
         make(bad)
     assert isinstance(err.value, ExploreAIError)
-    assert bad.split(":")[0] in str(err.value) or "namespace:name" in str(err.value)
+    assert str(err.value) == message
 
 
 def test_registered_lists_builtin_scenes_and_versions():

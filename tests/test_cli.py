@@ -64,8 +64,9 @@ def test_tour_encodes_a_video(tmp_path):
     cap = cv2.VideoCapture(str(video))
     n = int(cap.get(cv2.CAP_PROP_FRAME_COUNT))
     cap.release()
-    assert n >= 19  # reset + 12 sweep turns + 6 steps
-    assert list((tmp_path / "frames").glob("frame_*.png"))
+    assert n == 19  # reset + 12 sweep turns + 6 steps
+    # every 6th frame as a PNG
+    assert sorted(p.name for p in (tmp_path / "frames").iterdir()) == [f"frame_{k:04d}.png" for k in (0, 6, 12, 18)]
 
 
 def test_demo_explores_and_prints_its_completeness(tmp_path):
@@ -74,7 +75,9 @@ def test_demo_explores_and_prints_its_completeness(tmp_path):
               "--width", "192", "--height", "108")
     assert out.returncode == 0, out.stderr
     assert f"video: {tmp_path / 'demo' / 'run.mp4'}" in out.stdout
-    assert "completeness vs the frozen manifest (10 targets, complete): object " in out.stdout
+    # one cycle documents the bookcase (1 of 10 targets, 2 of the 26 views the manifest requires)
+    assert ("completeness vs the frozen manifest (10 targets, complete, audited): object 0.100  view 0.077  "
+            "path 1.000  log 1.000") in out.stdout
     assert (tmp_path / "demo" / "run.mp4").stat().st_size > 10_000
 
 
@@ -101,7 +104,8 @@ def test_demo_replaces_an_earlier_run_and_explore_refuses_to(tmp_path):
     (tmp_path / "d" / "stale.txt").write_text("from the first run")
     assert run("demo", "--out", str(tmp_path / "d"), *args).returncode == 0  # an earlier run folder: replaced
     assert not (tmp_path / "d" / "stale.txt").exists() and (tmp_path / "d" / "run.json").exists()
-    assert first  # (the new run wrote its own run.json)
+    second = json.loads((tmp_path / "d" / "run.json").read_text())["started_at"]
+    assert second > first  # the new run wrote its own run.json (ISO times: a later one sorts after)
     out = run("explore", "living-room", "--out", str(tmp_path / "d"), "--no-video", *args)
     assert out.returncode == 2 and "exists and is not empty" in out.stderr  # explore never replaces
 

@@ -193,7 +193,7 @@ def audit(ekb: EKB, manifest: Manifest, oracle, check: bool = True) -> Audit:
         wanted = set(ekb.run.get("targetCategory", []))
         targets = tuple(t for t in targets if t.category in wanted)
     ids = {o.id: o.instance_id for o in oracle.objects()}
-    obs = observations(ekb, inherit=False)
+    obs = observations(ekb, inherit_views=False)
     scoped = replace(manifest, targets=targets)
     matched = match(scoped, obs, fits=height_fits)
     views = view_records(ekb)

@@ -103,9 +103,10 @@ def _py(v):
     return None if v is None else v.toPython()
 
 
-def observations(ekb: EKB, inherit: bool = True) -> list[Observation]:
-    """Every trace as scoring sees it. With ``inherit``, a group member takes its group's views
-    and path as its own (the heading-only scorer); without, it keeps only its own (the audit)."""
+def observations(ekb: EKB, inherit_views: bool = True) -> list[Observation]:
+    """Every trace as scoring sees it. A group member takes its group's path and log as its own
+    (the group's walk documented it); with ``inherit_views`` also the group's views (the
+    heading-only scorer), without only its own (the audit)."""
     rows = {}
     for r in ekb.graph.query(_TRACES):
         rows[str(r.t)] = {k: _py(getattr(r, k)) for k in ("trace_id", "category", "x", "y", "z", "status", "outcome",
@@ -136,11 +137,13 @@ def observations(ekb: EKB, inherit: bool = True) -> list[Observation]:
         angles, path_ok, log_ok = evidence(row)
         headings = yaws(row)
         parent = rows.get(row["parent"]) if row["parent"] else None
-        if parent is not None and inherit:  # a member of a grouped trace: the group's capture documents it
+        if parent is not None:  # a member of a grouped trace: the group's capture documents it
             p_angles, p_path, p_log = evidence(parent)
-            angles, path_ok = angles | p_angles, path_ok or p_path
+            path_ok = path_ok or p_path
             log_ok = log_ok or (p_log and bool(row["detections"]))
-            headings = headings or yaws(parent)  # its own views' headings when it has them
+            if inherit_views:
+                angles = angles | p_angles
+                headings = headings or yaws(parent)  # its own views' headings when it has them
         out.append(Observation(row["trace_id"], row["category"], float(row["x"]), float(row["z"]), row["status"],
                                angles, path_ok, log_ok, headings, None if row["y"] is None else float(row["y"])))
     return out

@@ -59,17 +59,20 @@ class WorldApp(AppBase):
     """A first-person app over a built-in or spec-file scene.
 
     ``width``×``height`` up to 1280×720, horizontal FOV ``hfov_deg``; ``depth=True`` adds a
-    depth image to each observation; ``spawn_jitter_m`` with a ``seed`` varies the start.
+    depth image to each observation; ``spawn_jitter_m`` with a ``seed`` varies the start: the
+    spawn moves up to that far along x and z (to a free cell) and turns by up to
+    ``spawn_turn_deg`` either way.
     """
 
     def __init__(self, scene: str | Path | SceneSpec = "bar", *, width: int = 640, height: int = 360,
-                 hfov_deg: float = 90.0, depth: bool = False, spawn_jitter_m: float = 0.0) -> None:
+                 hfov_deg: float = 90.0, depth: bool = False, spawn_jitter_m: float = 0.0,
+                 spawn_turn_deg: float = 180.0) -> None:
         if not (16 <= width <= 1280 and 16 <= height <= 720):
             raise AppError(f"resolution must be within 16x16..1280x720 (got {width}x{height})")
         self.scene = scene
         self.width, self.height, self.hfov_deg = width, height, hfov_deg
         self.depth = depth
-        self.spawn_jitter_m = spawn_jitter_m
+        self.spawn_jitter_m, self.spawn_turn_deg = spawn_jitter_m, spawn_turn_deg
         self._world: World | None = None
         self._renderer: Renderer | None = None
         self._build: str | None = None
@@ -109,7 +112,7 @@ class WorldApp(AppBase):
                 if world.grid.is_free(cx, cz):
                     x, z = cx, cz
                     break
-            yaw = (yaw + rng.uniform(-180, 180)) % 360
+            yaw = (yaw + rng.uniform(-self.spawn_turn_deg, self.spawn_turn_deg)) % 360
         self._pose = Pose(x, world.spec.eye_height_m, z, yaw % 360, 0.0)
         self._step = 0
         return self._observe(False)

@@ -89,7 +89,12 @@ def test_networkx_view(ekb):
     from exploreai.ekb.nxview import neighbourhood
 
     around = neighbourhood(g, sofa, radius=1)
-    assert sofa in around and len(around) >= 8
+    # the trace, its run, and what it links to: the scan and detection that exposed it, its four
+    # views, its expected views, its navigation path and its selection
+    run = "urn:exploreai:run:fixture-living-room"
+    assert set(around) == {run, sofa, f"{run}/scan/s0", f"{run}/detection/d0", f"{sofa}/expected",
+                           f"{sofa}/path", f"{sofa}/selected"} | {f"{sofa}/view/{v}" for v in
+                                                                  ("0-front", "1-left", "2-back", "3-right")}
 
 
 def test_lost_views_counts_only_expected_angles():

@@ -115,7 +115,7 @@ def test_record_values_become_typed_literals():
     run = dict(kb.graph.predicate_objects(run_iri(kb.run.run_id)))
     assert run[EKB.grouped] == Literal(kb.run.grouped, datatype=XSD.boolean)
     assert run[EKB.maxScanCycles] == Literal(kb.run.max_scan_cycles, datatype=XSD.integer)
-    assert str(run[EKB.scene]) == kb.run.scene and run[EKB.scene].datatype in (None, XSD.string)
+    assert str(run[EKB.scene]) == kb.run.scene and run[EKB.scene].datatype == XSD.string
     assert run[EKB.startedAt].datatype == XSD.dateTime  # as the ontology declares (was a plain string)
     x = next(o for _, _, o in kb.graph.triples((None, EKB.x, None)))
     assert x.datatype == XSD.double and isinstance(x.toPython(), float)
@@ -134,8 +134,9 @@ def test_a_background_writer_lags_the_metrics_one_checkpoint_at_most(tmp_path):
     for k, label in enumerate(("chair", "table", "sofa")):
         kb.add_trace(ObjectTrace(f"t{k}", label, (float(k), 0.0, 1.0), "partial"))
         writer.checkpoint(kb)
-        if k:  # the checkpoint before this one is on disk in full (a read waits for a write in flight)
-            assert len(load(tmp_path / "r1").metrics("targets")) >= k
+        # the checkpoint before this one is on disk in full (a read waits for a write in flight);
+        # this one may be too, and nothing later exists yet
+        assert len(load(tmp_path / "r1").metrics("targets")) in (k, k + 1)
     writer.close()
     assert sorted(load(tmp_path / "r1").metrics("targets")["trace_id"]) == ["t0", "t1", "t2"]
 

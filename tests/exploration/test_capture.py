@@ -23,7 +23,7 @@ def test_four_views_of_a_free_standing_table():
     confirmed = {s.side for s in result.shots if s.confirmed}
     assert confirmed == {"front", "right", "back", "left"}
     assert all(len(to_view(s).signature) == 56 for s in result.shots)
-    assert {w.phase for w in result.waypoints} == {"orbit", "near"} or {w.phase for w in result.waypoints} == {"orbit"}
+    assert {w.phase for w in result.waypoints} == {"orbit"}  # in the open: no near-view walk to square up
     # in the open the walker circles sideways (a turn and a sidestep per 10° position), not by
     # turning away, walking and turning back; the four captures add a few centring inputs each
     positions = 35
@@ -61,8 +61,8 @@ def orbit_the_bookcase(**kw):
 
 def test_a_shelf_against_the_wall_gives_its_reachable_sides():
     result = orbit_the_bookcase()
-    assert result.reached["front"] and not result.reached["back"]  # the wall is behind it
-    assert sum(s.confirmed for s in result.shots) >= 2
+    assert result.reached == {"front": True, "right": True, "back": False, "left": True}  # the wall is behind it
+    assert {s.side for s in result.shots if s.confirmed} == {"front", "right", "left"}
     assert result.blocked_steps > 0
 
 
@@ -144,8 +144,7 @@ def test_the_corner_fit_ignores_points_lined_up_along_the_line_of_sight():
         obs = app.place(Pose(24.55, 1.6, 28.15, 140.0, -22.0))  # test set-up: where the run stood
         bench = next(d for d in detector.detect(obs) if d.label == "bench")
     assert square_axis(surface_points(obs, bench)) == 50.0  # the ray's bearing (mod 90), not the bench's
-    face = face_bearing(obs, bench, corner=True)
-    assert face is None or abs((face + 45.0) % 90.0 - 45.0) < 8.0, face
+    assert face_bearing(obs, bench, corner=True) is None  # no corner answer: the orbit takes the scene's axes
 
 def test_the_orbit_centre_moves_to_where_the_box_rays_cross():
     """The scans' estimate is off by 0.4 m; three views' box centres pull the circle onto the object."""
@@ -252,7 +251,7 @@ def test_the_capture_policy_decides_what_a_blocked_orbit_does():
     assert len(asked) == 1 and asked[0][3]  # the fixed orbit stopped at its first block
     got = lambda r: {s.side for s in r.shots if s.confirmed}
     # turning back (and capturing at an angle where blocked) gets a side the fixed orbit never reaches
-    assert got(blind) < got(reasoned) and len(got(reasoned)) >= 2
+    assert got(blind) == {"front", "right"} and got(reasoned) == {"front", "right", "left"}
 
 
 def test_an_angled_armchair_is_squared_up_again_from_the_whole_orbit():

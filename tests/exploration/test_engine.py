@@ -34,7 +34,8 @@ def test_a_short_run_writes_a_scorable_ekb(tmp_path):
     pitches = ekb.query("""PREFIX ekb: <urn:exploreai:ekb:>
         SELECT ?s ?p WHERE { ?scan ekb:hasFrame ?f . ?f ekb:pitch ?p . BIND(STR(?scan) AS ?s) }""")
     sweeps = pitches[pitches["s"].str.contains("/scan/s")]
-    assert len(sweeps) >= 3 * 12 and (sweeps["p"].astype(float) == 0.0).all()
+    # the first sweep and the rescan after each of the three traces, 12 level frames each
+    assert kinds.count("sweep") == 4 and len(sweeps) == 4 * 12 and (sweeps["p"].astype(float) == 0.0).all()
 
 
 def test_a_shelf_orbit_documents_its_bottles_from_their_sides(tmp_path):
@@ -43,27 +44,44 @@ def test_a_shelf_orbit_documents_its_bottles_from_their_sides(tmp_path):
 
     from exploreai.ekb.vocab import EKB
 
-    app = make("world:bar", width=320, height=180)
-    explorer = Explorer(app, OracleDetector(oracle_for(app)), RulesBrain(),
+    # with depth (as runs have it by default), so the north wall behind bar's shelf_1 is on the map
+    app = make("world:bar", width=320, height=180, depth=True)
+    oracle = oracle_for(app)
+    explorer = Explorer(app, OracleDetector(oracle), RulesBrain(),
                         ExploreConfig(run_id="shelf", query="check the shelf bottles", max_scan_cycles=1))
     kb = explorer.run()
     shelves = [t for t in kb.traces.values() if t.category == "shelf" and t.members]
-    assert shelves, "the first cycle documents a shelf set"
-    bottles = [m for m in shelves[0].members if m.category == "bottle"]
-    assert len(bottles) >= 4
-    sides = [{v.angle for v in m.views} for m in bottles]
-    assert sum("front" in s for s in sides) >= len(sides) // 2, sides
-    assert sum(len(s) >= 2 for s in sides) >= 2, sides  # the bottles at the shelf's ends, seen along the wall
+    assert len(shelves) == 1, "the first cycle documents one shelf set"
+    shelf = shelves[0]
+    assert math.dist((shelf.position[0], shelf.position[2]), (2.2, 9.69)) < 0.2  # shelf_1
+    # the wall is behind it: two of front, left and right suffice, and it has all three
+    assert (shelf.expected.angles, shelf.expected.required) == (("front", "left", "right"), 2)
+    assert shelf.status == "completed" and {v.angle for v in shelf.views} == {"front", "left", "right"}
+    bottles = [m for m in shelf.members if m.category == "bottle"]
+    # each of the shelf's six bottles is one member (its centre within 0.1 m), seen from the front;
+    # the shelf faces south, so its right lies west: an orbit frame from the south-west sees the
+    # bottles at the east end (x 2.7) more than 45 degrees off their front, from their right, and
+    # one from the south-east those at the west end (x 1.7) from their left; the middle ones get both
+    truth = {o.id: (o.position[0], o.position[1] + o.size_m[1] / 2, o.position[2])
+             for o in oracle.objects() if o.id.startswith("bottle_1_")}
+    seen = {oid: [m for m in bottles if math.dist(m.position, p) < 0.1] for oid, p in truth.items()}
+    assert {oid: len(ms) for oid, ms in seen.items()} == dict.fromkeys(truth, 1)
+    sides = {oid: {v.angle for v in ms[0].views} for oid, ms in seen.items()}
+    assert sides == {"bottle_1_1": {"front", "right"}, "bottle_1_2": {"front", "left", "right"},
+                     "bottle_1_3": {"front", "left"}, "bottle_1_4": {"front", "right"},
+                     "bottle_1_5": {"front", "left", "right"}, "bottle_1_6": {"front", "left"}}, sides
     scans = [str(s) for s in kb.graph.subjects(RDF.type, EKB.Scan)]
     assert any("/scan/g" in s for s in scans)  # the near-view scan holding them
-    # each member has its own capture policy (from the sides the shelf's orbit stood on); one
-    # short of it is partial, left for RecoverMissingTrace, not called complete
+    # each member has its own capture policy (from the sides the shelf's orbit stood on): the
+    # shelf's, here; one short of it is partial, left for RecoverMissingTrace, not called complete
     for m in bottles:
-        assert m.expected is not None and m.expected.required in (2, 4), m.expected
-        assert not m.expected.angles or set(m.expected.angles) <= {"front", "right", "back", "left"}
+        assert (m.expected.angles, m.expected.required) == (("front", "left", "right"), 2), (m.id, m.expected)
         enough = len({v.angle for v in m.views} & set(m.expected.angles)) >= m.expected.required
         assert m.status == ("completed" if enough else "partial"), (m.id, m.status, m.views, m.expected)
-    assert any(m.status == "partial" for m in bottles) or all(len(s) >= 2 for s in sides)
+    assert all(ms[0].status == "completed" for ms in seen.values())
+    # at most one member that is no bottle of the shelf: the tracker splits bottle_1_4 into a second
+    # estimate 0.3 m off (seen from one side, so partial); a tracker fault, not counted on here
+    assert len(bottles) - len(truth) <= 1, [(m.id, m.position) for m in bottles]
 
 
 def test_the_same_object_radius_grows_with_the_category_and_the_seen_width():

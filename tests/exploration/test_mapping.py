@@ -18,9 +18,9 @@ def test_planning_around_a_wall_learned_from_bumps():
     assert path is not None and math.dist(path[-1], (4.0, 0.0)) < 0.2
     # it goes round the end of the wall, never through it
     assert max(abs(z) for _, z in path) > 3.0
-    for (ax, az), (bx, bz) in zip([(0.0, 0.0)] + path, path):
-        if (ax - 2) * (bx - 2) < 0:  # crosses x = 2
-            assert abs(az + (bz - az) * (2 - ax) / (bx - ax)) > 3.0
+    crossings = [az + (bz - az) * (2 - ax) / (bx - ax) for (ax, az), (bx, bz) in zip([(0.0, 0.0)] + path, path)
+                 if (ax - 2) * (bx - 2) < 0]  # where it crosses x = 2
+    assert len(crossings) == 1 and abs(crossings[0]) > 3.0, crossings
 
 
 def test_no_path_when_enclosed():
@@ -48,8 +48,10 @@ def test_depth_marks_walls_and_floor():
         obs = app.act(Action.turn(180))  # the south wall is 0.8 m behind the spawn (3.5, 0.8)
         m = LocalMap(obs.pose.xz, size_m=20)
         m.integrate_depth(obs)
-    assert m.state(3.5, 0.05) == BLOCKED or m.state(3.5, 0.1) == BLOCKED
-    assert m.state(3.5, 0.5) == FREE
+    # the wall's inner face is at z 0.075: the 0.1 m cell holding it (z 0.0-0.1) is blocked, the
+    # floor from the next cell on is free
+    assert m.state(3.5, 0.05) == BLOCKED
+    assert m.state(3.5, 0.15) == FREE and m.state(3.5, 0.5) == FREE
 
 
 def test_depth_tells_a_wall_from_a_table_the_eye_looks_over():

@@ -39,7 +39,9 @@ def test_a_run_writes_folder_video_and_score(tmp_path):
     result = small(tmp_path / "run")
     assert result.video == tmp_path / "run" / "run.mp4" and result.video.stat().st_size > 10_000
     s = result.summary()
-    assert s["targets"] == 10 and s["traces"] == len(result.ekb.traces()) >= 2
+    # two cycles document the bookcase and the coffee table (2 of the manifest's 10 targets)
+    assert s["targets"] == 10 and s["traces"] == len(result.ekb.traces()) == 2
+    assert (s["completed"], s["object"]) == (2, 0.2)
     assert set(s) >= {"object", "view", "path", "log", "steps", "wall_s"}
     assert result.ekb.run["grouped"] is True
     with pytest.raises(ExploreAIError, match="not empty"):
@@ -50,9 +52,10 @@ def test_target_mode_scores_only_the_query_relevant_targets(tmp_path):
     result = small(tmp_path / "t", task="target:inspect the armchairs", max_scan_cycles=3, video=False)
     run = result.ekb.run
     assert run["taskMode"] == "target" and run["query"] == "inspect the armchairs"
-    assert run["targetCategory"] == ["chair"] or run["targetCategory"] == "chair"
+    assert run["targetCategory"] == ["chair"]
     assert result.score.targets == 2  # the two armchairs of the living-room manifest
-    assert set(result.ekb.traces()["category"]) <= {"chair"}
+    assert result.score.completed == 2 and result.score.object == 1.0  # both documented in three cycles
+    assert sorted(result.ekb.traces()["category"]) == ["chair", "chair"]  # and nothing outside the query
 
 
 def test_task_text():
@@ -82,7 +85,9 @@ def test_cli_explore_prints_a_json_summary(tmp_path):
                           "--no-video", "--json"], capture_output=True, text=True)
     assert out.returncode == 0, out.stderr
     summary = json.loads(out.stdout)
-    assert summary["targets"] == 5 and summary["traces"] >= 1 and 0.0 <= summary["object"] <= 1.0
+    # one cycle at 192x108 with oracle boxes documents one of parking's five vehicles (a truck)
+    assert summary["targets"] == 5 and summary["traces"] == 1 and summary["completed"] == 1
+    assert (summary["object"], summary["view"]) == (0.2, 0.2)
     assert exploreai.load(tmp_path / "p").run["scene"] == "parking"
 
 
@@ -103,7 +108,10 @@ def test_a_spent_step_budget_is_its_own_failure_and_the_run_still_loads(tmp_path
     kinds = set(result.ekb.query("PREFIX ekb: <urn:exploreai:ekb:> SELECT ?k WHERE { ?f ekb:kind ?k }")["k"])
     assert "budget_exhausted" in kinds
     recoveries = result.ekb.preset("recoveries")
-    assert (recoveries["reason"].str.contains("budget exhausted")).all() and len(recoveries) >= 1
+    budget = (marks["select"] + marks["trace"]) // 2
+    # the one trace begun (the first target, cut off mid-capture) is the one recovery row
+    assert recoveries["reason"].tolist() == [f"budget exhausted (step budget of {budget} inputs is spent)"]
+    assert recoveries["result"].tolist() == ["not_attempted"]
 
 
 def test_a_run_that_fails_midway_still_closes_its_folder(tmp_path):
@@ -135,10 +143,14 @@ def test_a_run_that_fails_midway_still_closes_its_folder(tmp_path):
                 max_scan_cycles=2, video=False)
     assert not [t for t in threading.enumerate() if t.name in ("exploreai-png", "exploreai-metrics")]
     ekb = exploreai.load(tmp_path / "run")
-    assert len(ekb.metrics("coverage")) >= 0 and (tmp_path / "run" / "scans").is_dir()
-    for path in ekb.query("PREFIX ekb: <urn:exploreai:ekb:> SELECT ?p WHERE { ?f ekb:path ?p }")["p"]:
-        if str(path).endswith(".png"):
-            assert (tmp_path / "run" / str(path)).exists(), path
+    # the first trace (the bookcase, 3 views) was checkpointed before the crash at input 151
+    assert ekb.metrics("coverage")[["traces", "completed", "views"]].values.tolist() == [[1, 1, 3]]
+    images = [str(p) for p in ekb.query("""PREFIX ekb: <urn:exploreai:ekb:> SELECT ?p WHERE {
+        { ?f ekb:imagePath ?p } UNION { ?v ekb:cropPath ?p } UNION { ?v ekb:framePath ?p } }""")["p"]]
+    # two sweeps' 12 frames each (the crash came during the second cycle) and 3 views (crop + frame)
+    assert len(images) == 24 + 2 * 3 and all(p.endswith(".png") for p in images)
+    missing = [p for p in images if not (tmp_path / "run" / p).exists()]
+    assert not missing, missing
 
 
 def test_bad_arguments_are_refused_before_an_earlier_run_folder_is_replaced(tmp_path):
@@ -167,3 +179,19 @@ def test_closing_keeps_the_first_error_and_notes_the_rest():
     assert closed == ["images", "metrics", "video"]  # every writer was closed
     assert any("video failed" in note for note in err.value.__notes__)
     assert close_all(lambda: 1, lambda: None) == [1, None]
+
+
+def test_the_shipped_detector_completes_parking_against_its_frozen_manifest(tmp_path):
+    """End to end with the shipped YOLO weights (not the oracle's boxes): a complete exploration of
+    parking at the defaults (640x360 with depth, 30 cycles, 6,000 inputs), seed 0, documents all
+    five vehicles of the frozen manifest from every side it asks for (docs/exploration.md, session
+    10: 1.000 / 1.000 in 2,190 steps). About 30 s on two cores."""
+    result = explore("parking", out=tmp_path / "yolo", detector="yolo", seed=0, width=640, height=360, depth=True,
+                     max_scan_cycles=30, step_budget=6000, video=False)
+    assert result.ekb.run["detector"] == "yolo:exploreai-yolo11n.pt" and result.ekb.run["seed"] == 0
+    s = result.score
+    assert (s.mode, s.targets, s.completed) == ("complete", 5, 5)
+    assert (s.object, s.view, s.path, s.log) == (1.0, 1.0, 1.0, 1.0)
+    assert {d.target: d.views_captured for d in s.detail} == {
+        "sedan": 4, "hatchback": 4, "box_truck": 4, "pickup": 4, "city_bus": 4}
+    assert result.steps < 6000  # ended by itself, not by the step budget

@@ -1,11 +1,14 @@
-"""The committed detector finds shelves, bottles, chairs and cars in fixed frames (IoU >= 0.5 with the oracle)."""
+"""The committed detector: its recall and precision on frames of layouts it never trained on, and
+the shelves, bottles, chairs and cars in fixed frames of the built-in scenes (IoU >= 0.5 with the oracle)."""
+
+import random
 
 import pytest
 
 from exploreai.app import Pose
 from exploreai.oracle import WorldOracle
 from exploreai.perception import YoloDetector, default_weights, iou
-from exploreai.training.dataset import frame_boxes
+from exploreai.training.dataset import frame_boxes, sample_poses
 from exploreai.world.app import load_world
 
 # (scene, pose, categories that must be found)
@@ -27,8 +30,76 @@ def test_weights_are_committed_with_a_model_card():
     assert "mAP50" in card and "seed" in card
 
 
+# Held-out frames. The shipped weights (data/detector/MODEL_CARD.md) were trained on `detector
+# dataset` frames, whose randomised layouts are seed-indexed (training/dataset.py): a dataset of
+# --seed S trains on layouts from S * 10,000 and validates (picks its best epoch) on layouts from
+# 1,000,000 + S * 10,000, some 230 and 60 layouts of 3,000 frames. The shipped weights saw the
+# datasets of seeds 0 and 1 (layouts 0.., 10,000.., 1,000,000.., 1,010,000..) and the six
+# built-in scenes; no place of the wider generator (added after them, and no dataset of theirs
+# drew places). So the frames below come from seeds no split draws: random_layout from 5,000,000
+# and random_place from 6,000,000, the ranges benchmarks/detector.py holds out. They are its own
+# draws (its first 320 frames of each), so the layouts' figures are the model card's (n=1668 / 324).
+HELD_OUT = {"layouts": 5_000_000, "places": 6_000_000}
+#: measured here (onnxruntime, conf 0.25, the surer label kept where two cover one box) on the
+#: 320 frames: boxes (>= 0.002 of the frame, 0.0004-0.002), recall of each, precision of all boxes
+#: the detector gives (matched one to one, surest first, same label and IoU >= 0.5)
+MEASURED = {"layouts": {"boxes": (1668, 324), "recall": (1367 / 1668, 122 / 324), "precision": 1485 / 1776},
+            "places": {"boxes": (1917, 280), "recall": (1428 / 1917, 84 / 280), "precision": 1499 / 1904}}
+
+
+def held_out_frames(kind: str, n: int = 320, per_layout: int = 8):
+    """benchmarks/detector.py's held-out frames: 8 sampled poses (rng seed 11) in each layout in turn."""
+    from exploreai.training.layouts import random_layout
+    from exploreai.training.places import KINDS, random_place
+
+    rng, seed, frames = random.Random(11), HELD_OUT[kind], []
+    while len(frames) < n:
+        world = load_world(random_place(seed, KINDS[seed % len(KINDS)]) if kind == "places" else random_layout(seed))
+        oracle = WorldOracle(world)
+        for pose in sample_poses(world, rng, min(per_layout, n - len(frames))):
+            res = oracle.frame(pose)
+            frames.append((res.rgb, frame_boxes(res.instance_ids, oracle)))
+        seed += 1
+    return frames
+
+
+@pytest.mark.parametrize("kind", sorted(HELD_OUT))
+def test_recall_and_precision_on_held_out_layouts(detector, kind):
+    frames = held_out_frames(kind)
+    found, gts, tp, given = [0, 0], [0, 0], 0, 0
+    for rgb, boxes in frames:
+        dets = detector.detect_frame(rgb)
+        h, w = rgb.shape[:2]
+        for g in boxes:
+            size = 0 if g.area_ratio(w, h) >= 0.002 else 1
+            gts[size] += 1
+            found[size] += any(d.label == g.category and iou(d.box, (g.x0, g.y0, g.x1, g.y1)) >= 0.5 for d in dets)
+        free = list(boxes)
+        for d in sorted(dets, key=lambda d: -d.confidence):
+            best = max((g for g in free if g.category == d.label), default=None,
+                       key=lambda g: iou(d.box, (g.x0, g.y0, g.x1, g.y1)))
+            if best is not None and iou(d.box, (best.x0, best.y0, best.x1, best.y1)) >= 0.5:
+                free.remove(best)
+                tp += 1
+        given += len(dets)
+    want = MEASURED[kind]
+    # the frames and their labels are rendered, so exactly the same everywhere
+    assert tuple(gts) == want["boxes"]
+    # the detections are those measured to within the float noise of another CPU or onnxruntime
+    # build (confidences within 0.02 even between backends, see below): a box that crosses conf
+    # 0.25 or IoU 0.5 moves large-box recall and precision by about 0.0006, small-box recall by
+    # about 0.003; 0.01 and 0.02 allow some 15 and 6 such flips, while the weights before the
+    # shipped ones (model card: 0.767 / 0.312 on the layouts) fail
+    recall = (found[0] / gts[0], found[1] / gts[1])
+    assert recall[0] == pytest.approx(want["recall"][0], abs=0.01), recall
+    assert recall[1] == pytest.approx(want["recall"][1], abs=0.02), recall
+    assert tp / given == pytest.approx(want["precision"], abs=0.01), (tp, given)
+
+
 @pytest.mark.parametrize("scene, pose, wanted", FRAMES, ids=[f"{s}-{'-'.join(sorted(w))}" for s, _, w in FRAMES])
 def test_detector_finds_the_objects_in_view(detector, scene, pose, wanted):
+    """The scenes exploration runs in (their frames were in the training split, so this is no
+    measure of generalisation: the held-out test above is)."""
     oracle = WorldOracle(load_world(scene))
     res = oracle.frame(pose)
     truth = [b for b in frame_boxes(res.instance_ids, oracle) if b.area_ratio(640, 360) >= 0.002]

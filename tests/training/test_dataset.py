@@ -46,7 +46,10 @@ def test_build_dataset_writes_yolo_files(tmp_path):
         len(f.read_text().splitlines()) for f in (root / "labels" / "val").glob("*.txt"))
     # split by layout: validation frames come from layouts never used for training
     assert info.layouts["val"] and not set(info.layouts["val"]) & set(info.layouts["train"])
-    assert "bar" in info.layouts["train"] or "cabin" in info.layouts["train"]
+    # half of the 12 training frames: one from each built-in scene; the rest from layouts from
+    # seed 3 * 10,000, the validation frames from layouts from 1,000,000 + 3 * 10,000
+    assert info.layouts == {"train": ["bar", "cabin", "city", "living-room", "parking", "random-30000",
+                                      "random-30001", "road"], "val": ["random-1030000"]}
 
 
 

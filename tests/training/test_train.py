@@ -23,7 +23,9 @@ def test_tiny_training_run_produces_loadable_weights(tmp_path, monkeypatch):
     assert detector.backend == "onnx" and list((tmp_path / "cache" / "detector").glob("best-*.onnx"))
     with make("world:living-room", width=160, height=90) as app:
         dets = detector.detect(app.reset())
-    assert all(d.label in detector.classes for d in dets)
+    # at conf 0.0 even a one-epoch model gives boxes (2 here), each of a class, inside the 160x90 frame
+    assert dets and all(d.label in detector.classes for d in dets)
+    assert all(0 <= d.box[0] < d.box[2] <= 160 and 0 <= d.box[1] < d.box[3] <= 90 for d in dets)
     # a user's weights come with a label mapping: rename or drop classes
     mapped = YoloDetector(result.weights, imgsz=64, label_map={"chair": "seat", "bus": None})
     assert "seat" in mapped.classes and "chair" not in mapped.classes and "bus" not in mapped.classes
