@@ -1,14 +1,16 @@
 """Generalisation: complete (and target) exploration of randomised places nobody tuned on.
 
     python benchmarks/generalise.py [--layouts 24] [--seed 70000] [--kinds room cafe ...] [--jobs 2]
-                                    [--targets] [--detector yolo|oracle] [--cycles 30] [--budget 6000]
-                                    [--out runs/generalise] [--json]
+                                    [--runs 0 1 2 --jitter] [--targets] [--detector yolo|oracle]
+                                    [--cycles 30] [--budget 6000] [--out runs/generalise] [--json]
 
 Draws ``--layouts`` places from the wider generator (``exploreai.training.places``: rooms, cafés,
 offices, garages, outdoor lots, plazas and streets, round-robin), place ``i`` from seed
 ``--seed + i``; drafts each one's manifest from ground truth with the manifest tool and freezes it;
-explores it with the shipped detector and the rules brain (640×360, depth, seed 0), and scores the
-run against the frozen manifest. ``--targets`` also runs one target query per place, for a category
+explores it with the shipped detector and the rules brain (640×360, depth), once per ``--runs``
+seed (with ``--jitter`` each seed's spawn moves up to 0.5 m and turns up to 30°), and scores each run
+against the frozen manifest with the audited scorer (``exploreai.evaluation.audit``; the
+heading-only figures are reported beside it). ``--targets`` also runs one target query per place, for a category
 present in it, and reports the share of the query's targets completed. Reports mean, worst and
 per-kind completeness, per-category misses, steps and wall time.
 
@@ -44,36 +46,45 @@ def _query_category(manifest, seed: int) -> str | None:
 
 
 def run_place(job: dict) -> dict:
-    """One place: draft and freeze its manifest, explore it (complete, then the target query), score."""
+    """One place and run seed: draft and freeze its manifest, explore it (complete, then the target
+    query), score (audited, and heading-only beside it)."""
     import exploreai  # noqa: F401  (the offline environment first)
-    from exploreai.evaluation import score
+    from exploreai.evaluation.audit import audit
     from exploreai.evaluation.manifest import draft_manifest, freeze, save_manifest
+    from exploreai.oracle import WorldOracle
     from exploreai.runner import explore
     from exploreai.training.places import random_place
-    from exploreai.world.app import WorldApp
+    from exploreai.world.app import WorldApp, load_world
 
     spec = random_place(job["seed"], job["kind"])
     manifest = freeze(draft_manifest(spec), notes="drafted by benchmarks/generalise.py, not reviewed")
     save_manifest(manifest, Path(job["out"]) / f"{spec.name}.manifest.yaml")  # to look at afterwards
-    row = {"seed": job["seed"], "kind": job["kind"], "targets": len(manifest.targets)}
+    oracle = WorldOracle(load_world(spec), 640, 360)
+    run_seed = job.get("run", 0)
+    suffix = f"-s{run_seed}{'j' if job.get('jitter') else ''}" if job.get("jitter") or run_seed else ""
+    jitter = dict(spawn_jitter_m=0.5, spawn_turn_deg=30.0) if job.get("jitter") else {}
+    row = {"seed": job["seed"], "run": run_seed, "kind": job["kind"], "targets": len(manifest.targets)}
     modes = [("complete", "complete")]
     category = _query_category(manifest, job["seed"])
     if job["targets"] and category is not None:
         modes.append(("target", f"target:inspect the {QUERY_WORDS[category]}"))
     for mode, task in modes:
         t0 = time.perf_counter()
-        app = WorldApp(spec, width=640, height=360, depth=True)
+        app = WorldApp(spec, width=640, height=360, depth=True, **jitter)
         try:
-            result = explore(app, out=Path(job["out"]) / f"{spec.name}-{mode}", task=task, detector=job["detector"],
-                             video=False, replace=True, max_scan_cycles=job["cycles"] or None,
-                             step_budget=job["budget"])
+            result = explore(app, out=Path(job["out"]) / f"{spec.name}-{mode}{suffix}", task=task,
+                             detector=job["detector"], video=False, replace=True, seed=run_seed,
+                             max_scan_cycles=job["cycles"] or None, step_budget=job["budget"])
         finally:
             app.close()
-        s = score(result.ekb, manifest)
+        audited = audit(result.ekb, manifest, oracle)
+        s = audited.score
         summary = s.summary()
         missed = Counter(d.category for d in s.detail if not d.completed)
         if mode == "complete":
+            heading = audited.heading_only.summary()
             row.update({k: summary[k] for k in ("object", "view", "path", "log")},
+                       heading_object=heading["object"], heading_view=heading["view"],
                        steps=result.steps, traces=summary["traces"], wall_s=round(time.perf_counter() - t0, 1),
                        missed=dict(missed))
         else:
@@ -90,6 +101,8 @@ def main() -> None:
     ap.add_argument("--seed", type=int, default=70000, help="place i is drawn from seed SEED + i")
     ap.add_argument("--kinds", nargs="+", default=list(KINDS), choices=list(KINDS))
     ap.add_argument("--jobs", type=int, default=1, help="places explored at once (processes)")
+    ap.add_argument("--runs", nargs="+", type=int, default=[0], help="run seeds: each place is explored once per seed")
+    ap.add_argument("--jitter", action="store_true", help="jitter each run seed's spawn (0.5 m, 30 degrees)")
     ap.add_argument("--targets", action="store_true", help="also one target query per place")
     ap.add_argument("--detector", default="yolo", choices=("yolo", "oracle"))
     ap.add_argument("--cycles", type=int, default=30, help="a cap on scan cycles (0: none)")
@@ -99,8 +112,9 @@ def main() -> None:
     args = ap.parse_args()
 
     jobs = [{"seed": args.seed + i, "kind": args.kinds[i % len(args.kinds)], "targets": args.targets,
-             "detector": args.detector, "out": str(args.out), "cycles": args.cycles, "budget": args.budget}
-            for i in range(args.layouts)]
+             "detector": args.detector, "out": str(args.out), "cycles": args.cycles, "budget": args.budget,
+             "run": run, "jitter": args.jitter}
+            for i in range(args.layouts) for run in args.runs]
     t0 = time.perf_counter()
     rows = []
     with ProcessPoolExecutor(max_workers=max(1, args.jobs)) as pool:
@@ -114,8 +128,11 @@ def main() -> None:
 
 def summarise(rows: list[dict], args, wall_s: float) -> dict:
     def stats(sel: list[dict]) -> dict:
-        return {"places": len(sel), "object": round(statistics.mean(r["object"] for r in sel), 4),
+        return {"places": len({r["seed"] for r in sel}), "runs": len(sel),
+                "object": round(statistics.mean(r["object"] for r in sel), 4),
                 "view": round(statistics.mean(r["view"] for r in sel), 4),
+                "heading_object": round(statistics.mean(r["heading_object"] for r in sel), 4),
+                "heading_view": round(statistics.mean(r["heading_view"] for r in sel), 4),
                 "worst_object": round(min(r["object"] for r in sel), 4),
                 "worst_view": round(min(r["view"] for r in sel), 4),
                 "steps": round(statistics.mean(r["steps"] for r in sel)),
@@ -124,7 +141,12 @@ def summarise(rows: list[dict], args, wall_s: float) -> dict:
     missed = Counter()
     for r in rows:
         missed.update(r["missed"])
-    report = {"seeds": [r["seed"] for r in rows], "detector": args.detector, "all": stats(rows),
+    by_run = [[r for r in rows if r["run"] == run] for run in args.runs]
+    spread = {k: [round(min(statistics.mean(r[k] for r in rs) for rs in by_run), 4),
+                  round(max(statistics.mean(r[k] for r in rs) for rs in by_run), 4)] for k in ("object", "view")}
+    report = {"seeds": sorted({r["seed"] for r in rows}), "runs_per_place": args.runs, "jitter": args.jitter,
+              "scorer": "audited", "machine": _machine(), "detector": args.detector, "all": stats(rows),
+              "min_max_over_runs": spread,
               "kinds": {k: stats([r for r in rows if r["kind"] == k]) for k in dict.fromkeys(r["kind"] for r in rows)},
               "missed_by_category": dict(missed.most_common()), "wall_s": round(wall_s, 1), "runs": rows}
     queried = [r for r in rows if "query_targets" in r]
@@ -136,12 +158,29 @@ def summarise(rows: list[dict], args, wall_s: float) -> dict:
     return report
 
 
+def _machine() -> str:
+    import os
+    import platform
+
+    cpu = platform.machine()
+    try:
+        cpu = next(line.split(":", 1)[1].strip() for line in Path("/proc/cpuinfo").read_text().splitlines()
+                   if line.startswith("model name"))
+    except (OSError, StopIteration):
+        pass
+    return f"{cpu}, {os.cpu_count()} CPUs, Python {platform.python_version()}"
+
+
 def format_report(report: dict) -> str:
     a = report["all"]
-    lines = [f"{a['places']} places, seeds {report['seeds'][0]}..{report['seeds'][-1]} ({report['detector']} "
-             f"detector), {report['wall_s']:.0f} s",
-             f"mean object {a['object']:.3f}  view {a['view']:.3f}   worst object {a['worst_object']:.3f}  "
-             f"view {a['worst_view']:.3f}   steps {a['steps']}"]
+    mm = report["min_max_over_runs"]
+    lines = [f"{a['places']} places x {len(report['runs_per_place'])} runs{' (jittered)' if report['jitter'] else ''}, "
+             f"seeds {report['seeds'][0]}..{report['seeds'][-1]} ({report['detector']} detector, audited scorer), "
+             f"{report['wall_s']:.0f} s on {report['machine']}",
+             f"mean object {a['object']:.3f} [{mm['object'][0]:.3f}-{mm['object'][1]:.3f}]  view {a['view']:.3f} "
+             f"[{mm['view'][0]:.3f}-{mm['view'][1]:.3f}]   worst run object {a['worst_object']:.3f}  "
+             f"view {a['worst_view']:.3f}   steps {a['steps']}   (heading-only {a['heading_object']:.3f} / "
+             f"{a['heading_view']:.3f})"]
     for kind, k in report["kinds"].items():
         lines.append(f"  {kind:<7} {k['places']:>2} places  object {k['object']:.3f}  view {k['view']:.3f}  "
                      f"worst {k['worst_object']:.3f} / {k['worst_view']:.3f}  steps {k['steps']}")

@@ -64,14 +64,31 @@ def distinct(cands: list[Candidate]) -> list[Candidate]:
     return sorted(kept, key=lambda c: c.id)
 
 
+def _image_row(obs, point) -> float | None:
+    """The image row a 3-D point projects to in ``obs``'s camera (None behind it)."""
+    p = obs.pose
+    yaw, pitch = math.radians(p.yaw_deg), math.radians(p.pitch_deg)
+    dx, dy, dz = point[0] - p.x_m, point[1] - p.y_m, point[2] - p.z_m
+    fwd = dx * math.sin(yaw) * math.cos(pitch) + dy * math.sin(pitch) + dz * math.cos(yaw) * math.cos(pitch)
+    up = -dx * math.sin(yaw) * math.sin(pitch) + dy * math.cos(pitch) - dz * math.cos(yaw) * math.sin(pitch)
+    if fwd <= 1e-3:
+        return None
+    w, h = obs.rgb.shape[1], obs.rgb.shape[0]
+    focal = (w / 2) / math.tan(math.radians(obs.hfov_deg) / 2)
+    return h / 2 - up / fwd * focal
+
+
 def _projected(c: Candidate, obs, found):
-    """The detection of ``c``'s label whose box contains ``c``'s projected position, if any."""
+    """The detection of ``c``'s label whose box contains ``c``'s projected position, if any: across
+    the image, and, where the candidate's height was measured along its boxes' rays (depth or
+    size), up and down too (bottles stacked on a shelf's levels share a column)."""
     w = obs.rgb.shape[1]
     offset = angle_diff(obs.pose.yaw_deg, heading_to(obs.pose.x_m, obs.pose.z_m, *c.position[::2]))
     half = obs.hfov_deg / 2
     if abs(offset) >= half:
         return None
     u = w / 2 + math.tan(math.radians(offset)) / math.tan(math.radians(half)) * w / 2
+    v = _image_row(obs, c.position) if c.method in ("depth", "size") else None
     # with depth, the box must show something at the member's range, not a neighbour in front of
     # it (bottles along a shelf overlap when seen along the wall)
     yaw = math.radians(obs.pose.yaw_deg)
@@ -80,8 +97,10 @@ def _projected(c: Candidate, obs, found):
     for d in found:
         if d.label != c.label:
             continue
-        x0, _, x1, _ = d.box
+        x0, y0, x1, y1 = d.box
         slack = 0.15 * (x1 - x0) + 4
+        if v is not None and not (y0 - 0.15 * (y1 - y0) - 4 <= v <= y1 + 0.15 * (y1 - y0) + 4):
+            continue
         if obs.depth_m is not None:
             r = box_depth(obs, d.box)
             if r is not None and abs(r * math.cos(math.radians(obs.pose.pitch_deg)) - ahead) > max(0.25, c.width_m / 2):
