@@ -16,7 +16,7 @@ from ..app import Action, Observation
 from ..perception import Detection, Detector
 from .motion import Driver
 
-__all__ = ["Target", "match_target", "centre_on", "aim_pitch"]
+__all__ = ["Target", "match_target", "centre_on", "aim_pitch", "AT_RANGE_M"]
 
 
 @dataclass(frozen=True)
@@ -44,30 +44,41 @@ def match_target(dets: list[Detection], label: str, obs: Observation, target: Ta
     same = [d for d in dets if d.label == label]
     if target is not None and obs.depth_m is not None:
         slack = target.width_m / 2 + 0.75
-        same = [d for d in same if _near_target(obs, d, target, slack)]
+        gaps = {id(d): _range_gap(obs, d, target) for d in same}
+        same = [d for d in same if gaps[id(d)] is None or gaps[id(d)] <= slack]
+        # of those, the ones whose nearest surface lies where the target's does (half its width
+        # in front of its centre): a table further off in line with the target, seen past its
+        # near edge nearer the image centre, is another table
+        at_range = [d for d in same if gaps[id(d)] is None or abs(gaps[id(d)] + target.width_m / 2) <= AT_RANGE_M
+                    + target.width_m / 2]
+        same = at_range or same
     if not same:
         return None
     return min(same, key=lambda d: math.hypot(d.centre[0] - w / 2, d.centre[1] - h / 2))
 
 
-def _near_target(obs: Observation, det: Detection, target: Target, slack_m: float) -> bool:
-    """False when everything the box shows lies well beyond the target (what it shows is
-    something behind: a cabinet in the next room). The nearest depth in the box is used, so a
-    thin sign's pole counts, and something in front of the target (it may hide part of it) is
-    no reason to doubt the detection."""
-    if obs.depth_m is None:
-        return True
+#: how far a box's nearest surface may lie from where the target's would (half its width in front
+#: of its centre, plus that half width again either way) and still count as at the target's range
+AT_RANGE_M = 0.5
+
+
+def _range_gap(obs: Observation, det: Detection, target: Target) -> float | None:
+    """How far beyond the target's planar depth the nearest depth in the box lies (negative: in
+    front of it); None where nothing in the box was measured. The nearest depth is used, so a
+    thin sign's pole counts, and something in front of the target (it may hide part of it) is no
+    reason to doubt the detection; a box whose nearest depth lies well beyond the target shows
+    something behind it (a cabinet in the next room)."""
     x0, y0, x1, y1 = (int(round(v)) for v in det.box)
     h, w = obs.depth_m.shape
     patch = obs.depth_m[max(y0, 0):max(min(y1, h), y0 + 1), max(x0, 0):max(min(x1, w), x0 + 1)]
     finite = patch[np.isfinite(patch)]
     if not finite.size:
-        return True  # nothing measured: no reason to doubt it
+        return None  # nothing measured: no reason to doubt it
     nearest = float(np.percentile(finite, 5))
     yaw, pitch = math.radians(obs.pose.yaw_deg), math.radians(obs.pose.pitch_deg)
     ahead = ((target.x_m - obs.pose.x_m) * math.sin(yaw) + (target.z_m - obs.pose.z_m) * math.cos(yaw)) * math.cos(pitch) \
         + (target.height_m - obs.pose.y_m) * math.sin(pitch)  # the target's planar depth
-    return nearest <= ahead + slack_m
+    return nearest - ahead
 
 
 def centre_on(driver: Driver, detector: Detector, target: Target, phase: str = "near", tolerance_px: float = 0.06,

@@ -110,6 +110,31 @@ def test_a_same_label_object_elsewhere_confirms_nothing():
     assert _match([det], "cabinet", no_depth, Target("cabinet", 0.0, 2.0, 0.6)) == det
 
 
+def test_match_target_prefers_the_box_at_the_targets_range_over_one_further_off_nearer_the_centre():
+    """Bar's tables: orbiting one, the camera sees it low in the frame (its near edge 1.2 m off)
+    and the next table 3 m off near the image centre. Both pass the "not beyond" check; the one
+    at the target's range is the target."""
+    import numpy as np
+
+    from exploreai.app.types import Observation, Pose
+    from exploreai.exploration.centre import match_target as _match
+    from exploreai.perception import Detection
+
+    depth = np.full((360, 640), 9.0, np.float32)
+    depth[216:360, 195:456] = 1.2  # the target's near edge, at the frame's bottom
+    depth[146:213, 275:358] = 2.95  # the next table, further off, near the centre
+    obs = Observation(rgb=np.zeros((360, 640, 3), np.uint8), pose=Pose(0, 1.6, 0, 0, -15.0), hfov_deg=90.0,
+                      depth_m=depth)
+    near, far = Detection("table", 0.9, (195.0, 216.0, 456.0, 360.0)), Detection("table", 0.7, (275.0, 146.0, 358.0, 213.0))
+    target = Target("table", 0.0, 1.75, 1.0, 0.38)
+    assert _match([near, far], "table", obs, target) == near
+    assert _match([far], "table", obs, target) == far  # alone, it is still not beyond the target: kept as before
+    # two boxes both at the target's range (bottles side by side): the one nearer the centre
+    depth[:] = 1.7
+    left, centre = Detection("table", 0.9, (100.0, 150.0, 200.0, 250.0)), Detection("table", 0.9, (280.0, 150.0, 360.0, 250.0))
+    assert _match([left, centre], "table", obs, target) == centre
+
+
 def test_square_axis_finds_an_l_of_two_faces_and_nothing_on_a_round_object():
     """A car seen at its corner shows two faces at right angles; a round bin shows no direction."""
     import numpy as np
