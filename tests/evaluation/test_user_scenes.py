@@ -84,3 +84,30 @@ def test_a_manifest_of_other_content_under_the_same_name_is_refused(user_run, tm
     assert (other.scene, other.version) == ("my-room", "moved")
     with pytest.raises(ManifestError, match="scene_sha256: .* other content"):
         score(result.ekb, other)
+
+
+def test_score_audit_and_a_contact_sheet_of_a_targets_views(user_run, tmp_path):
+    import cv2
+
+    from exploreai.evaluation.sheet import ROW_H
+
+    folder, result, _, _ = user_run
+    credited = [c for c in result.audit.checks if c.credited]
+    assert credited, "the 300-step run documents at least one target"
+    target = credited[0].target
+    n = sum(1 for c in credited if c.target == target)
+    manifest = str(folder / "m-moved.yaml")
+    out = subprocess.run([sys.executable, "-m", "exploreai", "score", str(result.folder), "--manifest", manifest,
+                          "--audit"], capture_output=True, text=True)
+    assert out.returncode == 0, out.stderr
+    assert f"{target} (" in out.stdout and "credited" in out.stdout
+    sheet = tmp_path / "sheet.png"
+    out = subprocess.run([sys.executable, "-m", "exploreai", "views", str(result.folder), "--target", target,
+                          "--manifest", manifest, "--out", str(sheet)], capture_output=True, text=True)
+    assert out.returncode == 0, out.stderr
+    assert out.stdout.strip() == f"{n} views of {target} -> {sheet}"
+    img = cv2.imread(str(sheet))
+    assert img.shape[0] == 40 + n * (ROW_H + 4)
+    bad = subprocess.run([sys.executable, "-m", "exploreai", "views", str(result.folder), "--target", "nope",
+                          "--manifest", manifest, "--out", str(sheet)], capture_output=True, text=True)
+    assert bad.returncode != 0 and "'nope' is not a target of" in bad.stderr
