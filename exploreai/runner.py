@@ -14,7 +14,8 @@ from typing import Callable
 
 from .errors import ExploreAIError
 
-__all__ = ["RunResult", "TourResult", "explore", "prepare", "parse_task", "run_tour", "DETECTORS"]
+__all__ = ["RunResult", "TourResult", "explore", "prepare", "parse_task", "run_tour", "score_run", "audit_run",
+           "DETECTORS"]
 
 _log = logging.getLogger(__name__)
 
@@ -191,18 +192,30 @@ def explore(app="living-room", *, out: str | Path, task: str = "complete", brain
     from .ekb import load
 
     ekb = load(out)
-    scored, audited = score_run(ekb, manifest)
+    scored, audited = _score_and_audit(ekb, manifest, None)
     result = RunResult(Path(out), ekb, scored, video_path, steps, time.perf_counter() - t0, audited)
     _log.info("run %s: %s", out, result.summary())
     return result
 
 def score_run(ekb, manifest: str | Path | None = None, scene: str | Path | None = None):
-    """``(score, audit)`` of a run against ``manifest`` or the frozen manifest of the run's scene
-    (``(None, None)`` when there is none, or when the built-in manifest of that name describes
-    other content than the run's build: a spec file of the user's own named like a built-in).
-    Runs of the embedded world are audited (:mod:`exploreai.evaluation.audit`): ``score`` is then
-    the audited score and ``audit`` carries the heading-only one and every view's check; other
-    apps have no ground truth to audit against, and get the heading-only score."""
+    """The score of a run against ``manifest`` or the frozen manifest of the run's scene (None when
+    there is none): audited for runs of the embedded world (see :func:`audit_run`), heading-only
+    for other apps, which have no ground truth to audit against."""
+    scored, _ = _score_and_audit(ekb, manifest, scene)
+    return scored
+
+
+def audit_run(ekb, manifest: str | Path | None = None, scene: str | Path | None = None):
+    """The :class:`~exploreai.evaluation.audit.Audit` of a world run (audited and heading-only
+    scores, every view's check), or None when there is no manifest or no ground truth."""
+    _, audited = _score_and_audit(ekb, manifest, scene)
+    return audited
+
+
+def _score_and_audit(ekb, manifest, scene):
+    """``(score, audit)``: against ``manifest`` or the built-in frozen manifest of the run's scene
+    (``(None, None)`` when there is none, or when that manifest describes other content than the
+    run's build: a spec file of the user's own named like a built-in scene)."""
     from .evaluation import load_manifest, manifest_path, score
     from .evaluation.audit import audit, oracle_for_run
 
