@@ -474,6 +474,11 @@ def _app_id(scene: str) -> str:
     return app_id(scene)
 
 
+from .cli_diff import register as _register_diff  # noqa: E402 (diff, approve)
+
+_register_diff(app)
+
+
 def main() -> None:
     try:
         app()

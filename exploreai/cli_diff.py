@@ -1,0 +1,92 @@
+"""``exploreai diff`` and ``exploreai approve``: regression testing across versions from a terminal or CI.
+
+``diff`` exits 0 when nothing regressed, 1 when something did and 2 on bad input (two runs of
+different scenes, a folder that is no run, a corrupt EKB), with a one-line error.
+"""
+
+from __future__ import annotations
+
+import json
+import shutil
+from datetime import datetime, timezone
+from pathlib import Path
+from typing import Optional
+
+import typer
+
+__all__ = ["register"]
+
+
+def diff(base_run: Path = typer.Argument(..., help="the baseline run folder (e.g. one `approve` promoted)"),
+         cand_run: Path = typer.Argument(..., help="the candidate run folder (the new version's run)"),
+         base_rerun: list[Path] = typer.Option([], "--base-rerun", help="another run of the baseline version "
+                                                                         "(repeatable): a regression must hold against each"),
+         cand_rerun: list[Path] = typer.Option([], "--cand-rerun", help="another run of the candidate version "
+                                                                         "(repeatable): a regression must hold in each"),
+         as_json: bool = typer.Option(False, "--json", help="print the report as JSON"),
+         html: Optional[Path] = typer.Option(None, "--html", help="also write an HTML report into this folder"),
+         notes: bool = typer.Option(False, "--notes", help="also list what is not a regression (views missed by "
+                                                           "chance, duplicate traces)"),
+         move_m: float = typer.Option(0.75, help="a position shift beyond this (metres) is a move"),
+         signature: float = typer.Option(0.60, help="the appearance distance beyond which an asset differs")) -> None:
+    """Diff two runs of one scene (DiffEKBs): missing and added objects, wrong objects, moves,
+    unreachable objects and lost views. Exit 0: nothing regressed; 1: something did; 2: bad input."""
+    from .diff import Tolerance
+    from .diff import diff as run_diff
+
+    report = run_diff(base_run, cand_run, Tolerance(move_m=move_m, signature=signature), base_reruns=base_rerun,
+                      cand_reruns=cand_rerun)
+    if html is not None:
+        from .diff.html import write_html
+
+        index = write_html(report, html)
+        typer.echo(f"report: {index}", err=True)
+    if as_json:
+        typer.echo(report.to_json().rstrip())
+    else:
+        _print(report, notes)
+    raise typer.Exit(report.exit_code)
+
+
+def _print(report, notes: bool) -> None:
+    from rich.console import Console
+    from rich.table import Table
+
+    b, c = report.base, report.cand
+    typer.echo(f"baseline {b.run_id} ({b.scene}@{b.version}) vs candidate {c.run_id} ({c.scene}@{c.version})")
+    rows = report.findings if notes else report.regressions
+    if rows:
+        table = Table("category", "object", "baseline", "candidate", "evidence")
+        for f in rows:
+            table.add_row(f.category + ("" if f.flagged else " (note)"), f.object_category, f.baseline or "-",
+                          f.candidate or "-", f.evidence)
+        Console(width=200).print(table)
+    counts = report.counts()
+    typer.echo("no regression" if not counts else
+               f"{len(report.regressions)} regressions: " + ", ".join(f"{k} {v}" for k, v in sorted(counts.items())))
+
+
+def approve(cand_run: Path = typer.Argument(..., help="the candidate run folder to promote"),
+            baseline: Path = typer.Option(..., help="the baseline folder (replaced only if it is a run folder)")) -> None:
+    """Promote a candidate run to the baseline, as visual-regression tools do: later diffs
+    compare against it. An earlier baseline there is replaced; any other non-empty folder is refused."""
+    from .ekb import load
+    from .errors import RunFolderError
+    from .runfolder import claim_folder
+
+    ekb = load(cand_run)  # refuses a folder that is no run
+    if baseline.resolve() == cand_run.resolve():
+        raise RunFolderError(str(baseline), "is the candidate itself; choose another --baseline")
+    claim_folder(baseline, replace=True)
+    if baseline.exists():
+        baseline.rmdir()
+    shutil.copytree(cand_run, baseline)
+    record = {"approved_at": datetime.now(timezone.utc).isoformat(timespec="seconds"),
+              "from": str(cand_run.resolve()), "run": ekb.run_id}
+    (baseline / "approved.json").write_text(json.dumps(record, indent=2) + "\n")
+    typer.echo(f"approved {ekb.run_id} as the baseline at {baseline}")
+
+
+def register(app: typer.Typer) -> None:
+    app.command()(diff)
+    app.command()(approve)

@@ -1,0 +1,148 @@
+"""DiffEKBs on hand-made runs: each regression category on a changed version, noise not flagged."""
+
+from __future__ import annotations
+
+import json
+
+import pytest
+
+from exploreai.diff import Tolerance, diff
+from exploreai.ekb import EKB
+from exploreai.errors import RunFolderError
+
+from .builder import build
+
+FOUR = ("front", "right", "back", "left")
+
+BASE = [
+    {"id": "sofa", "category": "sofa", "x": 0.0, "z": 0.0, "sides": FOUR, "width": 1.8},
+    {"id": "armchair", "category": "chair", "x": 3.0, "z": 0.0, "sides": FOUR, "asset": "chair/armchair"},
+    {"id": "ladder", "category": "chair", "x": 6.0, "z": 0.0, "sides": FOUR, "asset": "chair/ladder"},
+    {"id": "table", "category": "table", "x": 3.0, "z": 3.0, "sides": FOUR, "width": 1.0},
+    {"id": "lamp", "category": "lamp", "x": 6.0, "z": 3.0, "sides": ("front", "left")},
+    {"id": "shelf", "category": "shelf", "x": 0.0, "z": 3.0, "sides": ("front", "left"), "width": 1.2},
+    {"id": "plant", "category": "plant", "x": 9.0, "z": 9.0, "sides": ("front", "left")},
+]
+
+
+def _moved(objs, **changes):
+    out = []
+    for o in objs:
+        o = dict(o)
+        o["x"] += 0.08  # every estimate a little off: within the tolerance
+        o["z"] -= 0.05
+        if o["id"] in changes:
+            if changes[o["id"]] is None:
+                continue
+            o.update(changes[o["id"]])
+        out.append(o)
+    return out
+
+
+def run(objs, run_id, **kw) -> EKB:
+    return EKB.from_kb(build(objs, run_id, **kw))
+
+
+@pytest.fixture(scope="module")
+def base():
+    return run(BASE, "v1")
+
+
+def by_object(report):
+    return {(f.category, f.baseline or f.candidate) for f in report.regressions}
+
+
+def test_an_unchanged_rerun_flags_nothing(base):
+    again = run(_moved(BASE), "v1-again", seed=5)
+    report = diff(base, again)
+    assert report.regressions == () and report.exit_code == 0
+    assert report.frame().empty
+
+
+def test_each_category_on_a_changed_version(base):
+    cand = _moved(BASE,
+                  sofa=None,                                                  # removed, its place looked at
+                  armchair={"asset": "chair/ladder"},                         # another variant, same category
+                  ladder={"x": 6.0, "z": -2.5},                               # moved 2.5 m
+                  table={"category": "cabinet", "asset": "cabinet/low"},      # another category
+                  lamp={"sides": ("front",), "expected": ("front",),          # left walled off now
+                        "reason": "wall-adjacent: left not reachable, 2 views suffice"},
+                  shelf={"sides": (), "expected": (), "outcome": "failed",    # seen, cannot be walked to
+                         "failures": (("path_failure", "could not reach 1.0,2.0"),)},
+                  plant=None)                                                 # never faced: unreachable region
+    cand.append({"id": "stool", "category": "stool", "x": 6.0, "z": 6.0, "sides": FOUR})  # added
+    report = diff(base, run(cand, "v2", version="v2", blind=(9.0, 9.0, 2.0), faced=((0.0, 0.0),)))
+    assert by_object(report) == {("missing", "sofa"), ("wrong_object", "armchair"), ("moved", "ladder"),
+                                 ("wrong_object", "table"), ("lost_view", "lamp"), ("unreachable", "shelf"),
+                                 ("unreachable", "plant"), ("added", "stool")}
+    found = {f.baseline or f.candidate: f for f in report.regressions}
+    assert found["lamp"].sides == ("left",) and "wall-adjacent" in found["lamp"].evidence
+    assert found["ladder"].distance_m == pytest.approx(2.5, abs=0.01)
+    assert found["table"].candidate_category == "cabinet"
+    assert "appearance distance" in found["armchair"].evidence
+    assert "could not walk to it" in found["shelf"].evidence
+    assert "not reached" in found["plant"].evidence and "faced its place" in found["sofa"].evidence
+    assert report.exit_code == 1 and report.counts() == {"missing": 1, "wrong_object": 2, "moved": 1,
+                                                         "lost_view": 1, "unreachable": 2, "added": 1}
+
+
+def test_a_side_missed_by_chance_is_a_note_not_a_regression(base):
+    cand = _moved(BASE, sofa={"sides": ("front", "right", "back"),  # left still held reachable: not captured
+                              "expected": FOUR, "status": "partial"})
+    report = diff(base, run(cand, "v1-noisy"))
+    assert report.regressions == ()
+    notes = [(f.category, f.baseline, f.sides) for f in report.notes]
+    assert notes == [("not_captured", "sofa", ("left",))]
+
+
+def test_a_duplicate_trace_is_merged_not_added(base):
+    cand = _moved(BASE) + [{"id": "table-again", "category": "table", "x": 3.3, "z": 3.1, "sides": ("back",),
+                            "width": 1.0}]
+    report = diff(base, run(cand, "v1-dup"))
+    assert report.regressions == ()
+    assert [(f.category, f.candidate) for f in report.notes] == [("duplicate", "table-again")]
+
+
+def test_neighbours_in_a_row_are_not_taken_for_each_other(base):
+    row = [{"id": f"stool{i}", "category": "stool", "x": 0.7 * i, "z": 6.0, "sides": FOUR} for i in range(5)]
+    cand = [dict(o) for o in row if o["id"] != "stool2"]  # the middle one removed
+    report = diff(run(row, "row1"), run(cand, "row2", faced=((1.4, 6.0),)))
+    assert by_object(report) == {("missing", "stool2")}
+
+
+def test_two_scenes_are_refused(base):
+    with pytest.raises(RunFolderError, match="is a run of 'other'.*of 'toy'"):
+        diff(base, run(BASE, "elsewhere", scene="other"))
+
+
+def test_report_outputs_and_diff_graph(base):
+    cand = _moved(BASE, lamp={"sides": ("front",), "expected": ("front",), "reason": "wall-adjacent"},
+                  shelf={"sides": ("front",), "expected": ("front",), "reason": "boxed in"})
+    report = diff(base, run(cand, "v3", version="v3"))
+    data = json.loads(report.to_json())
+    assert data["format"] == "exploreai-diff/1" and data["regressed"] is True
+    assert data["policy"]["move_m"] == Tolerance().move_m
+    assert [(r["category"], r["baseline"]) for r in data["regressions"]] == [("lost_view", "lamp"),
+                                                                           ("lost_view", "shelf")]
+    assert set(data["regressions"][0]["frames"]) == set(FOUR)
+    df = report.preset("lost-views-since", category="shelf")
+    assert df.to_dict("records") == [{"baseline_trace": "shelf", "category": "shelf", "side": "left",
+                                      "evidence": "left no longer reachable: boxed in"}]
+    assert len(report.preset("regressions")) == 2
+
+
+def test_reruns_confirm_regressions_and_drop_noise(base):
+    # both candidate runs lost the sofa; only the first also failed its path to the shelf (chance)
+    first = _moved(BASE, sofa=None, shelf={"sides": (), "expected": (), "outcome": "failed",
+                                           "failures": (("path_failure", "could not reach 1.0,2.0"),)})
+    second = _moved(BASE, sofa=None)
+    single = diff(base, run(first, "c1", faced=((0.0, 0.0),)))
+    assert by_object(single) == {("missing", "sofa"), ("unreachable", "shelf")}
+    both = diff(base, run(first, "c1", faced=((0.0, 0.0),)), cand_reruns=[run(second, "c2", faced=((0.0, 0.0),))])
+    assert both.pairs == 2 and by_object(both) == {("missing", "sofa")}
+    assert [(f.category, f.baseline) for f in both.notes] == [("unconfirmed", "shelf")]
+    assert "unreachable in 1 of 2 run pairs" in both.notes[0].evidence
+    # a second baseline run without a phantom the first one documented: the phantom is not "missing"
+    phantom = BASE + [{"id": "ghost", "category": "tv", "x": 4.5, "z": 1.5, "sides": ("front",)}]
+    again = diff(run(phantom, "b1"), run(_moved(BASE), "c3", faced=((4.5, 1.5),)), base_reruns=[base])
+    assert again.regressions == () and [f.category for f in again.notes] == ["unconfirmed"]
