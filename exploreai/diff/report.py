@@ -134,7 +134,7 @@ class DiffReport:
             g.add((r, NS.objectCategory, _lit(f.object_category)))
             g.add((r, NS.evidence, _lit(f.evidence)))
             for side in f.sides:
-                g.add((r, NS.lostSide if f.category == "lost_view" else NS.side, _lit(side)))
+                g.add((r, NS.lostSide if f.category == "lost_view" else NS.findingSide, _lit(side)))
             if f.distance_m is not None:
                 g.add((r, NS.distanceM, _lit(float(f.distance_m))))
             for prop, run, tid in ((NS.baselineTrace, self.base, f.baseline), (NS.candidateTrace, self.cand,
@@ -143,9 +143,17 @@ class DiffReport:
                     t = thing_iri(run.run_id, "trace", tid)
                     tr = run.trace(tid)
                     g.add((r, prop, t))
+                    g.add((t, RDF.type, NS.ObjectTrace))
                     g.add((t, NS.traceId, _lit(tid)))
+                    g.add((t, NS.run, _lit(run.run_id)))
                     g.add((t, NS.category, _lit(tr.category)))
         return g
+
+    def nx(self):
+        """The diff graph as networkx (findings and the traces they link, as nodes)."""
+        from ..ekb.nxview import to_networkx
+
+        return to_networkx(self.graph())
 
     def query(self, sparql: str):
         from ..ekb.queries import run_query

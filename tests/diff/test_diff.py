@@ -146,3 +146,22 @@ def test_reruns_confirm_regressions_and_drop_noise(base):
     phantom = BASE + [{"id": "ghost", "category": "tv", "x": 4.5, "z": 1.5, "sides": ("front",)}]
     again = diff(run(phantom, "b1"), run(_moved(BASE), "c3", faced=((4.5, 1.5),)), base_reruns=[base])
     assert again.regressions == () and [f.category for f in again.notes] == ["unconfirmed"]
+
+
+def test_the_diff_graph_uses_only_declared_terms_and_draws_as_networkx(base):
+    from rdflib import Graph
+
+    from exploreai.ekb.vocab import EKB as NS
+    from exploreai.ekb.vocab import ontology_text
+
+    cand = _moved(BASE, sofa=None, ladder={"x": 6.0, "z": -2.5})
+    report = diff(base, run(cand, "v4", faced=((0.0, 0.0),)))
+    declared = {str(s) for s in Graph().parse(data=ontology_text(), format="turtle").subjects()}
+    used = {str(p) for _, p, _ in report.graph()} | {str(o) for _, p, o in report.graph() if str(p).endswith("#type")}
+    ours = {u for u in used if u.startswith(str(NS))}
+    assert ours and ours <= declared, sorted(ours - declared)
+    g = report.nx()
+    kinds = sorted(d["kind"] for _, d in g.nodes(data=True))
+    assert kinds == ["Diff", "ObjectTrace", "ObjectTrace", "ObjectTrace", "Regression", "Regression"]
+    assert sorted(k for _, _, k in g.edges(keys=True)) == ["baselineTrace", "baselineTrace", "candidateTrace",
+                                                           "hasFinding", "hasFinding"]
