@@ -53,7 +53,8 @@ class Finding:
 
 def _absent(b: TraceEvidence, cand: RunEvidence, leftovers: list[TraceEvidence], policy: Tolerance) -> Finding:
     """A baseline object with no documented candidate: missing or unreachable, and why."""
-    near = [c for c in leftovers if policy.same_kind(c.category, b.category) and distance(b, c) <= policy.move_m]
+    near = [c for c in leftovers if policy.same_kind(c.category, b.category)
+            and distance(b, c) <= policy.move_tolerance(b.category)]
     base = dict(object_category=b.category, baseline=b.trace_id, base_position=b.position)
     if near:
         c = min(near, key=lambda c: distance(b, c))
@@ -93,9 +94,10 @@ def _compare(b: TraceEvidence, c: TraceEvidence, policy: Tolerance) -> list[Find
                            evidence=f"the {b.category} looks different: appearance distance {look:.2f} > "
                                     f"{policy.signature:.2f} ({sides})", **common))
     dx, dz = c.position[0] - b.position[0], c.position[2] - b.position[2]
-    if math.hypot(dx, dz) > policy.move_m:  # along the floor: a trace's height is an estimate from its boxes
+    tol = policy.move_tolerance(b.category)
+    if math.hypot(dx, dz) > tol:  # along the floor: a trace's height is an estimate from its boxes
         out.append(Finding("moved", evidence=f"moved {math.hypot(dx, dz):.2f} m (by {dx:+.2f}, {dz:+.2f}) beyond "
-                                             f"the {policy.move_m:.2f} m tolerance", **common))
+                                             f"the {tol:.2f} m tolerance", **common))
     if not c.documented:
         return out  # no side to compare (the leftovers pass handles unconfirmed candidates)
     reachable = set(b.expected) if b.expected else set(ANGLES)

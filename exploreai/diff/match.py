@@ -47,9 +47,9 @@ def _stage_cost(b: TraceEvidence, c: TraceEvidence, policy: Tolerance, stage: st
     d = distance(b, c)
     same = policy.same_kind(b.category, c.category)
     if stage == "same":  # unchanged: one kind, within the tolerance
-        ok = same and d <= policy.move_m
+        ok = same and d <= policy.move_tolerance(b.category)
     elif stage == "swap":  # another category at the same spot
-        ok = not same and d <= policy.swap_m
+        ok = not same and d <= max(policy.swap_m, policy.move_share * policy.length(b.category))
     else:  # "moved": one kind, further than the tolerance
         ok = same and d <= policy.match_m
     if not ok:
@@ -84,22 +84,28 @@ def assign(base: list[TraceEvidence], cand: list[TraceEvidence], policy: Toleran
 
 
 def assign_far(base: list[TraceEvidence], cand: list[TraceEvidence], policy: Tolerance) -> list[tuple[int, int]]:
-    """Among traces left unmatched, pairs of one category that look alike on the sides both saw
+    """Among traces left unmatched, the one baseline and the one candidate trace of a category
+    (no other of that category left on either side) that look alike on the sides both saw
     (appearance within the policy's signature distance), however far apart: an object that
-    moved across the room, not one removed and another added. Nearest first (optimal)."""
+    moved across the room, not one removed and another added. Where several are left, which
+    went where is a guess: they stay missing and added."""
+    def alone(t: TraceEvidence, pool: list[TraceEvidence]) -> bool:
+        return sum(policy.same_kind(t.category, o.category) for o in pool) == 1
+
     def cost(b: TraceEvidence, c: TraceEvidence) -> float:
         look, _ = appearance(b, c)
-        ok = policy.same_kind(b.category, c.category) and look is not None and look <= policy.signature
+        ok = policy.same_kind(b.category, c.category) and alone(b, base) and alone(c, cand) \
+            and look is not None and look <= policy.signature
         return distance(b, c) if ok else _FORBIDDEN
 
     return _optimal(base, cand, cost)
 
 
 def _radius(a: TraceEvidence, b: TraceEvidence, policy: Tolerance) -> float:
-    """How near two traces of one kind must be to be one object: half the larger one's width
-    (a table documented twice from two sides), at least 0.3 m, at most the move tolerance, so
-    neighbours in a row (chairs round a table, bottles on a shelf) stay apart."""
-    return min(policy.move_m, max(0.3, max(a.width_m, b.width_m) / 2))
+    """How near two traces of one kind must be to be one object: a share of its typical length
+    (a bus documented from both ends), at least 0.3 m, so neighbours in a row (chairs round a
+    table, bottles on a shelf) stay apart."""
+    return max(0.3, policy.merge_share * policy.length(a.category))
 
 
 def merge_duplicates(traces: list[TraceEvidence], policy: Tolerance) -> tuple[list[TraceEvidence], list[tuple[str, str]]]:
@@ -111,17 +117,27 @@ def merge_duplicates(traces: list[TraceEvidence], policy: Tolerance) -> tuple[li
     from ..sides import ANGLES
 
     order = sorted(traces, key=lambda t: (-len(t.confirmed), t.status != "completed", t.trace_id))
-    kept: list[TraceEvidence] = []
-    dups: list[tuple[str, str]] = []
+    clusters: list[list[TraceEvidence]] = []
     for t in order:
-        home = next((k for k, o in enumerate(kept) if policy.same_kind(o.category, t.category)
-                     and distance(o, t) <= _radius(o, t, policy)), None)
+        home = next((c for c in clusters if policy.same_kind(c[0].category, t.category)
+                     and distance(c[0], t) <= _radius(c[0], t, policy)), None)
         if home is None:
-            kept.append(t)
-            continue
-        o = kept[home]
-        extra = tuple(v for v in t.views if v.confirmed and v.angle not in o.confirmed)
-        expected = tuple(a for a in ANGLES if a in set(o.expected) | set(t.expected))
-        kept[home] = replace(o, views=o.views + extra, expected=expected)
-        dups.append((t.trace_id, o.trace_id))
+            clusters.append([t])
+        else:
+            home.append(t)
+    kept, dups = [], []
+    for c in clusters:
+        o = c[0]
+        extra, seen = [], set(o.confirmed)
+        for t in c[1:]:
+            for v in t.views:
+                if v.confirmed and v.angle not in seen:
+                    extra.append(v)
+                    seen.add(v.angle)
+            dups.append((t.trace_id, o.trace_id))
+        expected = tuple(a for a in ANGLES if any(a in t.expected for t in c))
+        # where the object is: the mean of its traces (each saw part of it)
+        centre = tuple(float(np.mean([t.position[k] for t in c])) for k in range(3))
+        kept.append(replace(o, views=o.views + tuple(extra), expected=expected, position=centre)
+                    if len(c) > 1 else o)
     return sorted(kept, key=lambda t: t.trace_id), dups

@@ -15,10 +15,21 @@ from __future__ import annotations
 
 from dataclasses import asdict, dataclass
 
-__all__ = ["Tolerance", "REGRESSION_CATEGORIES"]
+__all__ = ["Tolerance", "REGRESSION_CATEGORIES", "TYPICAL_LENGTH_M"]
 
 #: what a diff can report about a baseline object (``added``: a candidate object with no baseline one)
 REGRESSION_CATEGORIES = ("missing", "added", "wrong_object", "moved", "unreachable", "lost_view")
+
+
+#: a category's typical length along the floor (metres): what a tester knows of buses and bottles.
+#: A run estimates a big object's position from whichever part it saw, so the tolerances scale
+#: with it (a bus documented from both ends gives traces metres apart). Unknown categories: 0.5 m.
+TYPICAL_LENGTH_M = {
+    "chair": 0.6, "stool": 0.4, "sofa": 2.2, "bench": 1.7, "table": 1.0, "shelf": 1.6, "cabinet": 1.4,
+    "bar_counter": 3.2, "bed": 2.1, "lamp": 0.45, "plant": 0.6, "tv": 1.1, "picture_frame": 0.9, "bottle": 0.08,
+    "glass": 0.08, "car": 4.5, "truck": 6.4, "bus": 11.0, "traffic_cone": 0.45, "traffic_light": 2.3,
+    "hydrant": 0.45, "street_sign": 1.0, "tree": 2.6, "building": 8.4, "barrier": 2.0,
+}
 
 
 @dataclass(frozen=True)
@@ -30,6 +41,16 @@ class Tolerance:
     min_common_sides: int = 1  # sides seen in both runs needed to compare appearance
     look_min_m: float = 2.0  # a camera this close that faced the place would have seen the object
     groups: tuple[tuple[str, ...], ...] = ()  # categories treated as one (a detector's confusions)
+    move_share: float = 0.25  # ... and beyond this share of the object's typical length
+    merge_share: float = 0.6  # two traces of one kind nearer than this share of its length are one object
+
+    def length(self, category: str) -> float:
+        return TYPICAL_LENGTH_M.get(category, 0.5)
+
+    def move_tolerance(self, category: str) -> float:
+        """How far an estimate may shift before the object counts as moved: ``move_m``, or a
+        quarter of a long object's length (a bus's trace lies wherever its seen part was)."""
+        return max(self.move_m, self.move_share * self.length(category))
 
     def same_kind(self, a: str, b: str) -> bool:
         return a == b or any(a in g and b in g for g in self.groups)
