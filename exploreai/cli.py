@@ -474,6 +474,43 @@ def _app_id(scene: str) -> str:
     return app_id(scene)
 
 
+@app.command("evaluate-diff")
+def evaluate_diff(scenes: str = typer.Option("all", help="comma-separated built-in scenes, or all"),
+                  per_scene: int = typer.Option(20, help="injected changes per scene (in one derived version)"),
+                  seed: int = typer.Option(0, help="the injection seed (scene i draws from seed + i)"),
+                  runs: int = typer.Option(2, help="explorations of each version (a regression must hold in "
+                                                   "every baseline-candidate pair)"),
+                  jobs: int = typer.Option(2, help="explorations at once (processes)"),
+                  out: Path = typer.Option(Path("out/evaluate-diff"), help="where runs, specs and reports go"),
+                  as_json: bool = typer.Option(False, "--json", help="print the per-scene results as JSON")) -> None:
+    """Evaluate DiffEKBs: baselines, injected changes with ground truth, candidates, an unchanged
+    re-run; prints per-category TP / FP / FN with precision and recall (the paper's table)."""
+    import json
+    import time
+
+    from .evaluation.diffeval import evaluate_diff as run_eval, format_table
+    from .world.loader import builtin_scenes
+
+    names = builtin_scenes() if scenes == "all" else [s.strip() for s in scenes.split(",") if s.strip()]
+    unknown = [n for n in names if n not in builtin_scenes()]
+    if unknown:
+        raise typer.BadParameter(f"unknown scene {unknown[0]!r}; built-in: {', '.join(builtin_scenes())}",
+                                 param_hint="--scenes")
+    if per_scene < 1 or runs < 1 or jobs < 1:
+        raise typer.BadParameter("--per-scene, --runs and --jobs must be at least 1")
+    t0 = time.perf_counter()
+    results = run_eval(names, per_scene, seed, out, runs=runs, jobs=jobs,
+                       log=lambda m: typer.echo(m, err=True))
+    wall = time.perf_counter() - t0
+    if as_json:
+        typer.echo(json.dumps([{"scene": r.scene, "table": r.score.table(), "unchanged_flags": r.unchanged_flags,
+                                "false_positives": r.score.false_positives, "benign_flags": r.score.benign_flags,
+                                "report": r.report_path, "runs_s": round(r.runs_s, 1)} for r in results], indent=2))
+    else:
+        typer.echo(format_table(results))
+    typer.echo(f"wall time {wall / 60:.1f} min; reports under {out / 'reports'}")
+
+
 from .cli_diff import register as _register_diff  # noqa: E402 (diff, approve)
 
 _register_diff(app)

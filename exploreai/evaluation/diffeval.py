@@ -1,0 +1,115 @@
+"""``exploreai evaluate-diff``: inject changes, explore, diff, and score the diff against the truth.
+
+Per scene: ``runs`` baseline runs of the scene as written, one injected version with
+``per_scene`` changes (``exploreai inject``) explored ``runs`` times, and the unchanged scene
+explored ``runs`` more times from other seeds. The first run of a version starts from its spawn,
+the others from jittered spawns (0.5 m, 30°), each from its own seed. The candidate's diff is
+confirmed over every baseline-candidate pair (:mod:`exploreai.diff.confirm`) and scored against
+the injection's ground truth (:mod:`.diffscore`); the unchanged runs' diff must flag nothing.
+"""
+
+from __future__ import annotations
+
+import json
+import time
+from concurrent.futures import ProcessPoolExecutor
+from dataclasses import dataclass
+from pathlib import Path
+
+__all__ = ["JITTER_M", "JITTER_DEG", "SceneResult", "evaluate_diff", "format_table"]
+
+JITTER_M, JITTER_DEG = 0.5, 30.0
+
+
+@dataclass(frozen=True)
+class SceneResult:
+    scene: str
+    version: str
+    truth: dict
+    score: object  # DiffScore
+    unchanged_flags: tuple[tuple[str, str, str], ...]
+    report_path: str
+    runs_s: float
+
+
+def _explore(job: dict) -> dict:
+    """One exploration (a process of its own)."""
+    from ..app import make
+    from ..runner import explore, make_detector
+
+    t0 = time.perf_counter()
+    jitter = dict(spawn_jitter_m=JITTER_M, spawn_turn_deg=JITTER_DEG) if job["jitter"] else {}
+    world = make(f"world:{job['scene']}", width=640, height=360, depth=True, **jitter)
+    try:
+        explore(world, out=job["out"], detector=make_detector("yolo", world), video=False, replace=True,
+                seed=job["seed"], max_scan_cycles=job.get("cycles") or None, step_budget=job.get("budget", 6000))
+    finally:
+        world.close()
+    return {"out": job["out"], "wall_s": time.perf_counter() - t0}
+
+
+def _jobs(scene: str, spec: str, out: Path, runs: int) -> list[dict]:
+    jobs = []
+    for role, app, first in (("base", scene, 0), ("cand", spec, 0), ("same", scene, runs)):
+        for k in range(runs):
+            seed = first + k
+            jobs.append({"scene": app, "role": role, "seed": seed, "jitter": seed > 0,
+                         "out": str(out / "runs" / f"{Path(scene).stem}-{role}-s{seed}")})
+    return jobs
+
+
+def evaluate_diff(scenes: list[str], per_scene: int, seed: int, out: str | Path, runs: int = 2, jobs: int = 2,
+                  kinds: tuple[str, ...] | None = None, log=print) -> list[SceneResult]:
+    from ..diff import diff
+    from ..diff.html import write_html
+    from ..diff.traces import read_run
+    from ..ekb import load
+    from .diffscore import score_diff
+    from .inject import inject, write_injection
+
+    out = Path(out)
+    (out / "specs").mkdir(parents=True, exist_ok=True)
+    plan = {}
+    for i, scene in enumerate(scenes):
+        spec_path = out / "specs" / f"{scene}-injected.yaml"
+        injection = inject(scene, seed=seed + i, count=per_scene, **({"kinds": kinds} if kinds else {}))
+        write_injection(injection, spec_path)
+        truth = json.loads(spec_path.with_suffix(".truth.json").read_text())
+        plan[scene] = (str(spec_path), truth, _jobs(scene, str(spec_path), out, runs))
+    todo = [j for _, _, js in plan.values() for j in js]
+    log(f"{len(todo)} explorations ({len(scenes)} scenes x {runs} runs x base / injected / unchanged), {jobs} at once")
+    walls: dict[str, float] = {}
+    with ProcessPoolExecutor(max_workers=jobs) as pool:
+        for done in pool.map(_explore, todo):
+            walls[done["out"]] = done["wall_s"]
+            log(f"  {Path(done['out']).name}: {done['wall_s']:.0f} s")
+    results = []
+    for scene, (spec, truth, js) in plan.items():
+        folders = {role: [Path(j["out"]) for j in js if j["role"] == role] for role in ("base", "cand", "same")}
+        report = diff(folders["base"][0], folders["cand"][0], base_reruns=folders["base"][1:],
+                      cand_reruns=folders["cand"][1:])
+        same = diff(folders["base"][0], folders["same"][0], base_reruns=folders["base"][1:],
+                    cand_reruns=folders["same"][1:])
+        html = write_html(report, out / "reports" / scene)
+        base_runs = [read_run(load(f)) for f in folders["base"]]
+        results.append(SceneResult(scene, truth.get("version", ""), truth, score_diff(report, truth, base_runs),
+                                   tuple((f.category, f.object_category, f.evidence) for f in same.regressions),
+                                   str(html), sum(walls[j["out"]] for j in js)))
+    return results
+
+
+def format_table(results: list[SceneResult]) -> str:
+    """The paper's Table (regression detection by category), summed over the scenes."""
+    from .diffscore import DiffScore
+
+    merged = DiffScore(tuple(o for r in results for o in r.score.outcomes),
+                       tuple(f for r in results for f in r.score.false_positives),
+                       tuple(f for r in results for f in r.score.benign_flags))
+    lines = ["| Regression category | Injected | TP | FP | FN | P / R | unobservable |", "| --- | --- | --- | --- | --- | --- | --- |"]
+    for row in merged.table():
+        lines.append(f"| {row['category']} | {row['injected']} | {row['tp']} | {row['fp']} | {row['fn']} | "
+                     f"{row['precision']:.3f} / {row['recall']:.3f} | {row['unobservable']} |")
+    lines.append("")
+    lines.append(f"benign changes flagged: {len(merged.benign_flags)}; "
+                 f"unchanged-version flags: {sum(len(r.unchanged_flags) for r in results)}")
+    return "\n".join(lines)

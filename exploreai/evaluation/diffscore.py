@@ -1,0 +1,114 @@
+"""A diff scored against injected ground truth: per-category TP / FP / FN in the paper's table shape.
+
+Each expected regression of an injection's ground truth (``exploreai inject``: category, object,
+position) is a true positive when the diff flagged that category within ``tolerance_m`` of where
+it must appear (the new position for an added object, the baseline position otherwise); a
+flagged regression that answers no expected one is a false positive, counted as a *benign flag*
+when it lies at a benign change's object. An expected regression whose object the baseline runs
+never documented cannot be found by any diff: it is reported as unobservable, outside recall.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+__all__ = ["ROWS", "DiffScore", "score_diff"]
+
+#: the table's rows: (label, regression categories)
+ROWS = (("Object set (missing/added)", ("missing", "added")),
+        ("Wrong object (asset swap)", ("wrong_object",)),
+        ("Movement / reachability", ("moved", "unreachable")),
+        ("Lost view", ("lost_view",)))
+
+
+@dataclass(frozen=True)
+class Outcome:
+    change: int
+    kind: str
+    category: str
+    object: str
+    found: bool
+    observable: bool
+    same_category_swap: bool = False
+    finding: str = ""  # the flagged finding's evidence
+
+
+@dataclass(frozen=True)
+class DiffScore:
+    outcomes: tuple[Outcome, ...]
+    false_positives: tuple[tuple[str, str, str], ...]  # (category, object category, evidence)
+    benign_flags: tuple[tuple[str, str, str], ...]
+
+    def table(self) -> list[dict]:
+        rows = []
+        for label, cats in ROWS + (("Overall", tuple(c for _, cs in ROWS for c in cs)),):
+            obs = [o for o in self.outcomes if o.category in cats and o.observable]
+            tp = sum(o.found for o in obs)
+            fp = sum(c in cats for c, _, _ in self.false_positives + self.benign_flags)
+            fn = len(obs) - tp
+            rows.append({"category": label, "injected": len(obs), "tp": tp, "fp": fp, "fn": fn,
+                         "precision": tp / (tp + fp) if tp + fp else 1.0, "recall": tp / len(obs) if obs else 1.0,
+                         "unobservable": sum(o.category in cats and not o.observable for o in self.outcomes)})
+        swaps = [o for o in self.outcomes if o.same_category_swap and o.observable]
+        rows.append({"category": "  of which same-category swaps", "injected": len(swaps),
+                     "tp": sum(o.found for o in swaps), "fp": 0, "fn": sum(not o.found for o in swaps),
+                     "precision": 1.0, "recall": sum(o.found for o in swaps) / len(swaps) if swaps else 1.0,
+                     "unobservable": sum(o.same_category_swap and not o.observable for o in self.outcomes)})
+        return rows
+
+
+def _xz(p) -> tuple[float, float]:
+    return (float(p[0]), float(p[2])) if len(p) == 3 else (float(p[0]), float(p[1]))
+
+
+def _observable(e: dict, base_runs, tolerance_m: float) -> bool:
+    """Did every baseline run document the object the expectation is about (added: always)?"""
+    if e["category"] == "added":
+        return True
+    where = _xz(e["position"])
+    for run in base_runs:
+        near = [t for t in run.traces if t.documented and t.category == e["target_category"]
+                and math.dist(t.xz, where) <= tolerance_m]
+        if not near:
+            return False
+        if e["category"] == "lost_view" and not any(set(e.get("sides", ())) & t.confirmed for t in near):
+            return False
+    return True
+
+
+def score_diff(report, truth: dict, base_runs, tolerance_m: float = 1.0) -> DiffScore:
+    """Score ``report`` (a :class:`~exploreai.diff.DiffReport`) against an injection's ground truth;
+    ``base_runs`` are the baseline runs' :class:`~exploreai.diff.RunEvidence` (observability)."""
+    flagged = list(report.regressions)
+    used: set[int] = set()
+    outcomes = []
+    for change in truth["changes"]:
+        for e in change.get("expected", ()):
+            where = _xz(e["position"])
+            hit = None
+            for k, f in enumerate(flagged):
+                pos = f.cand_position if f.category == "added" else f.base_position
+                if k not in used and f.category == e["category"] and pos is not None \
+                        and math.dist(_xz(pos), where) <= tolerance_m:
+                    hit = k
+                    break
+            if hit is not None:
+                used.add(hit)
+            swap_kind = change.get("detail", {}).get("swap_kind", "")
+            outcomes.append(Outcome(change["index"], change["kind"], e["category"], e.get("object", ""),
+                                    hit is not None, _observable(e, base_runs, tolerance_m),
+                                    same_category_swap=e["category"] == "wrong_object" and swap_kind == "variant",
+                                    finding=flagged[hit].evidence if hit is not None else ""))
+    benign_at = [_xz(c["position"]) for c in truth["changes"] if c.get("benign") and c.get("position")]
+    fps, benign = [], []
+    for k, f in enumerate(flagged):
+        if k in used:
+            continue
+        pos = f.cand_position if f.category == "added" else f.base_position
+        row = (f.category, f.object_category, f.evidence)
+        if pos is not None and any(math.dist(_xz(pos), b) <= tolerance_m for b in benign_at):
+            benign.append(row)
+        else:
+            fps.append(row)
+    return DiffScore(tuple(outcomes), tuple(fps), tuple(benign))
