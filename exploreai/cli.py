@@ -310,6 +310,31 @@ def manifest_freeze(draft: Path = typer.Argument(..., help="a reviewed draft"),
     typer.echo(f"frozen {m.ref}: {len(m.targets)} targets, {m.checksum} -> {out or draft}")
 
 
+@app.command("inject")
+def inject_changes(
+    scene: str = typer.Argument(..., help="built-in scene (bar, bar@missing-stool) or a spec .yaml to derive from"),
+    out: Path = typer.Option(..., help="the derived spec to write (.yaml); its ground truth goes beside it "
+                                       "(same stem, .truth.json)"),
+    seed: int = typer.Option(0, help="the draw's seed: the same arguments write byte-identical files"),
+    count: int = typer.Option(7, help="changes to inject (kept 2 m apart)"),
+    kinds: Optional[str] = typer.Option(None, help="comma-separated kinds, drawn round-robin: block, lose-view, "
+                                                   "move, swap, add, remove, benign (default: all)"),
+) -> None:
+    """Inject changes whose regressions are known: a derived scene version and its ground truth
+    (see docs/regressions.md)."""
+    from .evaluation.inject import KINDS, check_out, inject, parse_kinds, write_injection
+
+    check_out(out)
+    injection = inject(scene, seed=seed, count=count, kinds=parse_kinds(kinds if kinds is not None else KINDS),
+                       version=out.stem)
+    spec_path, truth = write_injection(injection, out)
+    made = [c.kind for c in injection.changes]
+    summary = ", ".join(f"{k} {made.count(k)}" for k in injection.kinds if k in made)
+    flagged = sum(len(c.expected) for c in injection.changes)
+    typer.echo(f"{len(made)} changes to {injection.scene} ({summary}), {flagged} expected regressions -> "
+               f"{spec_path}, {truth}")
+
+
 @app.command()
 def score(run_dir: Path = typer.Argument(..., help="a run folder"),
           manifest: Optional[Path] = typer.Option(None, help="frozen manifest (default: manifests/<scene>.yaml)"),

@@ -20,6 +20,7 @@ __all__ = [
     "ManifestError",
     "BudgetExhausted",
     "DetectorError",
+    "InjectionError",
 ]
 
 
@@ -88,3 +89,16 @@ class BudgetExhausted(ExploreAIError):
 
 class DetectorError(ExploreAIError):
     """Detector weights missing or unreadable, or a label mapping that does not fit the model."""
+
+
+class InjectionError(ExploreAIError, ValueError):
+    """An injection cannot be made as asked: an unknown kind, a count below 1, an output path that
+    would overwrite something that is not an injected spec, or a scene with no room left for a change.
+
+    ``str(err)`` is one line: ``inject: <field>: <problem> (got <value>)``.
+    """
+
+    def __init__(self, field: str, problem: str, value: object = None) -> None:
+        self.field, self.problem, self.value = field, problem, value
+        got = "" if value is None else f" (got {value!r})"
+        super().__init__(f"inject: {field}: {problem}{got}")

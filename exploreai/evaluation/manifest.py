@@ -14,18 +14,22 @@ import math
 import os
 from dataclasses import asdict, dataclass, replace
 from pathlib import Path
+from typing import Collection
 
 import numpy as np
 import yaml
 
 from ..errors import ManifestError
 from ..sides import SIDE_OFFSET_DEG
-from ..world.spec import scene_sha256
+from ..world.spec import SceneSpec, scene_sha256
 
 __all__ = ["MANIFEST_FORMAT", "ManifestTarget", "Manifest", "load_manifest", "save_manifest", "freeze",
-           "draft_manifest", "DraftConfig", "manifest_path", "manifests_dir", "scene_sha256"]
+           "draft_manifest", "DraftConfig", "manifest_path", "manifests_dir", "scene_sha256", "ORBIT_GAPS_M"]
 
 MANIFEST_FORMAT = "exploreai-manifest/1"
+#: where a draft looks at a target from: these gaps (metres) beyond its half size, indoors and outdoors
+ORBIT_GAPS_M = {"indoor": (0.6, 1.0, 1.5, 2.2), "outdoor": (1.5, 3.0, 5.0, 8.0)}
+
 @dataclass(frozen=True)
 class ManifestTarget:
     id: str
@@ -209,8 +213,12 @@ class DraftConfig:
     min_share: float = 0.3  # of the best side's visible pixels
 
 
-def draft_manifest(scene: str, config: "DraftConfig | None" = None) -> Manifest:
-    """Machine-assisted draft of a scene version's manifest, from the oracle."""
+def draft_manifest(scene: str | SceneSpec, config: "DraftConfig | None" = None, *,
+                   only: Collection[str] | None = None) -> Manifest:
+    """Machine-assisted draft of a scene version's manifest, from the oracle.
+
+    ``only`` drafts just those object ids (the same views a full draft gives them): what
+    :mod:`~exploreai.evaluation.inject` uses to see which sides a change costs its neighbours."""
     from ..app.types import Pose
     from ..oracle.world import WorldOracle
     from ..training.dataset import DETECTOR_CLASSES
@@ -229,11 +237,10 @@ def draft_manifest(scene: str, config: "DraftConfig | None" = None) -> Manifest:
         return 0 <= r < reach.shape[0] and 0 <= c < reach.shape[1] and bool(reach[r, c])
 
     for obj in oracle.objects():
-        if obj.category not in DETECTOR_CLASSES:
+        if obj.category not in DETECTOR_CLASSES or (only is not None and obj.id not in only):
             continue
         half = max(obj.size_m[0], obj.size_m[2]) / 2
-        distances = (half + d for d in ((1.5, 3.0, 5.0, 8.0) if outdoor else (0.6, 1.0, 1.5, 2.2)))
-        distances = tuple(distances)
+        distances = tuple(half + d for d in ORBIT_GAPS_M[spec.environment])
         cy = obj.position[1] + obj.size_m[1] / 2
         best: dict[str, int] = {}
         for angle, offset in SIDE_OFFSET_DEG.items():
