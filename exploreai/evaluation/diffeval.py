@@ -48,6 +48,16 @@ def _explore(job: dict) -> dict:
     return {"out": job["out"], "wall_s": time.perf_counter() - t0}
 
 
+def _finished(folder: str) -> bool:
+    """A run folder whose run closed (its summary written), so it can be reused."""
+    from ..ekb import load
+
+    try:
+        return "wallSeconds" in load(folder).run
+    except Exception:
+        return False
+
+
 def _jobs(scene: str, spec: str, out: Path, runs: int) -> list[dict]:
     jobs = []
     for role, app, first in (("base", scene, 0), ("cand", spec, 0), ("same", scene, runs)):
@@ -58,6 +68,20 @@ def _jobs(scene: str, spec: str, out: Path, runs: int) -> list[dict]:
     return jobs
 
 
+def _fit(scene: str, seed: int, count: int, kinds):
+    """The injection of ``count`` changes, or of as many as the scene has room for (2 m apart)."""
+    from ..errors import ExploreAIError
+    from .inject import inject
+
+    for n in range(count, 0, -1):
+        try:
+            return inject(scene, seed=seed, count=n, **({"kinds": kinds} if kinds else {}))
+        except ExploreAIError:
+            if n == 1:
+                raise
+    raise AssertionError("unreachable")
+
+
 def evaluate_diff(scenes: list[str], per_scene: int, seed: int, out: str | Path, runs: int = 2, jobs: int = 2,
                   kinds: tuple[str, ...] | None = None, log=print) -> list[SceneResult]:
     from ..diff import diff
@@ -65,20 +89,27 @@ def evaluate_diff(scenes: list[str], per_scene: int, seed: int, out: str | Path,
     from ..diff.traces import read_run
     from ..ekb import load
     from .diffscore import score_diff
-    from .inject import inject, write_injection
+    from ..world.loader import load_spec
+    from .inject import write_injection
 
     out = Path(out)
     (out / "specs").mkdir(parents=True, exist_ok=True)
     plan = {}
     for i, scene in enumerate(scenes):
         spec_path = out / "specs" / f"{scene}-injected.yaml"
-        injection = inject(scene, seed=seed + i, count=per_scene, **({"kinds": kinds} if kinds else {}))
+        injection = _fit(scene, seed + i, per_scene, kinds)
+        log(f"{scene}: {len(injection.changes)} changes injected (at most {per_scene} asked)")
         write_injection(injection, spec_path)
         truth = json.loads(spec_path.with_suffix(".truth.json").read_text())
         plan[scene] = (str(spec_path), truth, _jobs(scene, str(spec_path), out, runs))
     todo = [j for _, _, js in plan.values() for j in js]
+    todo.sort(key=lambda j: j["scene"] != "bar" and "bar" not in j["scene"])  # the longest runs first
     log(f"{len(todo)} explorations ({len(scenes)} scenes x {runs} runs x base / injected / unchanged), {jobs} at once")
     walls: dict[str, float] = {}
+    for j in [j for j in todo if _finished(j["out"])]:  # an earlier evaluation's runs are reused
+        walls[j["out"]] = 0.0
+        log(f"  {Path(j['out']).name}: reused")
+    todo = [j for j in todo if j["out"] not in walls]
     with ProcessPoolExecutor(max_workers=jobs) as pool:
         for done in pool.map(_explore, todo):
             walls[done["out"]] = done["wall_s"]
@@ -92,7 +123,8 @@ def evaluate_diff(scenes: list[str], per_scene: int, seed: int, out: str | Path,
                     cand_reruns=folders["same"][1:])
         html = write_html(report, out / "reports" / scene)
         base_runs = [read_run(load(f)) for f in folders["base"]]
-        results.append(SceneResult(scene, truth.get("version", ""), truth, score_diff(report, truth, base_runs),
+        results.append(SceneResult(scene, truth.get("version", ""), truth,
+                                   score_diff(report, truth, base_runs, load_spec(scene)),
                                    tuple((f.category, f.object_category, f.evidence) for f in same.regressions),
                                    str(html), sum(walls[j["out"]] for j in js)))
     return results
@@ -104,12 +136,14 @@ def format_table(results: list[SceneResult]) -> str:
 
     merged = DiffScore(tuple(o for r in results for o in r.score.outcomes),
                        tuple(f for r in results for f in r.score.false_positives),
-                       tuple(f for r in results for f in r.score.benign_flags))
+                       tuple(f for r in results for f in r.score.benign_flags),
+                       sum(r.score.barriers_seen for r in results))
     lines = ["| Regression category | Injected | TP | FP | FN | P / R | unobservable |", "| --- | --- | --- | --- | --- | --- | --- |"]
     for row in merged.table():
         lines.append(f"| {row['category']} | {row['injected']} | {row['tp']} | {row['fp']} | {row['fn']} | "
                      f"{row['precision']:.3f} / {row['recall']:.3f} | {row['unobservable']} |")
     lines.append("")
     lines.append(f"benign changes flagged: {len(merged.benign_flags)}; "
-                 f"unchanged-version flags: {sum(len(r.unchanged_flags) for r in results)}")
+                 f"unchanged-version flags: {sum(len(r.unchanged_flags) for r in results)}; "
+                 f"added barriers flagged where a change put them (true, not targets): {merged.barriers_seen}")
     return "\n".join(lines)

@@ -39,6 +39,7 @@ class DiffScore:
     outcomes: tuple[Outcome, ...]
     false_positives: tuple[tuple[str, str, str], ...]  # (category, object category, evidence)
     benign_flags: tuple[tuple[str, str, str], ...]
+    barriers_seen: int = 0  # added barriers flagged where a change put one (true, but no manifest target)
 
     def table(self) -> list[dict]:
         rows = []
@@ -77,9 +78,10 @@ def _observable(e: dict, base_runs, tolerance_m: float) -> bool:
     return True
 
 
-def score_diff(report, truth: dict, base_runs, tolerance_m: float = 1.0) -> DiffScore:
+def score_diff(report, truth: dict, base_runs, spec=None, tolerance_m: float = 1.0) -> DiffScore:
     """Score ``report`` (a :class:`~exploreai.diff.DiffReport`) against an injection's ground truth;
-    ``base_runs`` are the baseline runs' :class:`~exploreai.diff.RunEvidence` (observability)."""
+    ``base_runs`` are the baseline runs' :class:`~exploreai.diff.RunEvidence` (observability),
+    ``spec`` the base scene (where benign changes' objects stand)."""
     flagged = list(report.regressions)
     used: set[int] = set()
     outcomes = []
@@ -95,20 +97,53 @@ def score_diff(report, truth: dict, base_runs, tolerance_m: float = 1.0) -> Diff
                     break
             if hit is not None:
                 used.add(hit)
-            swap_kind = change.get("detail", {}).get("swap_kind", "")
+            swap_kind = e.get("swap_kind") or change.get("detail", {}).get("swap_kind", "")
             outcomes.append(Outcome(change["index"], change["kind"], e["category"], e.get("object", ""),
                                     hit is not None, _observable(e, base_runs, tolerance_m),
                                     same_category_swap=e["category"] == "wrong_object" and swap_kind == "variant",
                                     finding=flagged[hit].evidence if hit is not None else ""))
-    benign_at = [_xz(c["position"]) for c in truth["changes"] if c.get("benign") and c.get("position")]
-    fps, benign = [], []
+    benign_at = benign_places(truth, spec)
+    barriers = barrier_places(truth)
+    fps, benign, seen = [], [], 0
     for k, f in enumerate(flagged):
         if k in used:
             continue
         pos = f.cand_position if f.category == "added" else f.base_position
         row = (f.category, f.object_category, f.evidence)
-        if pos is not None and any(math.dist(_xz(pos), b) <= tolerance_m for b in benign_at):
+        if f.category == "added" and f.object_category == "barrier" and pos is not None \
+                and any(math.dist(_xz(pos), b) <= tolerance_m + 1.0 for b in barriers):
+            seen += 1
+        elif pos is not None and any(math.dist(_xz(pos), b) <= tolerance_m for b in benign_at):
             benign.append(row)
         else:
             fps.append(row)
-    return DiffScore(tuple(outcomes), tuple(fps), tuple(benign))
+    return DiffScore(tuple(outcomes), tuple(fps), tuple(benign), seen)
+
+
+def benign_places(truth: dict, spec) -> list[tuple[float, float]]:
+    """Where each benign change touched the scene: its object's place before and after, a barrier's spot."""
+    where = {o.id: tuple(o.position) for o in spec.objects} if spec is not None else {}
+    out = []
+    for c in truth["changes"]:
+        if not c.get("benign"):
+            continue
+        d = c.get("detail", {})
+        for key in ("from", "to", "at", "position"):
+            if isinstance(d.get(key), (list, tuple)) and len(d[key]) in (2, 3):
+                out.append(_xz(d[key]))
+        if c.get("object") in where:
+            out.append(where[c["object"]])
+    return out
+
+
+def barrier_places(truth: dict) -> list[tuple[float, float]]:
+    """Where the changes put barriers (blocks, boxing in, a benign barrier)."""
+    out = []
+    for c in truth["changes"]:
+        for entry in c.get("changes", ()):
+            for kind, body in entry.items():
+                if kind == "block" and "at" in body:
+                    out.append(_xz(body["at"]))
+                elif kind == "add" and body.get("category") == "barrier":
+                    out.append(_xz(body["position"]))
+    return out

@@ -1,0 +1,49 @@
+"""A diff scored against injected ground truth: TP / FP / FN per category, benign flags, barriers."""
+
+from __future__ import annotations
+
+from exploreai.diff import diff, read_run
+from exploreai.evaluation.diffscore import score_diff
+
+from .test_diff import BASE, _moved, run
+
+TRUTH = {"changes": [
+    {"index": 0, "kind": "remove", "benign": False, "expected": [
+        {"category": "missing", "object": "sofa", "target_category": "sofa", "position": [0.0, 0.0, 0.0]}]},
+    {"index": 1, "kind": "swap", "benign": False, "expected": [
+        {"category": "wrong_object", "object": "armchair", "target_category": "chair", "position": [3.0, 0.0, 0.0],
+         "swap_kind": "variant"}]},
+    {"index": 2, "kind": "move", "benign": False, "expected": [
+        {"category": "moved", "object": "ladder", "target_category": "chair", "position": [6.0, 0.0, 0.0],
+         "to": [6.0, 0.0, -2.5]}]},
+    {"index": 3, "kind": "remove", "benign": False, "expected": [  # never documented by the baseline
+        {"category": "missing", "object": "ghost", "target_category": "tv", "position": [20.0, 0.0, 20.0]}]},
+    {"index": 4, "kind": "benign", "benign": True, "object": "table", "expected": [],
+     "detail": {"how": "shift", "from": [3.0, 3.0], "to": [3.1, 3.0]}},
+    {"index": 5, "kind": "lose-view", "benign": False, "expected": [
+        {"category": "lost_view", "object": "lamp", "target_category": "lamp", "position": [6.0, 0.0, 3.0],
+         "sides": ["left"]}],
+     "changes": [{"add": {"id": "barrier_1", "category": "barrier", "variant": "crates", "position": [5.0, 3.0]}}]},
+]}
+
+
+def test_score_counts_each_category():
+    base = run(BASE, "b")
+    cand = _moved(BASE, sofa=None, ladder={"x": 6.0, "z": -2.5},  # the swap is missed
+                  table={"category": "cabinet"},  # flagged at a benign change: a benign flag
+                  lamp={"sides": ("front",), "expected": ("front",), "reason": "boxed in"})
+    cand += [{"id": "crates", "category": "barrier", "x": 5.1, "z": 3.1, "sides": ("front",)},  # the barrier seen
+             {"id": "stray", "category": "stool", "x": 12.0, "z": 0.0, "sides": ("front",)}]  # a false flag
+    report = diff(base, run(cand, "c", faced=((0.0, 0.0),)))
+    score = score_diff(report, TRUTH, [read_run(base)])
+    rows = {r["category"]: r for r in score.table()}
+    assert (rows["Object set (missing/added)"]["tp"], rows["Object set (missing/added)"]["fp"],
+            rows["Object set (missing/added)"]["fn"], rows["Object set (missing/added)"]["unobservable"]) == (1, 1, 0, 1)
+    assert (rows["Wrong object (asset swap)"]["tp"], rows["Wrong object (asset swap)"]["fn"],
+            rows["Wrong object (asset swap)"]["fp"]) == (0, 1, 1)
+    assert (rows["Movement / reachability"]["tp"], rows["Lost view"]["tp"]) == (1, 1)
+    assert rows["Overall"]["injected"] == 4 and rows["Overall"]["tp"] == 3
+    assert rows["  of which same-category swaps"]["injected"] == 1 and rows["  of which same-category swaps"]["tp"] == 0
+    assert [c for c, _, _ in score.benign_flags] == ["wrong_object"]
+    assert [(c, o) for c, o, _ in score.false_positives] == [("added", "stool")]
+    assert score.barriers_seen == 1
