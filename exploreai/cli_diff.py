@@ -34,6 +34,8 @@ def diff(base_run: Path = typer.Argument(..., help="the baseline run folder (e.g
     from .diff import Tolerance
     from .diff import diff as run_diff
 
+    if move_m <= 0 or not 0 < signature <= 1:
+        raise typer.BadParameter(f"--move-m must be above 0 and --signature in (0, 1] (got {move_m}, {signature})")
     report = run_diff(base_run, cand_run, Tolerance(move_m=move_m, signature=signature), base_reruns=base_rerun,
                       cand_reruns=cand_rerun)
     if html is not None:
@@ -72,15 +74,32 @@ def approve(cand_run: Path = typer.Argument(..., help="the candidate run folder 
     compare against it. An earlier baseline there is replaced; any other non-empty folder is refused."""
     from .ekb import load
     from .errors import RunFolderError
-    from .runfolder import claim_folder
+    from .runfolder import is_run_folder
 
     ekb = load(cand_run)  # refuses a folder that is no run
-    if baseline.resolve() == cand_run.resolve():
-        raise RunFolderError(str(baseline), "is the candidate itself; choose another --baseline")
-    claim_folder(baseline, replace=True)
+    cand, dest = cand_run.resolve(), baseline.resolve()
+    if cand == dest or cand in dest.parents or dest in cand.parents:
+        raise RunFolderError(str(baseline), f"holds or is inside the candidate {cand_run}; choose a --baseline "
+                                            f"outside it")
+    if baseline.exists() and not baseline.is_dir():
+        raise RunFolderError(str(baseline), "exists and is not a folder; choose another --baseline")
+    if baseline.is_dir() and any(baseline.iterdir()) and not is_run_folder(baseline):
+        raise RunFolderError(str(baseline), "exists and is not an exploreai run folder (no run.json): not "
+                                            "replaced; choose a new --baseline or empty it")
+    # copy beside it first, then swap: a failed copy leaves the old baseline as it was
+    staging = baseline.parent / f".{baseline.name}.approving"
+    if staging.exists():
+        shutil.rmtree(staging)
+    shutil.copytree(cand_run, staging)
     if baseline.exists():
-        baseline.rmdir()
-    shutil.copytree(cand_run, baseline)
+        old = baseline.parent / f".{baseline.name}.replaced"
+        if old.exists():
+            shutil.rmtree(old)
+        baseline.rename(old)
+        staging.rename(baseline)
+        shutil.rmtree(old)
+    else:
+        staging.rename(baseline)
     record = {"approved_at": datetime.now(timezone.utc).isoformat(timespec="seconds"),
               "from": str(cand_run.resolve()), "run": ekb.run_id}
     (baseline / "approved.json").write_text(json.dumps(record, indent=2) + "\n")

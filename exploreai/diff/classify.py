@@ -37,7 +37,8 @@ __all__ = ["Finding", "diff_runs"]
 class Finding:
     """One regression (or, with ``flagged`` False, a note that is not one)."""
 
-    category: str  # missing | added | wrong_object | moved | unreachable | lost_view | not_captured | duplicate
+    category: str  # missing | added | wrong_object | moved | unreachable | lost_view (notes: not_captured,
+    #                duplicate, not_checked, unconfirmed)
     object_category: str
     baseline: str  # baseline trace id ('' for added)
     candidate: str  # candidate trace id ('' for missing / unreachable without a candidate)
@@ -51,22 +52,31 @@ class Finding:
     candidate_category: str = ""
 
 
-def _absent(b: TraceEvidence, cand: RunEvidence, leftovers: list[TraceEvidence], policy: Tolerance) -> Finding:
-    """A baseline object with no documented candidate: missing or unreachable, and why."""
-    near = [c for c in leftovers if policy.same_kind(c.category, b.category)
+def _absent(b: TraceEvidence, cand: RunEvidence, leftovers: list[TraceEvidence], used: set[str],
+            policy: Tolerance) -> Finding:
+    """A baseline object with no documented candidate: missing or unreachable, and why. An
+    unconfirmed candidate trace at its place explains one baseline object at most (``used``)."""
+    near = [c for c in leftovers if c.trace_id not in used and policy.same_kind(c.category, b.category)
             and distance(b, c) <= policy.move_tolerance(b.category)]
     base = dict(object_category=b.category, baseline=b.trace_id, base_position=b.position)
     if near:
         c = min(near, key=lambda c: distance(b, c))
+        used.add(c.trace_id)
         kinds = {k for k, _ in c.failures}
-        if c.path_outcome in ("failed", "blocked") or kinds & {"path_failure", "blocked"}:
-            detail = next((d for k, d in c.failures if k in ("path_failure", "blocked")), c.path_outcome)
-            return Finding("unreachable", candidate=c.trace_id, cand_position=c.position,
-                           evidence=f"the candidate saw a {c.category} here but could not walk to it ({detail})",
-                           **base)
-        return Finding("missing", candidate=c.trace_id, cand_position=c.position,
-                       evidence=f"the candidate walked to a {c.category} seen here and did not find it up close "
-                                f"({'; '.join(d for _, d in c.failures) or c.status})", **base)
+        detail = "; ".join(d for _, d in c.failures) or c.status
+        at = dict(candidate=c.trace_id, cand_position=c.position)
+        if "target_lost" in kinds or "no_confirmation" in kinds:  # it walked there: nothing up close
+            return Finding("missing", evidence=f"the candidate walked to a {c.category} seen here and did not find it "
+                                               f"up close ({detail})", **at, **base)
+        if kinds & {"path_failure", "blocked"} or c.path_outcome == "blocked":
+            return Finding("unreachable", evidence=f"the candidate saw a {c.category} here but could not walk to it "
+                                                   f"({detail})", **at, **base)
+        if "budget_exhausted" in kinds:  # the run ended first: nothing was checked
+            return Finding("not_checked", flagged=False, evidence=f"the candidate saw a {c.category} here; its budget "
+                                                                  f"ran out before it walked there ({detail})",
+                           **at, **base)
+        return Finding("missing", evidence=f"the candidate's {c.category} seen here was never confirmed ({detail})",
+                       **at, **base)
     reach = max(b.seen_from_m, policy.look_min_m)
     seen = cand.looked_at(b.xz, reach)
     if seen is None:
@@ -102,7 +112,7 @@ def _compare(b: TraceEvidence, c: TraceEvidence, policy: Tolerance) -> list[Find
         return out  # no side to compare (the leftovers pass handles unconfirmed candidates)
     reachable = set(b.expected) if b.expected else set(ANGLES)
     gone = [s for s in ANGLES if s in b.confirmed & reachable and s not in c.confirmed]
-    lost = [s for s in gone if c.expected and s not in c.expected]
+    lost = [s for s in gone if (c.expected or c.has_policy) and s not in c.expected]
     noise = [s for s in gone if s not in lost]
     if lost:
         # an object swapped or moved has other sides to show: its lost sides follow from that change
@@ -130,6 +140,7 @@ def diff_runs(base: RunEvidence, cand: RunEvidence, policy: Tolerance = Toleranc
     matched_c = {c_docs[j].trace_id for _, j in pairs}
     partner = {b_docs[i].trace_id: c_docs[j] for i, j in pairs}
     leftovers = [t for t in cand.traces if not t.documented]
+    used: set[str] = set()
     out: list[Finding] = []
     for run, dups, side in ((base, b_dups, "baseline"), (cand, c_dups, "candidate")):
         for dup, kept in dups:
@@ -142,7 +153,7 @@ def diff_runs(base: RunEvidence, cand: RunEvidence, policy: Tolerance = Toleranc
         if b.trace_id in partner:
             out += _compare(b, partner[b.trace_id], policy)
             continue
-        out.append(_absent(b, cand, leftovers, policy))
+        out.append(_absent(b, cand, leftovers, used, policy))
     for c in c_docs:
         if c.trace_id in matched_c:
             continue

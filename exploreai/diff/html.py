@@ -13,7 +13,7 @@ from html import escape
 from pathlib import Path
 
 from ..errors import RunFolderError
-from .report import DiffReport
+from .report import DIFF_FORMAT, DiffReport
 
 __all__ = ["write_html", "map_svg"]
 
@@ -69,14 +69,31 @@ def map_svg(report: DiffReport, size_px: int = 560) -> str:
 def write_html(report: DiffReport, folder: str | Path, notes: bool = False) -> Path:
     """Write ``index.html`` (and ``report.json``, ``img/``) into ``folder``; returns the index path.
     A folder holding anything but an earlier report is refused."""
+    folder = Path(folder)
+    if folder.exists() and not folder.is_dir():
+        raise RunFolderError(str(folder), "exists and is not a folder; --html takes a folder for the report")
+    if folder.is_dir() and any(folder.iterdir()) and not _is_report(folder):
+        raise RunFolderError(str(folder), "exists, is not empty and holds no earlier diff report; choose a new --html")
+    try:
+        if (folder / "img").exists():
+            shutil.rmtree(folder / "img")
+        (folder / "img").mkdir(parents=True, exist_ok=True)
+        return _write(report, folder, notes)
+    except OSError as exc:
+        raise RunFolderError(str(folder), f"the report could not be written: {exc.strerror or exc}") from None
+
+
+def _is_report(folder: Path) -> bool:
+    """A folder an earlier ``write_html`` filled (its report.json says so)."""
+    try:
+        return json.loads((folder / "report.json").read_text()).get("format") == DIFF_FORMAT
+    except (OSError, ValueError, AttributeError):
+        return False
+
+
+def _write(report: DiffReport, folder: Path, notes: bool) -> Path:
     from jinja2 import Environment, PackageLoader, select_autoescape
 
-    folder = Path(folder)
-    if folder.exists() and any(folder.iterdir()) and not (folder / "index.html").exists():
-        raise RunFolderError(str(folder), "exists, is not empty and holds no earlier report; choose a new --html")
-    if (folder / "img").exists():
-        shutil.rmtree(folder / "img")
-    (folder / "img").mkdir(parents=True, exist_ok=True)
     cards = []
     for i, f in enumerate(report.findings if notes else report.regressions):
         images = {}

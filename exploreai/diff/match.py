@@ -1,12 +1,11 @@
 """Match a candidate run's traces to a baseline's: optimal assignment by category, position and
 appearance (the paper's DiffEKBs, line 1: the black box gives no stable ids).
 
-The cost of pairing a baseline trace with a candidate trace is their distance in 3-D (stacked
-bottles share x and z), plus a fraction of their appearance distance on the sides both runs
-saw (it breaks ties between neighbours of one category), plus a penalty when the categories
-differ; a pair beyond the policy's reach is not allowed. Leaving a trace unmatched costs the
-reach, so a pair is made whenever it is cheaper than calling one object missing and another
-added.
+Pairs are made in stages (unchanged, swapped, moved: :func:`assign`), each an optimal
+assignment whose cost is the pair's distance in 3-D (stacked bottles share x and z) plus their
+appearance distance on the sides both runs saw (it breaks ties between neighbours of one
+category); a pair outside a stage's bounds is not allowed, and within them as many pairs are
+made as can be.
 """
 
 from __future__ import annotations
@@ -50,11 +49,13 @@ def _stage_cost(b: TraceEvidence, c: TraceEvidence, policy: Tolerance, stage: st
         ok = same and d <= policy.move_tolerance(b.category)
     elif stage == "swap":  # another category at the same spot
         ok = not same and d <= max(policy.swap_m, policy.move_share * policy.length(b.category))
-    else:  # "moved": one kind, further than the tolerance
+    else:  # "moved": one kind, further than the tolerance, and not looking like another asset
         ok = same and d <= policy.match_m
     if not ok:
         return _FORBIDDEN
     look, _ = appearance(b, c)
+    if stage == "moved" and look is not None and look > policy.signature:
+        return _FORBIDDEN
     return d + _APPEARANCE_WEIGHT_M * (look or 0.0)
 
 

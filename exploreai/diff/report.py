@@ -54,6 +54,11 @@ class DiffReport:
     policy: Tolerance
     findings: tuple[Finding, ...]
     pairs: int = 1  # run pairs a regression had to hold in (see :mod:`.confirm`)
+    merged: tuple[dict, dict] = ({}, {})  # per run, trace id -> the trace with its duplicates' views merged in
+
+    def _trace(self, side: int, trace_id: str):
+        run = (self.base, self.cand)[side]
+        return self.merged[side].get(trace_id) or run.trace(trace_id)
 
     @property
     def regressions(self) -> tuple[Finding, ...]:
@@ -79,8 +84,8 @@ class DiffReport:
         """Per side, the baseline's and the candidate's saved frame (absolute paths; '' where a
         run has no confirmed view of that side)."""
         out = {}
-        b = self.base.trace(f.baseline) if f.baseline else None
-        c = self.cand.trace(f.candidate) if f.candidate else None
+        b = self._trace(0, f.baseline) if f.baseline else None
+        c = self._trace(1, f.candidate) if f.candidate else None
         for side in ANGLES:
             vb = b.view(side) if b else None
             vc = c.view(side) if c else None
@@ -137,10 +142,12 @@ class DiffReport:
                 g.add((r, NS.lostSide if f.category == "lost_view" else NS.findingSide, _lit(side)))
             if f.distance_m is not None:
                 g.add((r, NS.distanceM, _lit(float(f.distance_m))))
-            for prop, run, tid in ((NS.baselineTrace, self.base, f.baseline), (NS.candidateTrace, self.cand,
-                                                                             f.candidate)):
+            same_id = self.base.run_id == self.cand.run_id
+            for prop, run, tid, role in ((NS.baselineTrace, self.base, f.baseline, "baseline"),
+                                         (NS.candidateTrace, self.cand, f.candidate, "candidate")):
                 if tid:
-                    t = thing_iri(run.run_id, "trace", tid)
+                    # two runs may share an id (the id is the --out folder's name): keep them apart
+                    t = thing_iri(f"{run.run_id}@{role}" if same_id else run.run_id, "trace", tid)
                     tr = run.trace(tid)
                     g.add((r, prop, t))
                     g.add((t, RDF.type, NS.ObjectTrace))
@@ -196,5 +203,11 @@ def diff(baseline, candidate, policy: Tolerance = Tolerance(), base_reruns=(), c
         if run.scene != bases[0].scene:
             raise RunFolderError(run.folder, f"is a run of {run.scene!r}, the baseline {bases[0].folder} of "
                                              f"{bases[0].scene!r}: diff runs of one scene")
-    reports = [DiffReport(b, c, policy, tuple(diff_runs(b, c, policy))) for b in bases for c in cands]
+    from .match import merge_duplicates
+
+    def merged(run: RunEvidence) -> dict:
+        return {t.trace_id: t for t in merge_duplicates([t for t in run.traces if t.documented], policy)[0]}
+
+    reports = [DiffReport(b, c, policy, tuple(diff_runs(b, c, policy)), merged=(merged(b), merged(c)))
+               for b in bases for c in cands]
     return confirm(reports)

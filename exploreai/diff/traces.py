@@ -16,35 +16,39 @@ import numpy as np
 
 from ..ekb.artifact import EKB
 from ..errors import RunFolderError
+from ..sides import ANGLES
 
 __all__ = ["SideView", "TraceEvidence", "RunEvidence", "read_run"]
 
 _TRACES = """PREFIX ekb: <urn:exploreai:ekb:>
-SELECT ?t ?trace_id ?category ?x ?y ?z ?ex ?ez ?first ?final ?parent ?outcome ?required ?expected ?reason
+SELECT ?t ?trace_id ?category ?x ?y ?z ?ex ?ez ?first ?final ?parent ?outcome ?e ?required ?expected ?reason
        ?r_result ?r_reason ?r_outcome WHERE {
   ?t a ekb:ObjectTrace ; ekb:traceId ?trace_id ; ekb:category ?category ; ekb:x ?x ; ekb:z ?z ; ekb:status ?first .
   OPTIONAL { ?t ekb:y ?y } OPTIONAL { ?t ekb:extentX ?ex } OPTIONAL { ?t ekb:extentZ ?ez }
   OPTIONAL { ?t ekb:finalStatus ?final }
   OPTIONAL { ?parent ekb:member ?t }
   OPTIONAL { ?t ekb:path/ekb:outcome ?outcome }
-  OPTIONAL { ?t ekb:expects ?e . ?e ekb:required ?required ; ekb:expectedAngles ?expected ; ekb:reason ?reason }
+  OPTIONAL { ?t ekb:expects ?e . OPTIONAL { ?e ekb:required ?required } OPTIONAL { ?e ekb:reason ?reason }
+             OPTIONAL { SELECT ?e (GROUP_CONCAT(?ea; separator=",") AS ?expected) WHERE { ?e ekb:expectedAngle ?ea }
+                        GROUP BY ?e } }
   OPTIONAL { ?t ekb:recovery ?r . ?r ekb:result ?r_result . OPTIONAL { ?r ekb:reason ?r_reason }
              OPTIONAL { ?r ekb:path/ekb:outcome ?r_outcome } }
 }"""
 
 _VIEWS = """PREFIX ekb: <urn:exploreai:ekb:>
-SELECT ?t ?v ?angle ?confirmed ?signature ?frame ?crop ?cx ?cz ?cyaw ?recovered WHERE {
+SELECT ?t ?v ?angle ?confirmed ?signature ?frame ?crop ?cx ?cz ?cyaw ?recovered ?step WHERE {
   ?t ekb:hasView ?v . ?v ekb:angle ?angle ; ekb:confirmed ?confirmed .
   OPTIONAL { ?v ekb:signature ?signature } OPTIONAL { ?v ekb:framePath ?frame } OPTIONAL { ?v ekb:cropPath ?crop }
   OPTIONAL { ?v ekb:cameraX ?cx ; ekb:cameraZ ?cz ; ekb:cameraYaw ?cyaw }
-  OPTIONAL { ?v ekb:recovered ?recovered }
+  OPTIONAL { ?v ekb:recovered ?recovered } OPTIONAL { ?v ekb:step ?step }
 }"""
 
 _FAILURES = """PREFIX ekb: <urn:exploreai:ekb:>
 SELECT ?t ?kind ?detail WHERE { ?t ekb:hasFailure ?f . ?f ekb:kind ?kind . OPTIONAL { ?f ekb:detail ?detail } }"""
 
 _FRAMES = """PREFIX ekb: <urn:exploreai:ekb:>
-SELECT ?x ?z ?yaw WHERE { ?s a ekb:Scan ; ekb:hasFrame ?f . ?f ekb:x ?x ; ekb:z ?z ; ekb:yaw ?yaw }"""
+SELECT ?x ?z ?yaw ?step WHERE { ?s a ekb:Scan ; ekb:hasFrame ?f . ?f ekb:x ?x ; ekb:z ?z ; ekb:yaw ?yaw .
+                                OPTIONAL { ?f ekb:step ?step } }"""
 
 _SEEN_FROM = """PREFIX ekb: <urn:exploreai:ekb:>
 SELECT ?t ?x ?z WHERE { ?t ekb:supportedBy ?d . ?d ekb:inFrame ?f . ?f ekb:x ?x ; ekb:z ?z }"""
@@ -83,6 +87,7 @@ class TraceEvidence:
     recovery_path: str = ""
     seen_from_m: float = 0.0  # the furthest distance a supporting detection was made from
     width_m: float = 0.0  # the larger of its estimated extents along x and z
+    has_policy: bool = False  # it records a capture policy (expected views), possibly with no side reachable
 
     @property
     def confirmed(self) -> frozenset[str]:
@@ -138,46 +143,67 @@ def _py(v):
 
 def read_run(ekb: EKB) -> RunEvidence:
     """Every trace of ``ekb`` with its evidence; raises :class:`RunFolderError` for a graph with
-    no run record (a corrupt or foreign EKB)."""
+    no run record (a corrupt or foreign EKB) or a value that is not what the schema says."""
     run = ekb.run
     where = str(ekb.folder) if ekb.folder is not None else "<memory>"
     if not run.get("scene"):
         raise RunFolderError(where, "the EKB has no run record (ekb:scene): not an exploreai run, or corrupt")
+
+    def num(value, what: str) -> float:
+        try:
+            return float(value.toPython())
+        except (TypeError, ValueError, AttributeError):
+            raise RunFolderError(where, f"{what}: not a number (got {str(value)!r})") from None
+
     g = ekb.graph
     views: dict[str, list[SideView]] = {}
+    cams: list[tuple[float, float, float, float]] = []  # step, x, z, yaw
     for r in g.query(_VIEWS):
-        sig = tuple(float(x) for x in str(r.signature).split()) if r.signature is not None else ()
-        cam = (float(r.cx.toPython()), float(r.cz.toPython()), float(r.cyaw.toPython())) if r.cx is not None else None
+        what = f"view {r.v}"
+        try:
+            sig = tuple(float(x) for x in str(r.signature).split()) if r.signature is not None else ()
+        except ValueError:
+            raise RunFolderError(where, f"{what}: ekb:signature: not numbers (got {str(r.signature)[:40]!r})") from None
+        cam = (num(r.cx, f"{what}: ekb:cameraX"), num(r.cz, f"{what}: ekb:cameraZ"),
+               num(r.cyaw, f"{what}: ekb:cameraYaw")) if r.cx is not None else None
         views.setdefault(str(r.t), []).append(SideView(
             str(r.angle), bool(r.confirmed.toPython()), sig, str(_py(r.frame) or ""), str(_py(r.crop) or ""), cam,
             bool(_py(r.recovered) or False)))
+        if cam is not None:
+            cams.append((num(r.step, f"{what}: ekb:step") if r.step is not None else math.inf, *cam))
     failures: dict[str, list[tuple[str, str]]] = {}
     for r in g.query(_FAILURES):
         failures.setdefault(str(r.t), []).append((str(r.kind), str(_py(r.detail) or "")))
     seen: dict[str, list[tuple[float, float]]] = {}
     for r in g.query(_SEEN_FROM):
-        seen.setdefault(str(r.t), []).append((float(r.x.toPython()), float(r.z.toPython())))
+        seen.setdefault(str(r.t), []).append((num(r.x, "frame: ekb:x"), num(r.z, "frame: ekb:z")))
     traces = []
     for r in g.query(_TRACES):
-        t = str(r.t)
-        x, z = float(r.x.toPython()), float(r.z.toPython())
-        y = float(r.y.toPython()) if r.y is not None else 0.0
+        t, what = str(r.t), f"trace {r.trace_id}"
+        x, z = num(r.x, f"{what}: ekb:x"), num(r.z, f"{what}: ekb:z")
+        y = num(r.y, f"{what}: ekb:y") if r.y is not None else 0.0
         far = max((math.dist((x, z), p) for p in seen.get(t, ())), default=0.0)
-        expected = tuple(a for a in str(_py(r.expected) or "").split(",") if a)
+        expected = tuple(a for a in ANGLES if a in str(_py(r.expected) or "").split(","))
         traces.append(TraceEvidence(
             str(r.trace_id), str(r.category), (x, y, z), str(_py(r.final) or _py(r.first)),
             parent=_trace_id(g, r.parent), path_outcome=str(_py(r.outcome) or ""), expected=expected,
-            required=int(_py(r.required) or 0), expected_reason=str(_py(r.reason) or ""),
+            required=int(num(r.required, f"{what}: ekb:required")) if r.required is not None else 0,
+            expected_reason=str(_py(r.reason) or ("no side reachable" if r.e is not None and not expected else "")),
             views=tuple(views.get(t, ())), failures=tuple(failures.get(t, ())),
             recovery=str(_py(r.r_result) or ""), recovery_reason=str(_py(r.r_reason) or ""),
             recovery_path=str(_py(r.r_outcome) or ""), seen_from_m=far,
-            width_m=max(float(_py(r.ex) or 0.0), float(_py(r.ez) or 0.0))))
-    cams = [(float(r.x.toPython()), float(r.z.toPython()), float(r.yaw.toPython())) for r in g.query(_FRAMES)]
-    cams += [v.camera for vs in views.values() for v in vs if v.camera is not None]
-    cameras = np.array(cams, dtype=float).reshape(-1, 3)
+            width_m=max(num(r.ex, f"{what}: ekb:extentX") if r.ex is not None else 0.0,
+                        num(r.ez, f"{what}: ekb:extentZ") if r.ez is not None else 0.0),
+            has_policy=r.e is not None))
+    for r in g.query(_FRAMES):
+        cams.append((num(r.step, "frame: ekb:step") if r.step is not None else math.inf,
+                     num(r.x, "frame: ekb:x"), num(r.z, "frame: ekb:z"), num(r.yaw, "frame: ekb:yaw")))
+    cams.sort(key=lambda c: c[0])  # in the order the run took them (the report's map draws the path)
+    cameras = np.array([c[1:] for c in cams], dtype=float).reshape(-1, 3)
+    hfov = run.get("hfovDeg", 90.0)
     return RunEvidence(str(ekb.run_id), str(run.get("scene")), str(run.get("sceneVersion", "base")), where,
                        tuple(sorted(traces, key=lambda t: t.trace_id)), cameras,
-                       float(run.get("hfovDeg", 90.0) or 90.0))
+                       float(hfov) if isinstance(hfov, (int, float)) and hfov > 0 else 90.0)
 
 
 def _trace_id(graph, iri) -> str:

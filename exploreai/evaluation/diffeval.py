@@ -48,12 +48,16 @@ def _explore(job: dict) -> dict:
     return {"out": job["out"], "wall_s": time.perf_counter() - t0}
 
 
-def _finished(folder: str) -> bool:
-    """A run folder whose run closed (its summary written), so it can be reused."""
+def _finished(job: dict) -> bool:
+    """A run folder whose run closed (its summary written) on the build this job explores (an
+    injection with other changes is another build), so it can be reused."""
     from ..ekb import load
+    from ..world.loader import load_spec
+    from ..world.spec import scene_sha256
 
     try:
-        return "wallSeconds" in load(folder).run
+        run = load(job["out"]).run
+        return "wallSeconds" in run and run.get("buildSha256") == scene_sha256(load_spec(job["scene"]))
     except Exception:
         return False
 
@@ -106,7 +110,7 @@ def evaluate_diff(scenes: list[str], per_scene: int, seed: int, out: str | Path,
     todo.sort(key=lambda j: j["scene"] != "bar" and "bar" not in j["scene"])  # the longest runs first
     log(f"{len(todo)} explorations ({len(scenes)} scenes x {runs} runs x base / injected / unchanged), {jobs} at once")
     walls: dict[str, float] = {}
-    for j in [j for j in todo if _finished(j["out"])]:  # an earlier evaluation's runs are reused
+    for j in [j for j in todo if _finished(j)]:  # an earlier evaluation's runs are reused
         walls[j["out"]] = 0.0
         log(f"  {Path(j['out']).name}: reused")
     todo = [j for j in todo if j["out"] not in walls]

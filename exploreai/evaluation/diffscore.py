@@ -13,6 +13,8 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+import numpy as np
+
 __all__ = ["ROWS", "DiffScore", "score_diff"]
 
 #: the table's rows: (label, regression categories)
@@ -82,26 +84,35 @@ def score_diff(report, truth: dict, base_runs, spec=None, tolerance_m: float = 1
     """Score ``report`` (a :class:`~exploreai.diff.DiffReport`) against an injection's ground truth;
     ``base_runs`` are the baseline runs' :class:`~exploreai.diff.RunEvidence` (observability),
     ``spec`` the base scene (where benign changes' objects stand)."""
+    from scipy.optimize import linear_sum_assignment
+
     flagged = list(report.regressions)
-    used: set[int] = set()
+    expected = [(change, e) for change in truth["changes"] for e in change.get("expected", ())]
+
+    def cost(e: dict, f) -> float:
+        pos = f.cand_position if f.category == "added" else f.base_position
+        if f.category != e["category"] or pos is None:
+            return math.inf
+        if f.category != "added" and f.object_category != e["target_category"]:
+            return math.inf
+        if f.category == "lost_view" and not set(f.sides) & set(e.get("sides", ())):
+            return math.inf
+        d = math.dist(_xz(pos), _xz(e["position"]))
+        return d if d <= tolerance_m else math.inf
+
+    hit: dict[int, int] = {}  # expected index -> flagged index, one to one, nearest overall
+    if expected and flagged:
+        c = np.array([[cost(e, f) for f in flagged] for _, e in expected])
+        rows, cols = linear_sum_assignment(np.where(np.isinf(c), 1e6, c))
+        hit = {int(i): int(j) for i, j in zip(rows, cols) if np.isfinite(c[i, j])}
+    used = set(hit.values())
     outcomes = []
-    for change in truth["changes"]:
-        for e in change.get("expected", ()):
-            where = _xz(e["position"])
-            hit = None
-            for k, f in enumerate(flagged):
-                pos = f.cand_position if f.category == "added" else f.base_position
-                if k not in used and f.category == e["category"] and pos is not None \
-                        and math.dist(_xz(pos), where) <= tolerance_m:
-                    hit = k
-                    break
-            if hit is not None:
-                used.add(hit)
-            swap_kind = e.get("swap_kind") or change.get("detail", {}).get("swap_kind", "")
-            outcomes.append(Outcome(change["index"], change["kind"], e["category"], e.get("object", ""),
-                                    hit is not None, _observable(e, base_runs, tolerance_m),
-                                    same_category_swap=e["category"] == "wrong_object" and swap_kind == "variant",
-                                    finding=flagged[hit].evidence if hit is not None else ""))
+    for i, (change, e) in enumerate(expected):
+        swap_kind = e.get("swap_kind") or change.get("detail", {}).get("swap_kind", "")
+        outcomes.append(Outcome(change["index"], change["kind"], e["category"], e.get("object", ""), i in hit,
+                                _observable(e, base_runs, tolerance_m),
+                                same_category_swap=e["category"] == "wrong_object" and swap_kind == "variant",
+                                finding=flagged[hit[i]].evidence if i in hit else ""))
     benign_at = benign_places(truth, spec)
     barriers = barrier_places(truth)
     fps, benign, seen = [], [], 0

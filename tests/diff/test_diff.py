@@ -165,3 +165,29 @@ def test_the_diff_graph_uses_only_declared_terms_and_draws_as_networkx(base):
     assert kinds == ["Diff", "ObjectTrace", "ObjectTrace", "ObjectTrace", "Regression", "Regression"]
     assert sorted(k for _, _, k in g.edges(keys=True)) == ["baselineTrace", "baselineTrace", "candidateTrace",
                                                            "hasFinding", "hasFinding"]
+
+
+def test_a_candidate_that_walked_there_and_lost_it_reads_missing(base):
+    """The engine writes a failed path with `target_lost` when it reached the place and saw nothing."""
+    cand = _moved(BASE, sofa={"sides": (), "expected": (), "outcome": "failed",
+                              "failures": (("target_lost", "no detection of the target after the approach"),)},
+                  shelf={"sides": (), "expected": (), "outcome": "failed",
+                         "failures": (("budget_exhausted", "step budget 6000 spent"),)})
+    report = diff(base, run(cand, "lost"))
+    assert by_object(report) == {("missing", "sofa")}
+    assert [(f.category, f.baseline) for f in report.notes] == [("not_checked", "shelf")]
+
+
+def test_confirmation_is_one_to_one_and_sees_later_pairs(base):
+    row = [{"id": f"chair{i}", "category": "chair", "x": 0.7 * i, "z": 8.0, "sides": FOUR} for i in range(3)]
+    both_gone = [o for o in row if o["id"] == "chair2"]
+    one_gone = [o for o in row if o["id"] != "chair0"]
+    b = run(row, "row-b")
+    first = run(both_gone, "row-c1", faced=((0.0, 8.0), (0.7, 8.0)))
+    second = run(one_gone, "row-c2", faced=((0.0, 8.0),))
+    report = diff(b, first, cand_reruns=[second])
+    assert by_object(report) == {("missing", "chair0")}  # chair1 is missing in one pair only
+    assert [(f.category, f.baseline) for f in report.notes] == [("unconfirmed", "chair1")]
+    swapped = diff(b, second, cand_reruns=[first])  # the same runs the other way round
+    assert by_object(swapped) == {("missing", "chair0")}
+    assert [f.category for f in swapped.notes] == ["unconfirmed"] and "run pair 2" in swapped.notes[0].evidence

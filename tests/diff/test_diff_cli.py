@@ -79,3 +79,37 @@ def test_approve_promotes_a_run_and_refuses_other_folders(runs, tmp_path):
     out = cli("approve", runs["v1"], "--baseline", keep)
     assert out.returncode == 2 and "not an exploreai run folder" in out.stderr
     assert (keep / "thesis.txt").read_text() == "mine"
+
+
+def test_approve_refuses_a_baseline_that_holds_the_candidate(runs, tmp_path):
+    outer = tmp_path / "baselines"
+    shutil.copytree(runs["v1"], outer)
+    shutil.copytree(runs["v2"], outer / "nightly")
+    out = cli("approve", outer / "nightly", "--baseline", outer)
+    assert out.returncode == 2 and "holds or is inside the candidate" in out.stderr
+    assert (outer / "nightly" / "run.json").exists() and (outer / "run.json").exists()
+
+
+def test_html_refuses_a_folder_that_is_not_a_report(runs, tmp_path):
+    site = tmp_path / "site"
+    (site / "img").mkdir(parents=True)
+    (site / "index.html").write_text("<p>mine</p>")
+    (site / "img" / "logo.png").write_bytes(b"png")
+    out = cli("diff", runs["v1"], runs["v2"], "--html", site)
+    assert out.returncode == 2 and "holds no earlier diff report" in out.stderr
+    assert (site / "img" / "logo.png").read_bytes() == b"png" and (site / "index.html").read_text() == "<p>mine</p>"
+    report = tmp_path / "report"
+    assert cli("diff", runs["v1"], runs["v2"], "--html", report).returncode == 1
+    assert cli("diff", runs["v1"], runs["v2"], "--html", report).returncode == 1  # an earlier report is replaced
+
+
+def test_a_value_that_is_not_a_number_is_a_one_line_error(runs, tmp_path):
+    broken = tmp_path / "broken"
+    shutil.copytree(runs["v1"], broken)
+    for chunk in (broken / "graph").glob("*.ttl"):
+        text = chunk.read_text()
+        chunk.write_text(text.replace('ekb:traceId "sofa" ;', 'ekb:traceId "sofa" ; ekb:y "half a metre" ;', 1))
+    out = cli("diff", runs["v1"], broken)
+    assert out.returncode == 2, out.stderr
+    assert "trace sofa: ekb:y: not a number (got 'half a metre')" in out.stderr
+    assert len(out.stderr.strip().splitlines()) == 1
