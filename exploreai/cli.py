@@ -527,10 +527,17 @@ def evaluate_diff(scenes: str = typer.Option("all", help="comma-separated built-
     results = run_eval(names, per_scene, seed, out, runs=runs, jobs=jobs,
                        log=lambda m: typer.echo(m, err=True))
     wall = time.perf_counter() - t0
+    from dataclasses import asdict
+
+    rows = [{"scene": r.scene, "table": r.score.table(), "unchanged_flags": r.unchanged_flags,
+             "false_positives": r.score.false_positives, "benign_flags": r.score.benign_flags,
+             "barriers_seen": r.score.barriers_seen, "outcomes": [asdict(o) for o in r.score.outcomes],
+             "report": r.report_path, "runs_s": round(r.runs_s, 1)} for r in results]
+    (out / "results.json").write_text(json.dumps({"scenes": names, "per_scene": per_scene, "seed": seed, "runs": runs,
+                                                  "table": format_table(results), "wall_s": round(wall, 1),
+                                                  "results": rows}, indent=2) + "\n")
     if as_json:
-        typer.echo(json.dumps([{"scene": r.scene, "table": r.score.table(), "unchanged_flags": r.unchanged_flags,
-                                "false_positives": r.score.false_positives, "benign_flags": r.score.benign_flags,
-                                "report": r.report_path, "runs_s": round(r.runs_s, 1)} for r in results], indent=2))
+        typer.echo(json.dumps(rows, indent=2))
     else:
         typer.echo(format_table(results))
     typer.echo(f"wall time {wall / 60:.1f} min; reports under {out / 'reports'}")

@@ -142,10 +142,11 @@ def format_table(results: list[SceneResult]) -> str:
                        tuple(f for r in results for f in r.score.false_positives),
                        tuple(f for r in results for f in r.score.benign_flags),
                        sum(r.score.barriers_seen for r in results))
-    lines = ["| Regression category | Injected | TP | FP | FN | P / R | unobservable |", "| --- | --- | --- | --- | --- | --- | --- |"]
+    lines = ["| Regression category | Injected | TP | FP | FN | P / R | FN flagged as another category | unobservable |",
+             "| --- | --- | --- | --- | --- | --- | --- | --- |"]
     for row in merged.table():
         lines.append(f"| {row['category']} | {row['injected']} | {row['tp']} | {row['fp']} | {row['fn']} | "
-                     f"{row['precision']:.3f} / {row['recall']:.3f} | {row['unobservable']} |")
+                     f"{row['precision']:.3f} / {row['recall']:.3f} | {row['flagged_otherwise']} | {row['unobservable']} |")
     lines.append("")
     lines.append(f"benign changes flagged: {len(merged.benign_flags)}; "
                  f"unchanged-version flags: {sum(len(r.unchanged_flags) for r in results)}; "

@@ -34,6 +34,7 @@ class Outcome:
     observable: bool
     same_category_swap: bool = False
     finding: str = ""  # the flagged finding's evidence
+    flagged_as: str = ""  # missed, but a regression of another category was flagged at the object
 
 
 @dataclass(frozen=True)
@@ -50,11 +51,12 @@ class DiffScore:
             tp = sum(o.found for o in obs)
             fp = sum(c in cats for c, _, _ in self.false_positives + self.benign_flags)
             fn = len(obs) - tp
-            rows.append({"category": label, "injected": len(obs), "tp": tp, "fp": fp, "fn": fn,
+            other = sum(1 for o in obs if not o.found and o.flagged_as)
+            rows.append({"category": label, "injected": len(obs), "tp": tp, "fp": fp, "fn": fn, "flagged_otherwise": other,
                          "precision": tp / (tp + fp) if tp + fp else 1.0, "recall": tp / len(obs) if obs else 1.0,
                          "unobservable": sum(o.category in cats and not o.observable for o in self.outcomes)})
         swaps = [o for o in self.outcomes if o.same_category_swap and o.observable]
-        rows.append({"category": "  of which same-category swaps", "injected": len(swaps),
+        rows.append({"category": "  of which same-category swaps", "injected": len(swaps), "flagged_otherwise": 0,
                      "tp": sum(o.found for o in swaps), "fp": 0, "fn": sum(not o.found for o in swaps),
                      "precision": 1.0, "recall": sum(o.found for o in swaps) / len(swaps) if swaps else 1.0,
                      "unobservable": sum(o.same_category_swap and not o.observable for o in self.outcomes)})
@@ -109,10 +111,11 @@ def score_diff(report, truth: dict, base_runs, spec=None, tolerance_m: float = 1
     outcomes = []
     for i, (change, e) in enumerate(expected):
         swap_kind = e.get("swap_kind") or change.get("detail", {}).get("swap_kind", "")
+        other = "" if i in hit else _flagged_as(e, flagged, used, tolerance_m)
         outcomes.append(Outcome(change["index"], change["kind"], e["category"], e.get("object", ""), i in hit,
                                 _observable(e, base_runs, tolerance_m),
                                 same_category_swap=e["category"] == "wrong_object" and swap_kind == "variant",
-                                finding=flagged[hit[i]].evidence if i in hit else ""))
+                                finding=flagged[hit[i]].evidence if i in hit else "", flagged_as=other))
     benign_at = benign_places(truth, spec)
     barriers = barrier_places(truth)
     fps, benign, seen = [], [], 0
@@ -129,6 +132,17 @@ def score_diff(report, truth: dict, base_runs, spec=None, tolerance_m: float = 1
         else:
             fps.append(row)
     return DiffScore(tuple(outcomes), tuple(fps), tuple(benign), seen)
+
+
+def _flagged_as(e: dict, flagged, used: set[int], tolerance_m: float) -> str:
+    """The category of a regression flagged at the expected object's place under another name
+    (a boxed-in object read as missing), if any: the object was caught, the category was not."""
+    for k, f in enumerate(flagged):
+        pos = f.cand_position if f.category == "added" else f.base_position
+        if k not in used and pos is not None and f.object_category == e["target_category"] \
+                and math.dist(_xz(pos), _xz(e["position"])) <= tolerance_m:
+            return f.category
+    return ""
 
 
 def benign_places(truth: dict, spec) -> list[tuple[float, float]]:
