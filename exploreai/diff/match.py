@@ -76,8 +76,9 @@ def assign(base: list[TraceEvidence], cand: list[TraceEvidence], policy: Toleran
     reading wins: a neighbour is never taken for a moved object while its own is there."""
     pairs: list[tuple[int, int]] = []
     for stage in ("same", "swap", "moved"):
-        b_left = [i for i in range(len(base)) if i not in {p for p, _ in pairs}]
-        c_left = [j for j in range(len(cand)) if j not in {q for _, q in pairs}]
+        b_paired, c_paired = {p for p, _ in pairs}, {q for _, q in pairs}
+        b_left = [i for i in range(len(base)) if i not in b_paired]
+        c_left = [j for j in range(len(cand)) if j not in c_paired]
         found = _optimal([base[i] for i in b_left], [cand[j] for j in c_left],
                          lambda b, c, s=stage: _stage_cost(b, c, policy, s))
         pairs += [(b_left[i], c_left[j]) for i, j in found]
