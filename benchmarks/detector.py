@@ -18,7 +18,6 @@ from __future__ import annotations
 import argparse
 import json
 import math
-import random
 import statistics
 import time
 
@@ -26,32 +25,10 @@ import numpy as np
 
 import exploreai  # noqa: F401
 from exploreai.app import Action, make
-from exploreai.oracle import WorldOracle, oracle_for
+from exploreai.oracle import oracle_for
 from exploreai.perception import Tracker, YoloDetector, default_weights, iou
-from exploreai.training.dataset import DETECTOR_CLASSES, frame_boxes, sample_poses
-from exploreai.training.layouts import random_layout
-from exploreai.world.app import load_world
+from exploreai.training.dataset import DETECTOR_CLASSES, held_out_frames
 
-HELD_OUT_SEED = 5_000_000  # never used by `detector dataset` (train from 0, validation from 1,000,000)
-#: the wider generator's held-out places (rooms, cafés, offices, garages, lots, plazas, streets):
-#: never used by a dataset nor by the generalisation benchmark (which starts at 70,000)
-HELD_OUT_PLACES_SEED = 6_000_000
-
-
-def held_out_frames(n: int, per_layout: int = 8, seed: int = 11, places: bool = False):
-    from exploreai.training.places import KINDS, random_place
-
-    rng = random.Random(seed)
-    frames, layout = [], HELD_OUT_PLACES_SEED if places else HELD_OUT_SEED
-    while len(frames) < n:
-        spec = random_place(layout, KINDS[layout % len(KINDS)]) if places else random_layout(layout)
-        world = load_world(spec)
-        oracle = WorldOracle(world)
-        for pose in sample_poses(world, rng, min(per_layout, n - len(frames))):
-            res = oracle.frame(pose)
-            frames.append((res.rgb, frame_boxes(res.instance_ids, oracle)))
-        layout += 1
-    return frames
 
 
 def average_precision(recall: np.ndarray, precision: np.ndarray) -> float:

@@ -113,6 +113,26 @@ class DatasetInfo:
     places_share: float = 0.0  # share of the randomised layouts drawn from the wider generator of places
 
 
+#: held-out seeds: never used by `detector dataset` (train from 0, validation from 1,000,000) nor,
+#: for the wider generator's places, by the generalisation benchmark (from 70,000)
+HELD_OUT_SEEDS = {"layouts": 5_000_000, "places": 6_000_000}
+
+
+def held_out_frames(n: int, per_layout: int = 8, seed: int = 11, places: bool = False) -> list:
+    """``n`` oracle-labelled frames of held-out layouts (or places), ``per_layout`` sampled poses in
+    each in turn: ``(rgb, boxes)`` pairs, the frames benchmarks/detector.py and its test measure on."""
+    rng = random.Random(seed)
+    frames, layout = [], HELD_OUT_SEEDS["places" if places else "layouts"]
+    while len(frames) < n:
+        world = load_world(random_place(layout, KINDS[layout % len(KINDS)]) if places else random_layout(layout))
+        oracle = WorldOracle(world)
+        for pose in sample_poses(world, rng, min(per_layout, n - len(frames))):
+            res = oracle.frame(pose)
+            frames.append((res.rgb, frame_boxes(res.instance_ids, oracle)))
+        layout += 1
+    return frames
+
+
 def _write_split_frame(root: Path, split: str, name: str, rgb: np.ndarray, boxes: list[Box], w: int, h: int) -> None:
     import cv2
 

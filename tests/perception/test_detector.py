@@ -1,14 +1,13 @@
 """The committed detector: its recall and precision on frames of layouts it never trained on, and
 the shelves, bottles, chairs and cars in fixed frames of the built-in scenes (IoU >= 0.5 with the oracle)."""
 
-import random
 
 import pytest
 
 from exploreai.app import Pose
 from exploreai.oracle import WorldOracle
 from exploreai.perception import YoloDetector, default_weights, iou
-from exploreai.training.dataset import frame_boxes, sample_poses
+from exploreai.training.dataset import frame_boxes
 from exploreai.world.app import load_world
 
 # (scene, pose, categories that must be found)
@@ -39,7 +38,7 @@ def test_weights_are_committed_with_a_model_card():
 # drew places). So the frames below come from seeds no split draws: random_layout from 5,000,000
 # and random_place from 6,000,000, the ranges benchmarks/detector.py holds out. They are its own
 # draws (its first 320 frames of each), so the layouts' figures are the model card's (n=1668 / 324).
-HELD_OUT = {"layouts": 5_000_000, "places": 6_000_000}
+from exploreai.training.dataset import HELD_OUT_SEEDS as HELD_OUT  # noqa: E402
 #: measured here (onnxruntime, conf 0.25, the surer label kept where two cover one box) on the
 #: 320 frames: boxes (>= 0.002 of the frame, 0.0004-0.002), recall of each, precision of all boxes
 #: the detector gives (matched one to one, surest first, same label and IoU >= 0.5)
@@ -47,20 +46,11 @@ MEASURED = {"layouts": {"boxes": (1668, 324), "recall": (1367 / 1668, 122 / 324)
             "places": {"boxes": (1917, 280), "recall": (1428 / 1917, 84 / 280), "precision": 1499 / 1904}}
 
 
-def held_out_frames(kind: str, n: int = 320, per_layout: int = 8):
+def held_out_frames(kind: str, n: int = 320):
     """benchmarks/detector.py's held-out frames: 8 sampled poses (rng seed 11) in each layout in turn."""
-    from exploreai.training.layouts import random_layout
-    from exploreai.training.places import KINDS, random_place
+    from exploreai.training.dataset import held_out_frames as frames
 
-    rng, seed, frames = random.Random(11), HELD_OUT[kind], []
-    while len(frames) < n:
-        world = load_world(random_place(seed, KINDS[seed % len(KINDS)]) if kind == "places" else random_layout(seed))
-        oracle = WorldOracle(world)
-        for pose in sample_poses(world, rng, min(per_layout, n - len(frames))):
-            res = oracle.frame(pose)
-            frames.append((res.rgb, frame_boxes(res.instance_ids, oracle)))
-        seed += 1
-    return frames
+    return frames(n, places=kind == "places")
 
 
 @pytest.mark.parametrize("kind", sorted(HELD_OUT))
