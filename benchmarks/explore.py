@@ -28,6 +28,7 @@ from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 
 from exploreai.app import Timed, make
+from exploreai.evaluation.jitter import JITTER_DEG, JITTER_M, SPAWN_JITTER
 from exploreai.perception import TimedDetector
 from exploreai.runner import explore, make_detector
 
@@ -43,7 +44,6 @@ QUERIES = {
 }
 KEYS = ("object", "view", "path", "log")
 HEADING_KEYS = ("heading_object", "heading_view")
-JITTER_M, JITTER_DEG = 0.5, 30.0
 
 
 def machine() -> str:
@@ -144,7 +144,7 @@ def run_one(job: dict) -> dict:
     t0 = time.perf_counter()
     # time the app (rendering) and the detector separately; the rest is the engine itself
     # (planning, tracking, EKB records, PNG and video writing)
-    jitter = dict(spawn_jitter_m=JITTER_M, spawn_turn_deg=JITTER_DEG) if args.jitter else {}
+    jitter = SPAWN_JITTER if args.jitter else {}
     world = make(f"world:{scene}", width=args.width, height=args.height, depth=not args.rgb_only, **jitter)
     app, detector = Timed(world), TimedDetector(make_detector(args.detector, world))
     try:

@@ -62,7 +62,9 @@ def run_place(job: dict) -> dict:
     oracle = WorldOracle(load_world(spec), 640, 360)
     run_seed = job.get("run", 0)
     suffix = f"-s{run_seed}{'j' if job.get('jitter') else ''}" if job.get("jitter") or run_seed else ""
-    jitter = dict(spawn_jitter_m=0.5, spawn_turn_deg=30.0) if job.get("jitter") else {}
+    from exploreai.evaluation.jitter import SPAWN_JITTER
+
+    jitter = SPAWN_JITTER if job.get("jitter") else {}
     row = {"seed": job["seed"], "run": run_seed, "kind": job["kind"], "targets": len(manifest.targets)}
     modes = [("complete", "complete")]
     category = _query_category(manifest, job["seed"])

@@ -18,7 +18,7 @@ from pathlib import Path
 
 __all__ = ["JITTER_M", "JITTER_DEG", "SceneResult", "evaluate_diff", "format_table"]
 
-JITTER_M, JITTER_DEG = 0.5, 30.0
+from .jitter import JITTER_DEG, JITTER_M, SPAWN_JITTER
 
 
 @dataclass(frozen=True)
@@ -38,7 +38,7 @@ def _explore(job: dict) -> dict:
     from ..runner import explore, make_detector
 
     t0 = time.perf_counter()
-    jitter = dict(spawn_jitter_m=JITTER_M, spawn_turn_deg=JITTER_DEG) if job["jitter"] else {}
+    jitter = SPAWN_JITTER if job["jitter"] else {}
     world = make(f"world:{job['scene']}", width=640, height=360, depth=True, **jitter)
     try:
         explore(world, out=job["out"], detector=make_detector("yolo", world), video=False, replace=True,
