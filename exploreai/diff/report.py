@@ -12,7 +12,7 @@ from dataclasses import asdict, dataclass
 from pathlib import Path
 
 import pandas as pd
-from rdflib import RDF, Graph, URIRef
+from rdflib import RDF, Graph, Literal, URIRef
 
 from ..ekb.artifact import EKB, load
 from ..ekb.graph import new_graph
@@ -128,20 +128,20 @@ class DiffReport:
         g = new_graph()
         d = URIRef(f"urn:exploreai:diff:{safe_id(self.base.run_id)}..{safe_id(self.cand.run_id)}")
         g.add((d, RDF.type, NS.Diff))
-        g.add((d, NS.baselineRun, _lit(self.base.run_id)))
-        g.add((d, NS.candidateRun, _lit(self.cand.run_id)))
-        g.add((d, NS.policyJson, _lit(json.dumps(self.policy.record(), sort_keys=True))))
+        g.add((d, NS.baselineRun, Literal(self.base.run_id)))
+        g.add((d, NS.candidateRun, Literal(self.cand.run_id)))
+        g.add((d, NS.policyJson, Literal(json.dumps(self.policy.record(), sort_keys=True))))
         for i, f in enumerate(self.findings):
             r = URIRef(f"{d}/finding/{i}")
             g.add((d, NS.hasFinding, r))
             g.add((r, RDF.type, NS.Regression if f.flagged else NS.DiffNote))
-            g.add((r, NS.regressionCategory, _lit(f.category)))
-            g.add((r, NS.objectCategory, _lit(f.object_category)))
-            g.add((r, NS.evidence, _lit(f.evidence)))
+            g.add((r, NS.regressionCategory, Literal(f.category)))
+            g.add((r, NS.objectCategory, Literal(f.object_category)))
+            g.add((r, NS.evidence, Literal(f.evidence)))
             for side in f.sides:
-                g.add((r, NS.lostSide if f.category == "lost_view" else NS.findingSide, _lit(side)))
+                g.add((r, NS.lostSide if f.category == "lost_view" else NS.findingSide, Literal(side)))
             if f.distance_m is not None:
-                g.add((r, NS.distanceM, _lit(float(f.distance_m))))
+                g.add((r, NS.distanceM, Literal(float(f.distance_m))))
             same_id = self.base.run_id == self.cand.run_id
             for prop, run, tid, role in ((NS.baselineTrace, self.base, f.baseline, "baseline"),
                                          (NS.candidateTrace, self.cand, f.candidate, "candidate")):
@@ -151,9 +151,9 @@ class DiffReport:
                     tr = run.trace(tid)
                     g.add((r, prop, t))
                     g.add((t, RDF.type, NS.ObjectTrace))
-                    g.add((t, NS.traceId, _lit(tid)))
-                    g.add((t, NS.run, _lit(run.run_id)))
-                    g.add((t, NS.category, _lit(tr.category)))
+                    g.add((t, NS.traceId, Literal(tid)))
+                    g.add((t, NS.run, Literal(run.run_id)))
+                    g.add((t, NS.category, Literal(tr.category)))
         return g
 
     def nx(self):
@@ -177,12 +177,6 @@ class DiffReport:
             raise QueryError(f"category must be a word (got {category!r})")
         flt = f'FILTER(?category = "{category}")' if category else ""
         return run_query(self.graph(), DIFF_PRESETS[name][1].format(filter=flt))
-
-
-def _lit(value):
-    from rdflib import Literal
-
-    return Literal(value)
 
 
 def _load(run) -> EKB:
