@@ -33,6 +33,18 @@ def explore(app="living-room", **kwargs):
     return _explore(app, **kwargs)
 
 
+def reproduce(base_run, scene=None, **kwargs):
+    """Reproduce a baseline run on the same or a changed version, planned from its EKB; returns a
+    :class:`~exploreai.reproduction.ReproduceResult` (the run, and what became of each known object).
+
+    ``exploreai.reproduce("runs/lr", "living-room@rearranged", out="runs/lr-v2", budget=700)``; see
+    :func:`exploreai.reproduction.reproduce` for every option.
+    """
+    from .reproduction import reproduce as _reproduce
+
+    return _reproduce(base_run, scene, **kwargs)
+
+
 def __getattr__(name: str):
     if name in ("Explorer", "ExploreConfig"):  # the step API, imported on first use
         from .exploration import engine
@@ -56,5 +68,6 @@ __all__ = [
     "make",
     "register",
     "registered",
+    "reproduce",
     "__version__",
 ]

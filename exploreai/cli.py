@@ -204,6 +204,43 @@ def _explore_with_progress(run_explore, scene: str, kwargs: dict, quiet: bool = 
 
 
 @app.command()
+def reproduce(
+    base_run: Path = typer.Argument(..., help="the baseline run folder (its EKB is what the reproduction knows)"),
+    out: Path = typer.Option(..., help="the run folder to write (must be new or empty)"),
+    scene: Optional[str] = typer.Option(None, help="the version to reproduce on: a built-in scene or version "
+                                                   "(living-room@rearranged), an app id or a spec path (default: "
+                                                   "the baseline's own app)"),
+    budget: Optional[int] = typer.Option(None, help="step budget (default: as many steps as the baseline spent)"),
+    brain: BrainChoice = typer.Option("rules", help="the decision brain"),
+    detector: DetectorChoice = typer.Option("yolo", help="yolo (the shipped weights) or oracle (upper-bound ablation only)"),
+    seed: int = typer.Option(0, help="the run's seed (the app's reset)"),
+    video: bool = typer.Option(True, "--video/--no-video", help="a 5 FPS video of the run (run.mp4)"),
+    as_json: bool = typer.Option(False, "--json", help="print the summary as JSON"),
+) -> None:
+    """Re-obtain a baseline run's objects and views on the same or a changed version (the paper's RQ3).
+
+    Plans a tour over the baseline EKB's objects, re-takes each view for real from the stands the
+    baseline used, records what is missing, unreachable or new, and writes a run folder of its own
+    (``reproducedFrom`` the baseline) that scores, queries and diffs like any run."""
+    import json
+
+    from .reproduction import reproduce as run_reproduce
+
+    result = run_reproduce(base_run, scene, out=out, budget=budget, brain=brain.value, detector=detector.value,
+                           seed=seed, video=video)
+    summary = result.summary()
+    if as_json:
+        typer.echo(json.dumps(summary, indent=2))
+        return
+    typer.echo(f"run {summary['run']}: reproduced {summary['known']} known objects of {summary['reproduced_from']} "
+               f"in {summary['steps']} steps ({summary['wall_s']:.0f} s) -> {result.run.folder}")
+    typer.echo("  " + ", ".join(f"{k} {v}" for k, v in summary["outcomes"].items()) + f"; added {summary['added']}")
+    if result.run.score is not None:
+        typer.echo(f"completeness vs the frozen manifest ({summary['targets']} targets, {summary['scorer']}): "
+                   f"object {summary['object']:.3f}  view {summary['view']:.3f}")
+
+
+@app.command()
 def demo(out: Path = typer.Option(Path("out/demo"), help="the run folder (an earlier run folder there is replaced; "
                                                         "anything else is refused)"),
          scene: str = typer.Option("living-room", help="a built-in scene"),

@@ -117,11 +117,12 @@ def prepare(app="living-room", *, out: str | Path, task: str = "complete", brain
             grouped: bool = True, max_scan_cycles: int | None = 30, step_budget: int = 6000, seed: int = 0,
             ablate: str | None = None, width: int = 640, height: int = 360, video: bool = True,
             run_id: str | None = None, depth: bool = True, max_wall_s: float | None = None,
-            replace: bool = False) -> Prepared:
+            replace: bool = False, plan=None) -> Prepared:
     """Build the Explorer for a run without starting it (the step API: ``prepare(...).explorer.steps()``).
 
     ``out`` must be new or empty; with ``replace``, an earlier run folder there is deleted first
-    (anything else is refused)."""
+    (anything else is refused). ``plan``: an :class:`~exploreai.exploration.reproduce.Plan` from a
+    baseline run makes it a reproduction (:class:`~exploreai.exploration.reproduce.Reproducer`)."""
     from .app import StreamFrames, make
     from .brain import ablate as ablated
     from .exploration.engine import ExploreConfig, Explorer
@@ -151,7 +152,13 @@ def prepare(app="living-room", *, out: str | Path, task: str = "complete", brain
     driven = StreamFrames(world, sink.frame) if video else world
     config = ExploreConfig(query=query, grouped=grouped, max_scan_cycles=max_scan_cycles, step_budget=step_budget,
                            seed=seed, ablate=ablate, run_id=run_id or out.name, max_wall_s=max_wall_s)
-    return Prepared(Explorer(driven, det, the_brain, config, sink=sink), world, sink, owns)
+    if plan is None:
+        explorer = Explorer(driven, det, the_brain, config, sink=sink)
+    else:
+        from .exploration.reproduce import Reproducer
+
+        explorer = Reproducer(driven, det, the_brain, plan, config, sink=sink)
+    return Prepared(explorer, world, sink, owns)
 
 def explore(app="living-room", *, out: str | Path, task: str = "complete", brain="rules", detector="yolo",
             grouped: bool = True, max_scan_cycles: int | None = 30, step_budget: int = 6000, seed: int = 0,

@@ -15,21 +15,14 @@ from __future__ import annotations
 
 from dataclasses import asdict, dataclass
 
+from ..perception.tracking import TYPICAL_LENGTH_M
+
 __all__ = ["Tolerance", "REGRESSION_CATEGORIES", "TYPICAL_LENGTH_M"]
 
 #: what a diff can report about a baseline object (``added``: a candidate object with no baseline one)
 REGRESSION_CATEGORIES = ("missing", "added", "wrong_object", "moved", "unreachable", "lost_view")
 
 
-#: a category's typical length along the floor (metres): what a tester knows of buses and bottles.
-#: A run estimates a big object's position from whichever part it saw, so the tolerances scale
-#: with it (a bus documented from both ends gives traces metres apart). Unknown categories: 0.5 m.
-TYPICAL_LENGTH_M = {
-    "chair": 0.6, "stool": 0.4, "sofa": 2.2, "bench": 1.7, "table": 1.0, "shelf": 1.6, "cabinet": 1.4,
-    "bar_counter": 3.2, "bed": 2.1, "lamp": 0.45, "plant": 0.6, "tv": 1.1, "picture_frame": 0.9, "bottle": 0.08,
-    "glass": 0.08, "car": 4.5, "truck": 6.4, "bus": 11.0, "traffic_cone": 0.45, "traffic_light": 2.3,
-    "hydrant": 0.45, "street_sign": 1.0, "tree": 2.6, "building": 8.4, "barrier": 2.0,
-}
 
 
 @dataclass(frozen=True)

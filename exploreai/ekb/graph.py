@@ -118,7 +118,8 @@ class KnowledgeBase:
                (s, EKB.maxScanCycles, r.max_scan_cycles), (s, EKB.stepBudget, r.step_budget),
                (s, EKB.seed, r.seed), (s, EKB.configJson, r.config_json), (s, EKB.riskNotes, r.risk_notes),
                (s, EKB.buildSha256, r.build_sha256), (s, EKB.frameWidth, r.width or None),
-               (s, EKB.frameHeight, r.height or None), (s, EKB.hfovDeg, float(r.hfov_deg) if r.hfov_deg else None)]
+               (s, EKB.frameHeight, r.height or None), (s, EKB.hfovDeg, float(r.hfov_deg) if r.hfov_deg else None),
+               (s, EKB.reproducedFrom, r.reproduced_from or None)]
         if r.started_at:
             out.append((s, EKB.startedAt, Literal(r.started_at, datatype=XSD.dateTime)))
         out += [(s, EKB.targetCategory, c) for c in r.target_categories]
@@ -191,7 +192,8 @@ class KnowledgeBase:
             (self.iri, EKB.hasTrace, t), (t, RDF.type, EKB.ObjectTrace), (t, EKB.traceId, trace.id),
             (t, EKB.category, trace.category), (t, EKB.x, x), (t, EKB.y, y), (t, EKB.z, z), (t, EKB.extentX, ex),
             (t, EKB.extentY, ey), (t, EKB.extentZ, ez), (t, EKB.status, trace.status),
-            (t, EKB.group, trace.group or None), (t, EKB.rationale, trace.rationale or None)]
+            (t, EKB.group, trace.group or None), (t, EKB.rationale, trace.rationale or None),
+            (t, EKB.reproduces, trace.reproduces or None)]
         if parent is not None:
             out.append((parent, EKB.member, t))
         out += [(t, EKB.supportedBy, self._iri("detection", d)) for d in trace.detections]

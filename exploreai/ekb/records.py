@@ -48,6 +48,7 @@ class RunInfo:
     width: int = 0  # the frames' size in pixels and the camera's horizontal field of view
     height: int = 0
     hfov_deg: float = 0.0
+    reproduced_from: str = ""  # the baseline run a reproduction planned from (its run id and folder)
 
 
 @dataclass(frozen=True)
@@ -200,6 +201,7 @@ class ObjectTrace:
     members: tuple["ObjectTrace", ...] = ()  # member objects of a grouped trace
     rationale: str = ""  # the evidence record (why it matters, what supports it)
     model_calls: tuple[str, ...] = field(default=())  # ModelCall ids behind its decisions
+    reproduces: str = ""  # in a reproduction: the baseline trace it re-obtains (its id)
 
 
 @dataclass(frozen=True)

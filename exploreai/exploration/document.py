@@ -99,8 +99,9 @@ def aim_target(cand: Candidate, anchor: bool, eye_m: float) -> Target:
 
 
 def document(kit: Kit, driver: Driver, cand: Candidate, trace_id: str, selected: SelectedTarget,
-             support: tuple[tuple[str, ...], tuple[str, ...]], anchor: bool = False) -> Documented:
-    """Approach, centre and orbit ``cand``; the trace with its status, expected views and failures."""
+             support: tuple[tuple[str, ...], tuple[str, ...]], anchor: bool = False, reverse: bool = True) -> Documented:
+    """Approach, centre and orbit ``cand``; the trace with its status, expected views and failures.
+    ``reverse``: walk the orbit's path back afterwards (towards the scan state it came from)."""
     target = aim_target(cand, anchor, driver.pose.y_m)
     width = target.width_m
     first_wp = len(driver.waypoints)
@@ -129,8 +130,8 @@ def document(kit: Kit, driver: Driver, cand: Candidate, trace_id: str, selected:
             if open_sides:
                 notes.append(f"{', '.join(open_sides)} not reached on the orbit but not walled off on the map: "
                              f"expected")
-            # reverse the orbit path before returning
-            driver.retrace([(w.x_m, w.z_m) for w in reversed(result.waypoints)][1:], phase="return")
+            if reverse:  # reverse the orbit path before returning
+                driver.retrace([(w.x_m, w.z_m) for w in reversed(result.waypoints)][1:], phase="return")
     else:
         failures.append(Failure("path_failure" if outcome == "failed" else "blocked",
                                 f"could not reach {goal[0]:.1f},{goal[1]:.1f}", driver.steps))

@@ -17,7 +17,8 @@ from __future__ import annotations
 
 import logging
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
+from functools import partial
 from typing import Iterator
 
 from ..app import App, AppInfo, StepLimit, WallClockLimit, opaque
@@ -83,7 +84,7 @@ def _event(kind: str, detail: dict) -> Event:
     return Event(kind, detail)
 
 
-def _run_info(cfg: ExploreConfig, info: AppInfo, task, brain: Brain, detector) -> RunInfo:
+def _run_info(cfg: ExploreConfig, info: AppInfo, task, brain: Brain, detector, reproduced_from: str = "") -> RunInfo:
     """What the run records of itself: the app's id, its name and version as the app reports them
     (else read off the id: ``world:bar@blocked-door``), its build checksum and camera."""
     app_id = info.app_id
@@ -94,7 +95,7 @@ def _run_info(cfg: ExploreConfig, info: AppInfo, task, brain: Brain, detector) -
                    score_weights=cfg.weights.as_tuple(), max_scan_cycles=cfg.max_scan_cycles or 0,
                    step_budget=cfg.step_budget, seed=cfg.seed, started_at=time.strftime("%Y-%m-%dT%H:%M:%S"),
                    risk_notes=task.risk_notes, build_sha256=info.build, width=info.width, height=info.height,
-                   hfov_deg=info.hfov_deg)
+                   hfov_deg=info.hfov_deg, reproduced_from=reproduced_from)
 
 
 class Explorer:
@@ -135,15 +136,8 @@ class Explorer:
     def steps(self) -> Iterator[Event]:
         """The run, one event per decision; the sink has the final checkpoint when ``done`` is yielded."""
         cfg = self.config
-        kit = Kit(self.detector, self.brain, cfg.orbit_steps, cfg.approach_margin_m)
-        task = self.brain.interpret(cfg.query, tuple(self.detector.classes))
-        grouped = cfg.grouped and task.grouped
-        anchors = frozenset(cats[0] for _, cats in task.groups if cats) if grouped else frozenset()
-        limited = StepLimit(self.app, cfg.step_budget)
-        app = WallClockLimit(limited, cfg.max_wall_s) if cfg.max_wall_s is not None else limited
-        kb = KnowledgeBase(_run_info(cfg, self.app.info, task, self.brain, self.detector))
-        state = self.state = RunState(kit, task, kb, Driver.start(app, seed=cfg.seed), Tracker(), limited, anchors)
-        state.scan_states.append(state.driver.pose.xz)
+        state = self._begin()
+        kit, kb = state.kit, state.kb
         self._sweep(state)
         yield _event("sweep", {"cycle": 0, "candidates": len(state.tracker.candidates)})
         try:
@@ -164,16 +158,41 @@ class Explorer:
                 yield from self._trace(state, step)
             yield from self._recover(state)
         except BudgetExhausted as exc:
-            for tid, trace in kb.traces.items():  # what self-verification never reached
-                if trace.status != "completed" and trace.recovery is None:
-                    kb.add_recovery(tid, Recovery(False, "not_attempted", "", (), f"budget exhausted ({exc})"))
-            yield _event("budget", {"steps": state.driver.steps, "reason": str(exc)})
-        kb.finish(time.strftime("%Y-%m-%dT%H:%M:%S"), kit.clock())
-        self.sink.checkpoint(kb)
-        yield _event("done", {"traces": len(kb.traces), "steps": state.driver.steps})
+            yield self._budget_spent(state, exc)
+        yield from self._finish(state)
+
+    def _begin(self, reproduced_from: str = "") -> RunState:
+        """The run's state at its start: the task interpreted, the app reset, the EKB opened."""
+        cfg = self.config
+        kit = Kit(self.detector, self.brain, cfg.orbit_steps, cfg.approach_margin_m)
+        task = self.brain.interpret(cfg.query, tuple(self.detector.classes))
+        grouped = cfg.grouped and task.grouped
+        anchors = frozenset(cats[0] for _, cats in task.groups if cats) if grouped else frozenset()
+        limited = StepLimit(self.app, cfg.step_budget)
+        app = WallClockLimit(limited, cfg.max_wall_s) if cfg.max_wall_s is not None else limited
+        kb = KnowledgeBase(_run_info(cfg, self.app.info, task, self.brain, self.detector, reproduced_from))
+        state = self.state = RunState(kit, task, kb, Driver.start(app, seed=cfg.seed), Tracker(), limited, anchors)
+        state.scan_states.append(state.driver.pose.xz)
+        return state
+
+    def _finish(self, state: RunState) -> Iterator[Event]:
+        """Close the EKB (the recovery pass or the budget's end behind it) and checkpoint it."""
+        state.kb.finish(time.strftime("%Y-%m-%dT%H:%M:%S"), state.kit.clock())
+        self.sink.checkpoint(state.kb)
+        yield _event("done", {"traces": len(state.kb.traces), "steps": state.driver.steps})
+
+    def _budget_spent(self, state: RunState, exc: BudgetExhausted) -> Event:
+        """What self-verification never reached is recorded as not attempted."""
+        for tid, trace in state.kb.traces.items():
+            if trace.status != "completed" and trace.recovery is None:
+                state.kb.add_recovery(tid, Recovery(False, "not_attempted", "", (), f"budget exhausted ({exc})"))
+        return _event("budget", {"steps": state.driver.steps, "reason": str(exc)})
 
     def _sweep(self, state: RunState) -> None:
-        swept = sweep(state.kit, state.driver, state.tracker, state.cycle, self.config.sweep_steps)
+        self._fold_scan(state, sweep(state.kit, state.driver, state.tracker, state.cycle, self.config.sweep_steps))
+
+    def _fold_scan(self, state: RunState, swept) -> None:
+        """A sweep's (or glance's) scan into the EKB, its images to the sink, its ids to the state."""
         state.det_ids.update(swept.det_ids)
         state.scans.append(swept.scan)
         for path, rgb in swept.images:
@@ -219,37 +238,8 @@ class Explorer:
         yield _event("select", {"candidate": cand.id, "label": cand.label, "score": chosen.score,
                                "reason": chosen.reason, "terms": dict(chosen.terms)})
         state.attempts[cand.id] = state.attempts.get(cand.id, 0) + 1
-        tid = f"t{len(kb.traces):03d}-{cand.id}"
         selected = SelectedTarget(chosen.reason, chosen.score, state.cycle, chosen.terms)
-        try:
-            doc = document(state.kit, driver, cand, tid, selected, state.support(cand), cand.label in state.anchors)
-        except BudgetExhausted as exc:  # the target in hand is recorded, not dropped
-            kb.add_trace(ObjectTrace(tid, cand.label, cand.position, "failed", selected=selected,
-                                     failures=(Failure("budget_exhausted", str(exc), driver.steps),)))
-            raise
-        for path, rgb in doc.images:
-            self.sink.image(path, rgb)
-        trace = doc.trace
-        if self.config.grouped and state.task.grouped:
-            grouped = group_members(state.kit, driver, state.tracker, state.task, doc, cand, state.cycle,
-                                    state.documented, state.support)
-            state.det_ids.update(grouped.det_ids)
-            for path, rgb in grouped.images:
-                self.sink.image(path, rgb)
-            if grouped.scan is not None:
-                kb.add_scan(grouped.scan)
-            trace = grouped.trace
-            state.documented += [Spot(m.category, m.position[0], m.position[2], 0.8) for m in trace.members]
-        kb.add_trace(trace)
-        if trace.status == "completed":
-            state.completed_labels.append(cand.label)
-        if trace.views:  # completed or partial: RecoverMissingTrace finishes a partial trace
-            same_m = same_object_m(cand)  # a car's estimates from two sides differ
-            state.documented += [Spot(cand.label, cand.position[0], cand.position[2], same_m),
-                                 Spot(cand.label, trace.position[0], trace.position[2], same_m)]
-        else:
-            state.failures[cand.id] = state.failures.get(cand.id, 0) + FAILED_WALK_WEIGHT
-            state.failed_spots += [Spot(cand.label, cand.position[0], cand.position[2], 0.8)] * FAILED_WALK_WEIGHT
+        trace = self._document(state, cand, selected)
         yield _event("trace", {"trace": trace.id, "status": trace.status,
                               "views": [v.angle for v in trace.views if v.confirmed]})
         if not trace.views and state.attempts[cand.id] == 1:
@@ -271,6 +261,50 @@ class Explorer:
                                       driver.steps))
         self.sink.checkpoint(kb)
         yield _event("sweep", {"cycle": state.cycle, "candidates": len(state.tracker.candidates)})
+
+    def _document(self, state: RunState, cand, selected: SelectedTarget, reverse: bool = True,
+                  reproduces: str = "", skill=None) -> ObjectTrace:
+        """Document ``cand`` (approach, centre, orbit; its group's members) and fold the trace into
+        the EKB and the run's state; a budget spent on the way still records the trace in hand.
+        ``reverse``: walk the orbit's path back (to return to the scan state); ``reproduces``: the
+        baseline trace this one re-obtains (reproduction); ``skill``: what takes the views instead
+        of :func:`~exploreai.exploration.document.document` (same arguments, less ``reverse``)."""
+        kb, driver = state.kb, state.driver
+        tid = f"t{len(kb.traces):03d}-{cand.id}"
+        take = skill or partial(document, reverse=reverse)
+        try:
+            doc = take(state.kit, driver, cand, tid, selected, state.support(cand), cand.label in state.anchors)
+        except BudgetExhausted as exc:  # the target in hand is recorded, not dropped
+            kb.add_trace(ObjectTrace(tid, cand.label, cand.position, "failed", selected=selected,
+                                     failures=(Failure("budget_exhausted", str(exc), driver.steps),),
+                                     reproduces=reproduces))
+            raise
+        for path, rgb in doc.images:
+            self.sink.image(path, rgb)
+        trace = doc.trace
+        if self.config.grouped and state.task.grouped:
+            grouped = group_members(state.kit, driver, state.tracker, state.task, doc, cand, state.cycle,
+                                    state.documented, state.support)
+            state.det_ids.update(grouped.det_ids)
+            for path, rgb in grouped.images:
+                self.sink.image(path, rgb)
+            if grouped.scan is not None:
+                kb.add_scan(grouped.scan)
+            trace = grouped.trace
+            state.documented += [Spot(m.category, m.position[0], m.position[2], 0.8) for m in trace.members]
+        if reproduces:
+            trace = replace(trace, reproduces=reproduces)
+        kb.add_trace(trace)
+        if trace.status == "completed":
+            state.completed_labels.append(cand.label)
+        if trace.views:  # completed or partial: RecoverMissingTrace finishes a partial trace
+            same_m = same_object_m(cand)  # a car's estimates from two sides differ
+            state.documented += [Spot(cand.label, cand.position[0], cand.position[2], same_m),
+                                 Spot(cand.label, trace.position[0], trace.position[2], same_m)]
+        else:
+            state.failures[cand.id] = state.failures.get(cand.id, 0) + FAILED_WALK_WEIGHT
+            state.failed_spots += [Spot(cand.label, cand.position[0], cand.position[2], 0.8)] * FAILED_WALK_WEIGHT
+        return trace
 
     # ---------------------------------------------------------------- RecoverMissingTrace
     def _recover(self, state: RunState) -> Iterator[Event]:

@@ -151,6 +151,31 @@ class LocalMap:
             if self.inside(r, c):
                 self.grid[r, c] = WALKED
 
+    def remember(self, a: tuple[float, float], b: tuple[float, float]) -> None:
+        """An earlier run walked from ``a`` to ``b``: where nothing is known yet, that strip is taken
+        as free (not walked: a bump or depth in this run still overrules it, the way may be shut)."""
+        for x, z in _samples(a, b, self.res_m / 2):
+            r, c = self.cell(x, z)
+            if self.inside(r, c) and self.grid[r, c] == UNKNOWN:
+                self.grid[r, c] = FREE
+
+    def mark_contact(self, xz: tuple[float, float], heading_xz: tuple[float, float]) -> bool:
+        """The body cannot move along ``heading_xz`` at all from ``xz``, again and again: something
+        touches it on that side. The first cell the way enters beyond the body's own is marked
+        blocked (as a bump: forgotten when the bumps wall the body in), walked or not. True when
+        that cell was not blocked already."""
+        r0, c0 = self.cell(*xz)
+        for i in range(1, 8):
+            d = i * self.res_m / 4
+            r, c = self.cell(xz[0] + heading_xz[0] * d, xz[1] + heading_xz[1] * d)
+            if (r, c) != (r0, c0):
+                if not self.inside(r, c) or self.grid[r, c] == BLOCKED:
+                    return False
+                self.grid[r, c] = BLOCKED
+                self.bumped[r, c] = True
+                return True
+        return False
+
     def mark_blocked(self, pose: Pose, heading_xz: tuple[float, float], move_m: float) -> None:
         """A move of ``move_m`` along ``heading_xz`` was refused: something stands just ahead."""
         dx, dz = heading_xz

@@ -29,6 +29,13 @@ class Driver:
     long_step_m: float = 1.2  # a stride where the way is known to be clear (walked, or seen free in depth)
     steps: int = 0  # inputs sent since the start
     waypoints: list[Waypoint] = field(default_factory=list)
+    # a move refused once is refused again from the same pose (the app is deterministic): with
+    # this set, such a move is not sent again within a walk; the cell it would enter is marked
+    # (LocalMap.mark_contact) and the walker replans, or gives up where that cell was marked
+    # already. Off for exploration runs (their figures were measured without it, and the change
+    # waits for their re-measurement: docs/patches/blocked-room.patch); a reproduction, which does
+    # not walk an orbit's path back and so starts walks from tight corners, sets it
+    wedge_guard: bool = False
 
     @classmethod
     def start(cls, app: App, seed: int | None = None, **kw) -> "Driver":
@@ -74,6 +81,7 @@ class Driver:
 
         Returns ``reached``, ``blocked`` (no known way) or ``failed`` (kept bumping).
         """
+        refused: list = []
         for _ in range(max_replans):
             if math.dist(self.pose.xz, (x, z)) <= within_m:
                 return "reached"
@@ -82,7 +90,10 @@ class Driver:
                 path = self.map.plan(self.pose.xz, (x, z), goal_radius_m=within_m)
             if path is None:
                 return "blocked"
-            if self._follow(path, (x, z), within_m, phase):
+            followed = self._follow(path, (x, z), within_m, phase, refused if self.wedge_guard else None)
+            if followed is None:
+                break
+            if followed:
                 return "reached"
         return "reached" if math.dist(self.pose.xz, (x, z)) <= within_m else "failed"
 
@@ -97,8 +108,11 @@ class Driver:
             self.go_to(*points[j], within_m=within_m, phase=phase, max_replans=2)
             i = j + 1
 
-    def _follow(self, path: list[tuple[float, float]], goal: tuple[float, float], within_m: float, phase: str) -> bool:
-        """Follow waypoints; False as soon as a move is refused (the caller replans)."""
+    def _follow(self, path: list[tuple[float, float]], goal: tuple[float, float], within_m: float, phase: str,
+                refused: list | None = None) -> bool | None:
+        """Follow waypoints; False as soon as a move is refused (the caller replans). With
+        ``refused`` (the walk's refusals so far, which it extends), None where the next move is one
+        already refused from this pose and the map had marked its way already (give up)."""
         for wx, wz in path:
             while math.dist(self.pose.xz, (wx, wz)) > 0.05:
                 if math.dist(self.pose.xz, goal) <= within_m:
@@ -106,12 +120,25 @@ class Driver:
                 self.face_point(wx, wz, phase)
                 stride = self.long_step_m if self.map.known_clear(self.pose.xz, (wx, wz)) else self.step_m
                 dist = min(stride, math.dist(self.pose.xz, (wx, wz)))
+                if refused is not None and any(_repeats(self.pose, dist, r) for r in refused):
+                    heading = _motion_heading(self.pose.yaw_deg, Action.forward(dist))
+                    return False if self.map.mark_contact(self.pose.xz, heading) else None
                 obs = self.act(Action.forward(dist), phase)
                 if obs.blocked:
+                    if refused is not None:
+                        refused.append((self.pose, dist))
                     if dist > 0.1:  # find out how far is free before replanning
-                        self.act(Action.forward(dist / 2), phase)
+                        if self.act(Action.forward(dist / 2), phase).blocked and refused is not None:
+                            refused.append((self.pose, dist / 2))
                     return False
         return math.dist(self.pose.xz, goal) <= within_m
+
+
+def _repeats(pose, dist: float, refusal) -> bool:
+    """Moving ``dist`` forward from ``pose`` goes at least as far along the way of a refused move."""
+    was, was_m = refusal
+    return (abs(pose.x_m - was.x_m) < 1e-6 and abs(pose.z_m - was.z_m) < 1e-6
+            and abs(angle_diff(pose.yaw_deg, was.yaw_deg)) < 0.5 and dist >= was_m - 1e-9)
 
 
 def _motion_heading(yaw_deg: float, action: Action) -> tuple[float, float]:

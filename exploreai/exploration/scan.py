@@ -16,7 +16,7 @@ from .motion import Driver
 from .sink import Image
 from .state import Kit
 
-__all__ = ["Swept", "sweep", "frame_rec"]
+__all__ = ["Swept", "sweep", "look", "frame_rec"]
 
 
 @dataclass(frozen=True)
@@ -35,10 +35,24 @@ def sweep(kit: Kit, driver: Driver, tracker: Tracker, cycle: int, steps: int = 1
     """A 360° sweep in ``steps`` equal turns, looking level first: a capture may have left the view
     tilted (down at a hydrant, up at a sign), and a tilted sweep sees far objects only at the
     frame's edge."""
-    frames, dets, images, det_ids = [], [], [], {}
-    sid = f"s{cycle}"
     driver.pitch_to(0.0, "scan")
-    for k in range(steps):
+    return _scan(kit, driver, tracker, f"s{cycle}", cycle, [360.0 / steps] * steps)
+
+
+def look(kit: Kit, driver: Driver, tracker: Tracker, sid: str, cycle: int, toward_xz: tuple[float, float],
+         spread_deg: float = 35.0) -> Swept:
+    """A glance at one place: level, facing ``toward_xz``, then ``spread_deg`` to either side (three
+    frames; a reproduction looks where the baseline saw an object before it sweeps all round)."""
+    driver.pitch_to(0.0, "scan")
+    driver.face_point(*toward_xz, "scan")
+    driver.act(Action.turn(-spread_deg), "scan")
+    return _scan(kit, driver, tracker, sid, cycle, [spread_deg, spread_deg, 0.0])
+
+
+def _scan(kit: Kit, driver: Driver, tracker: Tracker, sid: str, cycle: int, turns: list[float]) -> Swept:
+    """Detect in the current frame, then turn by the next of ``turns`` (no input for a 0° turn)."""
+    frames, dets, images, det_ids = [], [], [], {}
+    for k, turn in enumerate(turns):
         obs = driver.obs
         found = kit.detector.detect(obs)
         fid = f"{sid}f{k}"
@@ -49,5 +63,6 @@ def sweep(kit: Kit, driver: Driver, tracker: Tracker, cycle: int, steps: int = 1
         images.append((path, obs.rgb))
         frames.append(frame_rec(fid, path, obs, driver.steps, kit.clock()))
         dets += [DetectionRec(f"{fid}d{i}", fid, d.label, d.confidence, d.box) for i, d in enumerate(found)]
-        driver.act(Action.turn(360.0 / steps), "scan")
+        if turn:
+            driver.act(Action.turn(turn), "scan")
     return Swept(Scan(sid, cycle, tuple(frames), tuple(dets), kit.clock()), tuple(images), det_ids)

@@ -21,7 +21,7 @@ from ..app.types import Observation, Pose
 from ..rays import Ray, camera_axes, crossing, pixel_ray
 from .types import Detection
 
-__all__ = ["Sighting", "Candidate", "Tracker", "HEIGHT_PRIOR_M", "SURFACE_TO_CENTRE_M", "ELEVATED"]
+__all__ = ["Sighting", "Candidate", "Tracker", "HEIGHT_PRIOR_M", "SURFACE_TO_CENTRE_M", "TYPICAL_LENGTH_M", "ELEVATED"]
 
 #: Typical heights of the categories (metres), a tester's common knowledge: used to range a
 #: sighting when neither depth nor a ground contact is available.
@@ -36,6 +36,15 @@ SURFACE_TO_CENTRE_M = {"chair": 0.25, "stool": 0.18, "table": 0.4, "sofa": 0.6, 
                        "tv": 0.1, "picture_frame": 0.02, "car": 1.5, "truck": 2.5, "bus": 3.4, "traffic_cone": 0.12,
                        "traffic_light": 0.15, "bench": 0.5, "tree": 0.8, "hydrant": 0.12, "street_sign": 0.05,
                        "building": 3.5}
+#: a category's typical length along the floor (metres): what a tester knows of buses and bottles.
+#: A run estimates a big object's position from whichever part it saw, so the tolerances scale
+#: with it (a bus documented from both ends gives traces metres apart). Unknown categories: 0.5 m.
+TYPICAL_LENGTH_M = {
+    "chair": 0.6, "stool": 0.4, "sofa": 2.2, "bench": 1.7, "table": 1.0, "shelf": 1.6, "cabinet": 1.4,
+    "bar_counter": 3.2, "bed": 2.1, "lamp": 0.45, "plant": 0.6, "tv": 1.1, "picture_frame": 0.9, "bottle": 0.08,
+    "glass": 0.08, "car": 4.5, "truck": 6.4, "bus": 11.0, "traffic_cone": 0.45, "traffic_light": 2.3,
+    "hydrant": 0.45, "street_sign": 1.0, "tree": 2.6, "building": 8.4, "barrier": 2.0,
+}
 #: Categories that usually stand on something else or hang on a wall: no ground contact.
 ELEVATED = {"bottle", "glass", "tv", "picture_frame"}
 #: small objects stand close together (bottles on a shelf, glasses on a counter): merge them only

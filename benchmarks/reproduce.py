@@ -1,0 +1,155 @@
+"""Reproduction with an EKB against a cold start at the same step budget (the paper's RQ3 table).
+
+    python benchmarks/reproduce.py [--scenes bar cabin ...] [--fraction 0.3333] [--inject 6]
+                                   [--jobs 2] [--out runs/reproduce] [--json]
+
+Per scene: a cold complete run of the base version (the baseline: its EKB is what a
+reproduction knows; its steps S fix the budget B = ceil(fraction × S), a third by default,
+as the paper's RQ3 fixes a budget below a cold run's); then, on the unchanged version and on
+each changed one, a cold start and a reproduction from the baseline's EKB, both capped at B steps.
+Changed versions: the scene's built-in derived versions, and for a scene with none (road,
+city) ``--inject`` changes drawn by ``exploreai inject`` (seed 0; remove, add, move, swap,
+lose-view, block). The base versions are scored against their frozen manifests; changed versions
+against manifests drafted from their ground truth by the manifest tool (written to ``--out``),
+all with the audited scorer. Columns: object / view completeness, steps, wall seconds, and the
+steps at which the last credited view was taken (when the run reached its final completeness).
+Goal (issue 20): with the EKB >= 0.98 / 0.97 on unchanged and changed versions at <= 1/3 of a
+cold complete run's steps.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import statistics
+import time
+from concurrent.futures import ProcessPoolExecutor
+from pathlib import Path
+
+SCENES = ("bar", "cabin", "living-room", "road", "city", "parking")
+INJECT_KINDS = ("remove", "add", "move", "swap", "lose-view", "block")
+
+
+def _last_credited_step(ekb, audit) -> int:
+    """The step of the last view the audit credited (0 when none was)."""
+    steps = {}
+    q = """PREFIX ekb: <urn:exploreai:ekb:> SELECT ?v ?s WHERE { ?v a ekb:View ; ekb:step ?s }"""
+    for r in ekb.graph.query(q):
+        steps[str(r.v)] = int(r.s.toPython())
+    credited = [steps.get(c.view, 0) for t in audit.score.detail for c in audit.credited(t.target)]
+    return max(credited, default=0)
+
+
+def _score(folder: Path, manifest: str | None) -> dict:
+    from exploreai import load
+    from exploreai.runner import audit_run
+
+    ekb = load(folder)
+    audit = audit_run(ekb, manifest)
+    s = audit.score.summary()
+    return {"object": round(s["object"], 4), "view": round(s["view"], 4), "targets": s["targets"],
+            "completed": s["completed"], "last_credited_step": _last_credited_step(ekb, audit)}
+
+
+def run_job(job: dict) -> dict:
+    """One run (a process of its own with ``--jobs``): cold or reproduction, scored."""
+    from exploreai.reproduction import reproduce
+    from exploreai.runner import explore
+
+    t0 = time.perf_counter()
+    out = Path(job["out"])
+    if job["mode"] == "cold":
+        result = explore(job["app"], out=out, step_budget=job["budget"], max_scan_cycles=job.get("cycles", 30),
+                         video=False, replace=True, manifest=job.get("manifest"))
+        steps, extra = result.steps, {}
+    else:
+        rep = reproduce(job["baseline"], job["app"], out=out, budget=job["budget"], video=False, replace=True)
+        steps = rep.run.steps
+        extra = {"outcomes": rep.summary()["outcomes"], "added": len(rep.added)}
+    wall = time.perf_counter() - t0
+    return {"scene": job["scene"], "version": job["version"], "mode": job["mode"], "budget": job["budget"],
+            "steps": steps, "wall_s": round(wall, 1), **_score(out, job.get("manifest")), **extra}
+
+
+def _versions(scene: str, out: Path, inject_count: int) -> list[tuple[str, str, str | None]]:
+    """(version name, app ref, manifest path or None for the frozen one) of the changed versions."""
+    from exploreai.evaluation.manifest import draft_manifest, freeze, save_manifest
+    from exploreai.world import builtin_versions
+
+    found = []
+    for v in builtin_versions(scene):
+        if v != "base":
+            found.append((v, f"{scene}@{v}"))
+    if not found and inject_count:
+        from exploreai.evaluation.inject import inject, write_injection
+
+        spec_path = out / "versions" / f"{scene}@injected.yaml"
+        spec_path.parent.mkdir(parents=True, exist_ok=True)
+        write_injection(inject(scene, seed=0, count=inject_count, kinds=INJECT_KINDS, version="injected"), spec_path)
+        found.append(("injected", str(spec_path)))
+    rows = []
+    for name, ref in found:
+        m_path = out / "versions" / f"{scene}@{name}.manifest.yaml"
+        m_path.parent.mkdir(parents=True, exist_ok=True)
+        save_manifest(freeze(draft_manifest(ref), notes="drafted by benchmarks/reproduce.py, not reviewed"), m_path)
+        rows.append((name, ref, str(m_path)))
+    return rows
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--scenes", nargs="+", default=list(SCENES))
+    ap.add_argument("--fraction", type=float, default=1 / 3, help="the budget as a fraction of the cold run's steps")
+    ap.add_argument("--inject", type=int, default=6, help="changes to inject where a scene has no derived version")
+    ap.add_argument("--jobs", type=int, default=1)
+    ap.add_argument("--out", type=Path, default=Path("runs/reproduce"))
+    ap.add_argument("--json", action="store_true")
+    args = ap.parse_args()
+    args.out.mkdir(parents=True, exist_ok=True)
+    t0 = time.perf_counter()
+    pool = ProcessPoolExecutor(max_workers=max(1, args.jobs))
+    base_jobs = [{"scene": s, "version": "base", "mode": "cold-full", "app": s, "budget": 6000,
+                  "out": str(args.out / f"{s}-baseline")} for s in args.scenes]
+    for j in base_jobs:
+        j["mode"] = "cold"
+    baselines = list(pool.map(run_job, base_jobs))
+    for b in baselines:
+        b["mode"] = "baseline"
+    jobs = []
+    for b, bj in zip(baselines, base_jobs):
+        scene = b["scene"]
+        budget = max(1, math.ceil(args.fraction * b["steps"]))
+        for name, ref, manifest in [("base", scene, None)] + _versions(scene, args.out, args.inject):
+            for mode in ("cold", "reproduce"):
+                jobs.append({"scene": scene, "version": name, "mode": mode, "app": ref, "budget": budget,
+                             "manifest": manifest, "baseline": bj["out"],
+                             "out": str(args.out / f"{scene}@{name}-{mode}")})
+    rows = baselines + list(pool.map(run_job, jobs))
+    pool.shutdown()
+    report = {"fraction": args.fraction, "rows": rows, "wall_s": round(time.perf_counter() - t0, 1)}
+    for kind, pick in (("unchanged", lambda r: r["version"] == "base"), ("changed", lambda r: r["version"] != "base")):
+        for mode in ("cold", "reproduce"):
+            mine = [r for r in rows if r["mode"] == mode and pick(r)]
+            if mine:
+                report[f"{kind}_{mode}"] = {k: round(statistics.mean(r[k] for r in mine), 4)
+                                            for k in ("object", "view", "steps")}
+    if args.json:
+        print(json.dumps(report, indent=2))
+        return
+    print(f"budget: {args.fraction:.3f} of each scene's cold complete run")
+    print(f"{'scene':<12} {'version':<15} {'mode':<10} {'budget':>6} {'object':>7} {'view':>6} {'steps':>6} "
+          f"{'last view':>9} {'wall s':>7}  outcomes")
+    for r in rows:
+        print(f"{r['scene']:<12} {r['version']:<15} {r['mode']:<10} {r['budget']:>6} {r['object']:>7.3f} "
+              f"{r['view']:>6.3f} {r['steps']:>6} {r['last_credited_step']:>9} {r['wall_s']:>7.1f}  "
+              f"{r.get('outcomes', '')}")
+    for key in ("unchanged_cold", "unchanged_reproduce", "changed_cold", "changed_reproduce"):
+        if key in report:
+            m = report[key]
+            print(f"mean {key:<20} object {m['object']:.3f}  view {m['view']:.3f}  steps {m['steps']:.0f}")
+    print(f"wall {report['wall_s']:.0f} s")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,315 @@
+"""Reproduction with an EKB in hand (the paper's RQ3): a run planned from a baseline run's traces.
+
+A tester who explored version 1 knows where each object stood, where it was seen from and which
+ways were walkable. :class:`Reproducer` re-obtains each of them for real through the black-box
+boundary, in an order that keeps walking short (a tour over the baseline positions): a sweep
+where it starts, then per known object a match among the candidates the detector has given so
+far, else a walk to where the baseline saw it from and a glance there (a full sweep where none was
+made near), then the engine's own documenting skill (approach, centre, orbit, group members).
+Stale knowledge is noticed rather than replayed: no detection of the object near its old place
+after a sweep there records it missing (``target_lost``), a way the world now refuses is
+re-planned on the learned map and, failing that, recorded unreachable, and candidates the
+baseline never had are documented after the tour (``added``). Then the RecoverMissingTrace pass,
+as in any run. Nothing of the baseline is copied into the new EKB as seen: each trace's views
+are this run's frames, and ``reproduces`` names the baseline trace it stands for.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from functools import partial
+from typing import Iterator
+
+from ..app import App
+from ..brain import Brain, RankContext
+from ..ekb import Failure, ObjectTrace, SelectedTarget, Skip
+from ..errors import BudgetExhausted
+from ..perception import Detector
+from ..perception.tracking import HEIGHT_PRIOR_M, TYPICAL_LENGTH_M, Candidate
+from .centre import Target
+from .engine import FAILED_WALK_WEIGHT, Event, ExploreConfig, Explorer, _event
+from .navigate import approach, approach_radius
+from .revisit import revisit
+from .scan import look
+from .sink import Sink
+from .state import RunState, Spot
+
+__all__ = ["Known", "Plan", "Reproducer", "tour_order", "visit_order", "SWEEP_SPACING_M"]
+
+#: a reproduction sweeps all round wherever it documents an object and no sweep was made within
+#: this distance: what the baseline never had (an added object) is seen from the places it visits
+SWEEP_SPACING_M = 3.0
+
+
+@dataclass(frozen=True)
+class Known:
+    """One object the baseline run documented (a confirmed view at least)."""
+
+    trace_id: str
+    category: str
+    position: tuple[float, float, float]
+    width_m: float
+    sides: tuple[str, ...] = ()  # the sides the baseline confirmed
+    stands: tuple[tuple[float, float], ...] = ()  # where its cameras stood for those views
+    parent: str = ""  # the group trace it was a member of (documented with it, checked after it)
+    views: tuple[tuple[str, float, float], ...] = ()  # per confirmed view: its side and camera x, z
+
+    @property
+    def xz(self) -> tuple[float, float]:
+        return self.position[0], self.position[2]
+
+    @property
+    def near_m(self) -> float:
+        """Within this distance a candidate of its category is taken to be it, unmoved."""
+        return max(0.8, 0.5 * self.width_m)
+
+    @property
+    def search_m(self) -> float:
+        """How far from its old place a sweep there looks for it (a moved object)."""
+        return max(3.0, 1.5 * self.width_m)
+
+
+@dataclass(frozen=True)
+class Plan:
+    """What a reproduction knows from its baseline run."""
+
+    run_id: str
+    folder: str
+    scene: str
+    version: str
+    known: tuple[Known, ...]
+    # candidates the baseline tried and found nothing at (a false detection): (label, x, z)
+    dead_ends: tuple[tuple[str, float, float], ...] = ()
+    # the ways its walks took, as (from, to) segments: free ground unless this run learns otherwise
+    walked: tuple[tuple[tuple[float, float], tuple[float, float]], ...] = ()
+
+
+def tour_order(start: tuple[float, float], points: list[tuple[float, float]]) -> list[int]:
+    """An open tour from ``start`` over ``points`` (indices): nearest neighbour, then 2-opt until
+    no exchange of two legs makes it shorter."""
+    left, order, here = set(range(len(points))), [], start
+    while left:
+        nxt = min(left, key=lambda i: (math.dist(here, points[i]), i))
+        order.append(nxt)
+        left.discard(nxt)
+        here = points[nxt]
+    stops = [start] + [points[i] for i in order]
+    improved = True
+    while improved:
+        improved = False
+        for i in range(1, len(stops) - 1):
+            for j in range(i + 1, len(stops)):
+                a, b = stops[i - 1], stops[i]
+                c, d = stops[j], stops[j + 1] if j + 1 < len(stops) else None
+                before = math.dist(a, b) + (math.dist(c, d) if d else 0.0)
+                after = math.dist(a, c) + (math.dist(b, d) if d else 0.0)
+                if after < before - 1e-9:
+                    stops[i:j + 1] = stops[i:j + 1][::-1]
+                    order[i - 1:j] = order[i - 1:j][::-1]
+                    improved = True
+    return order
+
+
+def visit_order(start: tuple[float, float], known: tuple[Known, ...]) -> list[Known]:
+    """The tour over the objects that stand alone (and members whose group was not kept), each
+    group's members right after it (most are documented with it; the rest are checked one by one)."""
+    ids = {k.trace_id for k in known}
+    tops = [k for k in known if not k.parent or k.parent not in ids]
+    out: list[Known] = []
+    for i in tour_order(start, [k.xz for k in tops]):
+        out.append(tops[i])
+        members = [m for m in known if m.parent == tops[i].trace_id]
+        out += sorted(members, key=lambda m: (math.dist(m.xz, tops[i].xz), m.trace_id))
+    return out
+
+
+class Reproducer(Explorer):
+    """A run that re-obtains a baseline's objects (see the module docstring). ``outcomes`` maps each
+    known object's baseline trace id to what became of it: ``confirmed`` (documented near its
+    old place), ``moved`` (found further off), ``covered`` (documented by another trace: a group
+    member), ``missing``, ``unreachable``, ``lost`` (found, then not made out up close) or
+    ``not_reached`` (the budget ran out first); ``added`` lists the traces of objects it never had."""
+
+    def __init__(self, app: App, detector: Detector, brain: Brain, plan: Plan,
+                 config: ExploreConfig = ExploreConfig(), sink: Sink | None = None) -> None:
+        super().__init__(app, detector, brain, config, sink)
+        self.plan = plan
+        self.outcomes: dict[str, str] = {}
+        self.added: list[str] = []
+        self._looks = 0
+
+    def steps(self) -> Iterator[Event]:
+        plan = self.plan
+        state = self._begin(reproduced_from=f"{plan.run_id} {plan.folder}")
+        state.driver.wedge_guard = True
+        for a, b in plan.walked:
+            state.driver.map.remember(a, b)
+        for label, x, z in plan.dead_ends:
+            state.failed_spots += [Spot(label, x, z, 0.8)] * FAILED_WALK_WEIGHT
+        self._sweep(state)
+        yield _event("sweep", {"cycle": 0, "candidates": len(state.tracker.candidates)})
+        pending = visit_order(state.driver.pose.xz, plan.known)
+        try:
+            while pending:
+                yield from self._reproduce(state, pending.pop(0), pending)
+            yield from self._added(state)
+            yield from self._recover(state)
+        except BudgetExhausted as exc:
+            for k in pending:  # never got there: recorded as not checked, so a diff says so
+                self._unseen(state, k, Failure("budget_exhausted", f"not reached before the budget ran out ({exc})",
+                                               state.driver.steps), "not_reached")
+            yield self._budget_spent(state, exc)
+        yield from self._finish(state)
+
+    # ---------------------------------------------------------------- one known object
+    def _reproduce(self, state: RunState, k: Known, pending: list[Known]) -> Iterator[Event]:
+        twin = self._covered(state, k)
+        if twin:
+            self.outcomes[k.trace_id] = "covered"
+            yield _event("reproduce", {"baseline": k.trace_id, "outcome": "covered"})
+            return
+        cand = self._match(state, k, k.near_m, pending)
+        if cand is None:
+            outcome = self._go_look(state, k)
+            if outcome != "reached":
+                trace = self._unseen(state, k, Failure("path_failure" if outcome == "failed" else "blocked",
+                                                       f"no way to where the baseline saw {k.trace_id} from "
+                                                       f"({k.xz[0]:.1f},{k.xz[1]:.1f})", state.driver.steps),
+                                     "unreachable")
+                yield _event("reproduce", {"baseline": k.trace_id, "outcome": "unreachable", "trace": trace.id})
+                return
+            cand = self._match(state, k, k.near_m, pending) or self._match(state, k, k.search_m, pending)
+            if cand is None and not self._swept_near(state):
+                self._sweep_here(state)
+                cand = self._match(state, k, k.search_m, pending)
+            if cand is None:
+                x, z = state.driver.pose.xz
+                trace = self._unseen(state, k, Failure(
+                    "target_lost", f"no {k.category} within {k.search_m:.1f} m of where {k.trace_id} stood "
+                    f"({k.xz[0]:.1f},{k.xz[1]:.1f}), looked at from ({x:.1f},{z:.1f})", state.driver.steps), "missing")
+                yield _event("reproduce", {"baseline": k.trace_id, "outcome": "missing", "trace": trace.id})
+                return
+        state.attempts[cand.id] = state.attempts.get(cand.id, 0) + 1
+        shift = math.dist((cand.position[0], cand.position[2]), k.xz)
+        selected = SelectedTarget(f"reproduce {k.trace_id}: {k.category} {shift:.1f} m from its baseline place",
+                                  1.0, state.cycle, ())
+        state.cycle += 1  # one cycle per trace, as in a run: its near-view scan's id is the cycle's
+        moved = shift > k.near_m
+        skill = None if moved or not k.views else partial(revisit, views=k.views, known_xz=k.xz)
+        trace = self._document(state, cand, selected, reverse=False, reproduces=k.trace_id, skill=skill)
+        found = math.dist((trace.position[0], trace.position[2]), k.xz)
+        outcome = "lost" if not trace.views else ("moved" if found > k.near_m else "confirmed")
+        self.outcomes[k.trace_id] = outcome
+        if trace.views and not self._swept_near(state):
+            self._sweep_here(state)
+        self.sink.checkpoint(state.kb)
+        yield _event("reproduce", {"baseline": k.trace_id, "outcome": outcome, "trace": trace.id,
+                                  "status": trace.status, "shift_m": round(found, 2),
+                                  "views": [v.angle for v in trace.views if v.confirmed]})
+
+    def _covered(self, state: RunState, k: Known) -> bool:
+        """Already documented in this run (a member of a group documented before, a neighbour)."""
+        return any(s.label == k.category and math.dist((s.x_m, s.z_m), k.xz) < max(k.near_m, s.same_m) * 0.75
+                   for s in state.documented)
+
+    def _match(self, state: RunState, k: Known, within_m: float, pending: list[Known]) -> Candidate | None:
+        """The nearest candidate of ``k``'s category within ``within_m`` of its baseline place that
+        is not documented, not a baseline dead end, and not nearer another known object of its
+        category still to come (that one is its own)."""
+        def fits(c: Candidate) -> bool:
+            d = math.dist((c.position[0], c.position[2]), k.xz)
+            if c.label != k.category or d > within_m:
+                return False
+            info = state.candidate_info(c)
+            if info.done or info.failures >= FAILED_WALK_WEIGHT:
+                return False
+            return not any(o.category == k.category and math.dist((c.position[0], c.position[2]), o.xz) < d
+                           for o in pending)
+
+        fitting = [c for c in state.tracker.candidates if fits(c)]
+        return min(fitting, key=lambda c: (math.dist((c.position[0], c.position[2]), k.xz), c.id), default=None)
+
+    def _go_look(self, state: RunState, k: Known) -> str:
+        """Walk to a stand near ``k``'s baseline place (the free point at approach radius nearest to
+        where the baseline's cameras stood) and glance at it; the walk's outcome."""
+        driver = state.driver
+        aim = HEIGHT_PRIOR_M.get(k.category, 0.8) / 2
+        target = Target(k.category, k.xz[0], k.xz[1], max(k.width_m, 0.3), aim)
+        towards = min(k.stands, key=lambda p: math.dist(p, driver.pose.xz), default=None)
+        outcome, _ = approach(driver, target, approach_radius(driver, target, state.kit.approach_margin_m),
+                              towards=towards)
+        if outcome != "reached":
+            return outcome
+        self._looks += 1
+        looked = look(state.kit, driver, state.tracker, f"l{self._looks}", state.cycle, k.xz)
+        self._fold_scan(state, looked)
+        return outcome
+
+    def _swept_near(self, state: RunState) -> bool:
+        return any(math.dist(p, state.driver.pose.xz) < SWEEP_SPACING_M for p in state.scan_states)
+
+    def _sweep_here(self, state: RunState) -> None:
+        state.scan_states.append(state.driver.pose.xz)
+        state.cycle += 1
+        self._sweep(state)
+
+    def _unseen(self, state: RunState, k: Known, failure: Failure, outcome: str) -> ObjectTrace:
+        """A failed trace where the baseline had ``k``: no views (nothing is claimed as seen), the
+        failure saying why (a diff reads ``target_lost`` as missing, a path failure as unreachable)."""
+        tid = f"t{len(state.kb.traces):03d}-r{k.trace_id}"
+        trace = ObjectTrace(tid, k.category, k.position, "failed", (k.width_m, 0.0, k.width_m),
+                            selected=SelectedTarget(f"reproduce {k.trace_id}", 1.0, state.cycle, ()),
+                            failures=(failure,), reproduces=k.trace_id)
+        state.kb.add_trace(trace)
+        self.outcomes[k.trace_id] = outcome
+        return trace
+
+    @staticmethod
+    def _estimate_of(state: RunState, c: Candidate) -> str | None:
+        """The trace of this run a candidate lies within (its category's, within three quarters of
+        its seen extent or half its typical length and 0.4 m): a big object's second estimate (a
+        sofa seen end-on), not a new object."""
+        cx, cz = c.position[0], c.position[2]
+        reach = 0.5 * TYPICAL_LENGTH_M.get(c.label, 0.5) + 0.4
+        for t in state.kb.traces.values():
+            if t.category == c.label and t.views and math.dist((t.position[0], t.position[2]), (cx, cz)) < \
+                    max(0.8, 0.75 * max(t.extent_m[0], t.extent_m[2]), reach):
+                return t.id
+        return None
+
+    # ---------------------------------------------------------------- what the baseline never had
+    def _added(self, state: RunState) -> Iterator[Event]:
+        """Document the candidates the sweeps gave that no known object accounts for, best first
+        (the brain's ranking, as in any run), until none is worth a walk."""
+        cfg, kb = self.config, state.kb
+        for _ in range(4 * len(state.tracker.candidates) + 1):
+            infos = []
+            for c in state.tracker.candidates:
+                twin = self._estimate_of(state, c)
+                if twin is None:
+                    infos.append(state.candidate_info(c))
+                elif (c.id, "estimate") not in state.skipped:
+                    state.skipped.add((c.id, "estimate"))
+                    kb.add_skip(Skip(f"k{len(state.skipped)}", c.id, c.label,
+                                     f"another estimate of {twin} (documented in this run)", state.cycle))
+            ranked = self.brain.rank(infos, RankContext(state.task, cfg.sweep_steps * len(state.scans),
+                                                        tuple(state.completed_labels), cfg.weights, False))
+            labels = {i.id: i.label for i in infos}
+            for r in ranked:
+                if not r.selected and r.reason != "ranked lower" and (r.candidate, r.reason) not in state.skipped:
+                    state.skipped.add((r.candidate, r.reason))
+                    kb.add_skip(Skip(f"k{len(state.skipped)}", r.candidate, labels[r.candidate], r.reason, state.cycle))
+            chosen = next((r for r in ranked if r.selected), None)
+            if chosen is None:
+                return
+            cand = next(c for c in state.tracker.candidates if c.id == chosen.candidate)
+            state.attempts[cand.id] = state.attempts.get(cand.id, 0) + 1
+            state.cycle += 1
+            selected = SelectedTarget(f"not in the baseline: {chosen.reason}", chosen.score, state.cycle, chosen.terms)
+            trace = self._document(state, cand, selected, reverse=False)
+            if trace.views:
+                self.added.append(trace.id)
+            self.sink.checkpoint(kb)
+            yield _event("trace", {"trace": trace.id, "status": trace.status, "added": True,
+                                  "views": [v.angle for v in trace.views if v.confirmed]})

@@ -1,0 +1,138 @@
+"""Documenting from known stands: re-take a target's views from where an earlier run took them.
+
+A reproduction knows, per object, the sides the baseline confirmed and where its camera stood for
+each. Instead of circling the object (the orbit: some 90 inputs), the tester walks stand to stand
+(nearest first), centres the target there and takes the view; the side a view shows is read
+from where the camera really stood (its bearing from the target, against the front the baseline's
+stands imply), as self-verification labels its views. A stand the world now refuses leaves its
+side unreached; whether that side is still expected is the capture policy's call from the learned
+map (:func:`~exploreai.exploration.document.unwalled`), so a side now against a wall is recorded
+as not reachable, with its reason. Returns the same :class:`~exploreai.exploration.document.Documented`
+as the orbit's skill, so group members, recovery and the EKB treat both alike.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import replace
+
+import numpy as np
+
+from ..ekb import ExpectedViews, Failure, NavigationPath, ObjectTrace, SelectedTarget
+from ..perception.tracking import Candidate
+from ..rays import crossing, view_ray
+from ..sides import CLOCKWISE, SIDE_OFFSET_DEG, angle_diff, completes, heading_to, nearest_quarter, nearest_side
+from .centre import centre_on
+from .document import Documented, aim_target, keep_views, trace_position, unwalled
+from .motion import Driver
+from .state import Kit
+from .face import square_axis, surface_points
+from .views import REFIT_DEG, CaptureResult, Shot
+
+__all__ = ["revisit", "front_of"]
+
+#: a fit of the faces seen turning the sides by more than this relabels them (as an orbit's refit does)
+TURNED_DEG = REFIT_DEG
+
+
+def front_of(xz: tuple[float, float], views: tuple[tuple[str, float, float], ...]) -> float:
+    """The front's bearing from an object at ``xz`` that its views' stands ``(side, x, z)`` imply
+    (the circular mean over them)."""
+    sx = sy = 0.0
+    for side, x, z in views:
+        b = math.radians(heading_to(xz[0], xz[1], x, z) - SIDE_OFFSET_DEG[side])
+        sx, sy = sx + math.sin(b), sy + math.cos(b)
+    return math.degrees(math.atan2(sx, sy)) % 360
+
+
+def revisit(kit: Kit, driver: Driver, cand: Candidate, trace_id: str, selected: SelectedTarget,
+            support: tuple[tuple[str, ...], tuple[str, ...]], anchor: bool = False, *,
+            views: tuple[tuple[str, float, float], ...], known_xz: tuple[float, float]) -> Documented:
+    """Take ``cand``'s views from the stands ``views`` (side, x, z: an earlier run's, about the
+    object's place then, ``known_xz``: the object has not moved beyond its estimates' spread)."""
+    target = aim_target(cand, anchor, driver.pose.y_m)
+    width = target.width_m
+    stands = [(side, x, z) for side, x, z in views if side in SIDE_OFFSET_DEG]
+    front = front_of(known_xz, stands)
+    first_wp = len(driver.waypoints)
+    shots: list[Shot] = []
+    reached = {s: False for s in CLOCKWISE}
+    failures: list[Failure] = []
+    left = list(dict.fromkeys(stands))
+    walked = False
+    surface: list[np.ndarray] = []
+    while left:
+        side, x, z = min(left, key=lambda s: math.dist(driver.pose.xz, (s[1], s[2])))
+        left.remove((side, x, z))
+        if reached[side]:
+            continue
+        # the first walk is the far view's; from stand to stand it is the capture circuit (the orbit's phase)
+        outcome = driver.go_to(x, z, within_m=0.3, phase="far" if not walked else "orbit")
+        walked = walked or outcome == "reached"
+        if outcome != "reached":
+            continue
+        det = centre_on(driver, kit.detector, target, phase="near")
+        if det is None:
+            continue
+        shown = nearest_side(angle_diff(front, heading_to(target.x_m, target.z_m, *driver.pose.xz)))
+        reached[shown] = True
+        shots.append(Shot(shown, driver.obs, det, driver.steps))
+        pts = surface_points(driver.obs, det)
+        if pts is not None:
+            surface.append(pts)
+    if not walked:
+        failures.append(Failure("path_failure", f"could not reach any of {len(stands)} known stands", driver.steps))
+    elif not shots:
+        failures.append(Failure("target_lost", "no detection of the target from its known stands", driver.steps))
+    found = crossing([r for r in (view_ray(s.obs, s.det) for s in shots) if r is not None])
+    centre = found.xz if found else target.xz
+    notes = [f"views re-taken from {len(stands)} known stands"]
+    turned = _turned_front(surface, centre, width, front)
+    if turned is not None:  # the object stands turned since: its sides are where its faces say
+        notes.append(f"sides squared up to the faces seen: front at {turned:.0f}° (the known stands imply {front:.0f}°)")
+        front = turned
+        shots = [replace(s, side=nearest_side(angle_diff(front, heading_to(centre[0], centre[1], *s.obs.pose.xz))))
+                 for s in shots]
+        reached = {s: any(x.side == s for x in shots) for s in CLOCKWISE}
+    reached, open_sides = unwalled(driver, reached, centre, width / 2, front)
+    if open_sides:
+        notes.append(f"{', '.join(open_sides)} not reached from the known stands but not walled off on the map: "
+                     f"expected")
+    kept, images, kept_paths = keep_views(cand.id, shots, t_s=kit.clock())
+    policy = kit.brain.capture_policy(cand.label, reached)
+    confirmed = {v.angle for v in kept if v.confirmed} & set(policy.angles)
+    complete = completes(confirmed, policy.angles, policy.required)
+    status = "completed" if complete else ("partial" if kept else "failed")
+    if kept and not complete:
+        missing = [a for a in policy.angles if a not in confirmed]
+        failures.append(Failure("missing_view", f"missing {', '.join(missing)}", driver.steps))
+    rationale = kit.brain.record(cand.label, {"support": len(cand.frames), "confidence": cand.confidence,
+                                              "views": sorted(confirmed)})
+    position = trace_position(cand.position, found.xz if found else None, None, width,
+                              agreed=bool(found and found.agreed))
+    outcome = "reached" if shots else "failed"
+    trace = ObjectTrace(
+        trace_id, cand.label, position, status, (width, cand.height_m, width), detections=support[0],
+        scans=support[1], selected=selected,
+        path=NavigationPath(tuple(driver.waypoints[first_wp:]), outcome, returned=False),
+        views=tuple(kept), expected=ExpectedViews(policy.angles, policy.required, "; ".join([policy.reason, *notes])),
+        failures=tuple(failures), rationale=rationale)
+    # no extra frames: the stands' frames are the captures themselves (a group's members are looked for in them)
+    capture = CaptureResult(tuple(shots), tuple(shots), reached, tuple(driver.waypoints[first_wp:]), 0, front,
+                            (), tuple(notes), centre)
+    return Documented(trace, tuple(images), capture, tuple(kept_paths))
+
+
+def _turned_front(surface: list[np.ndarray], centre: tuple[float, float], width_m: float, front: float) -> float | None:
+    """The front's bearing the faces seen from the stands give (the quarter of their square fit
+    nearest ``front``), where it differs from ``front`` by more than :data:`TURNED_DEG`; else None."""
+    if len(surface) < 2:
+        return None
+    pts = np.concatenate(surface)
+    near = pts[np.hypot(pts[:, 0] - centre[0], pts[:, 1] - centre[1]) <= width_m / 2 + 0.3]
+    axis = square_axis(near) if len(near) >= 30 else None
+    if axis is None:
+        return None
+    new = nearest_quarter(axis, front)
+    return new if abs(angle_diff(new, front)) > TURNED_DEG else None
+

@@ -1,0 +1,161 @@
+"""Reproduction with an EKB in hand (issue 20): the tour, the plan read from a run, and real runs
+of the living room (shipped YOLO detector) on the unchanged version and on a changed one."""
+
+from __future__ import annotations
+
+import math
+
+import pytest
+
+from exploreai.errors import ExploreAIError, RunFolderError
+from exploreai.exploration.reproduce import Known, tour_order, visit_order
+from exploreai.exploration.revisit import front_of
+
+CHANGED = """base: living-room
+version: changed
+title: Living room, changed for the reproduction test
+changes:
+  - remove: plant
+  - move: {object: armchair_east, by: [0.0, -1.2]}
+  - add: {id: new_plant, category: plant, variant: tall, position: [6.4, 0.6]}
+"""
+
+
+def _length(start, points, order):
+    stops = [start] + [points[i] for i in order]
+    return sum(math.dist(a, b) for a, b in zip(stops, stops[1:]))
+
+
+def test_the_tour_visits_every_place_once_and_is_no_longer_than_nearest_neighbour():
+    import random
+
+    rng = random.Random(3)
+    points = [(rng.uniform(0, 20), rng.uniform(0, 20)) for _ in range(25)]
+    order = tour_order((0.0, 0.0), points)
+    assert sorted(order) == list(range(len(points)))
+    # the plain nearest-neighbour tour, for comparison: 2-opt only ever shortens it
+    left, nn, here = set(range(len(points))), [], (0.0, 0.0)
+    while left:
+        i = min(left, key=lambda k: math.dist(here, points[k]))
+        nn.append(i)
+        left.discard(i)
+        here = points[i]
+    assert _length((0, 0), points, order) <= _length((0, 0), points, nn) + 1e-9
+    # a crossing pair of legs is undone: the four corners of a square in a crossed order
+    square = [(0.0, 1.0), (1.0, 0.0), (1.0, 1.0), (0.0, 0.0)]
+    assert _length((0.0, 0.0), square, tour_order((0.0, 0.0), square)) == pytest.approx(3.0)
+
+
+def test_members_are_visited_right_after_their_group():
+    table = Known("t1", "table", (5.0, 0.7, 5.0), 1.0)
+    chair = Known("t1-m0", "chair", (5.6, 0.8, 5.0), 0.5, parent="t1")
+    lamp = Known("t2", "lamp", (1.0, 1.0, 1.0), 0.4)
+    orphan = Known("t9-m0", "chair", (9.0, 0.8, 9.0), 0.5, parent="t9")  # its group was not kept
+    order = [k.trace_id for k in visit_order((0.0, 0.0), (chair, table, lamp, orphan))]
+    assert order == ["t2", "t1", "t1-m0", "t9-m0"]
+
+
+def test_the_front_is_read_from_the_stands_of_the_views():
+    # an object at the origin whose front faces east (90°): the front view's camera stands east of it
+    views = (("front", 2.0, 0.0), ("left", 0.0, -2.0), ("back", -2.0, 0.0))
+    assert front_of((0.0, 0.0), views) == pytest.approx(90.0, abs=1e-6)
+
+
+# ---------------------------------------------------------------- real runs
+@pytest.fixture(scope="module")
+def baseline(tmp_path_factory):
+    from exploreai.runner import explore
+
+    out = tmp_path_factory.mktemp("reproduce") / "baseline"
+    result = explore("living-room", out=out, video=False)
+    return result
+
+
+def test_a_folder_that_is_no_run_or_a_run_of_another_scene_is_refused(baseline, tmp_path):
+    from exploreai.reproduction import reproduce
+
+    with pytest.raises(RunFolderError, match="run.json"):
+        reproduce(tmp_path, "living-room", out=tmp_path / "out")
+    with pytest.raises(RunFolderError, match="no such folder"):
+        reproduce(tmp_path / "nowhere", "living-room", out=tmp_path / "out")
+    with pytest.raises(ExploreAIError, match="the baseline explored scene 'living-room', not 'bar'"):
+        reproduce(baseline.folder, "bar", out=tmp_path / "out")
+    assert not (tmp_path / "out").exists()  # refused before anything was written
+
+
+def test_the_plan_holds_what_the_baseline_documented(baseline):
+    from exploreai.exploration.plan import baseline_steps, plan_from_run
+
+    plan = plan_from_run(baseline.folder)
+    assert plan.scene == "living-room" and plan.run_id == baseline.ekb.run_id
+    assert baseline_steps(baseline.ekb) == baseline.steps
+    rows = baseline.ekb.traces()
+    documented = set(rows[rows["views_confirmed"] > 0]["trace_id"])
+    assert {k.trace_id for k in plan.known} <= documented  # duplicates of one object merged into one
+    assert len(plan.known) >= 8  # the living room's ten objects
+    assert all(k.views and k.stands for k in plan.known)  # every known object has stands to re-take its views
+    assert {d[0] for d in plan.dead_ends} <= set(rows[rows["views_confirmed"] == 0]["category"])
+    assert plan.walked  # the ways the baseline walked
+
+
+def test_reproduction_of_the_unchanged_version_in_a_third_of_the_steps(baseline, tmp_path):
+    from exploreai.reproduction import reproduce
+
+    budget = math.ceil(baseline.steps / 3)
+    rep = reproduce(baseline.folder, out=tmp_path / "again", budget=budget, video=False)
+    run = rep.run
+    assert run.steps <= budget
+    assert run.ekb.run["reproducedFrom"].startswith(baseline.ekb.run_id)
+    assert run.score is not None
+    # every object the baseline documented is documented again, none found missing or unreachable
+    assert "missing" not in rep.outcomes.values() and "unreachable" not in rep.outcomes.values()
+    assert sum(o in ("confirmed", "covered", "moved") for o in rep.outcomes.values()) >= len(rep.plan.known) - 1
+    # completeness: the baseline's targets completed again, within one (a detector box at one
+    # stand can hold less of the target than the audit asks: the sofa's end, here)
+    assert run.score.completed >= baseline.score.completed - 1
+    assert run.score.view >= baseline.score.view - 0.1
+    # the views are this run's own: frames written in its folder, taken at its own steps
+    frames = _view_frames(run.ekb)
+    assert frames and all((tmp_path / "again" / p).exists() for p in frames)
+    assert max(_view_steps(run.ekb)) <= run.steps
+
+
+def _view_steps(ekb) -> list[int]:
+    q = "PREFIX ekb: <urn:exploreai:ekb:> SELECT ?s WHERE { ?v a ekb:View ; ekb:step ?s }"
+    return [int(r.s.toPython()) for r in ekb.graph.query(q)]
+
+
+def _view_frames(ekb) -> list[str]:
+    q = "PREFIX ekb: <urn:exploreai:ekb:> SELECT ?p WHERE { ?v a ekb:View ; ekb:framePath ?p }"
+    return [str(r.p) for r in ekb.graph.query(q)]
+
+
+def test_on_a_changed_version_removed_is_missing_moved_is_found_added_is_documented(baseline, tmp_path):
+    from exploreai.exploration.plan import plan_from_run
+    from exploreai.reproduction import reproduce
+
+    spec = tmp_path / "lr-changed.yaml"
+    spec.write_text(CHANGED)
+    plan = plan_from_run(baseline.folder)
+
+    def known(category, x, z):
+        return min((k for k in plan.known if k.category == category), key=lambda k: math.dist(k.xz, (x, z)))
+
+    plant, armchair = known("plant", 0.6, 5.4), known("chair", 5.6, 3.8)
+    rep = reproduce(baseline.folder, str(spec), out=tmp_path / "changed", budget=math.ceil(baseline.steps / 3),
+                    video=False)
+    rows = rep.run.ekb.traces()
+    # the removed plant: reported missing, with no view (nothing invented)
+    assert rep.outcomes[plant.trace_id] == "missing"
+    gone = rows[rows["trace_id"].str.endswith("-r" + plant.trace_id)]
+    assert len(gone) == 1 and int(gone["views_confirmed"].iloc[0]) == 0 and gone["status"].iloc[0] == "failed"
+    failure = rep.run.ekb.graph.query(
+        "PREFIX ekb: <urn:exploreai:ekb:> SELECT ?k ?b WHERE { ?t ekb:traceId \"%s\" ; ekb:hasFailure/ekb:kind ?k ; "
+        "ekb:reproduces ?b }" % gone["trace_id"].iloc[0])
+    # what a diff reads as missing, linked to the baseline trace it stands for
+    assert [(str(r.k), str(r.b)) for r in failure] == [("target_lost", plant.trace_id)]
+    # the armchair moved 1.2 m: found and documented where it stands now
+    assert rep.outcomes[armchair.trace_id] == "moved"
+    # the new plant by the south wall: documented as an object the baseline never had
+    added = rows[rows["trace_id"].isin(rep.added)]
+    assert any(abs(r.x - 6.4) < 0.8 and abs(r.z - 0.6) < 0.8 and r.category == "plant" for r in added.itertuples())
