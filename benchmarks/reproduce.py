@@ -72,6 +72,27 @@ def run_job(job: dict) -> dict:
             "steps": steps, "wall_s": round(wall, 1), **_score(out, job.get("manifest")), **extra}
 
 
+def _finished(folder: Path) -> bool:
+    """A run folder whose run ended (its EKB records the end)."""
+    if not (folder / "run.json").exists():
+        return False
+    from exploreai import load
+
+    return "endedAt" in load(folder).run
+
+
+def _reused(job: dict) -> dict:
+    """The row of a baseline run kept from an earlier invocation (its steps read off its EKB)."""
+    from exploreai import load
+    from exploreai.exploration.plan import baseline_steps
+
+    out = Path(job["out"])
+    ekb = load(out)
+    return {"scene": job["scene"], "version": "base", "mode": "cold", "budget": job["budget"],
+            "steps": baseline_steps(ekb), "wall_s": round(float(ekb.run["wallSeconds"]), 1), **_score(out, None),
+            "reused": True}
+
+
 def _versions(scene: str, out: Path, inject_count: int) -> list[tuple[str, str, str | None]]:
     """(version name, app ref, manifest path or None for the frozen one) of the changed versions."""
     from exploreai.evaluation.manifest import draft_manifest, freeze, save_manifest
@@ -82,11 +103,21 @@ def _versions(scene: str, out: Path, inject_count: int) -> list[tuple[str, str, 
         if v != "base":
             found.append((v, f"{scene}@{v}"))
     if not found and inject_count:
+        from exploreai.errors import InjectionError
         from exploreai.evaluation.inject import inject, write_injection
 
         spec_path = out / "versions" / f"{scene}@injected.yaml"
         spec_path.parent.mkdir(parents=True, exist_ok=True)
-        write_injection(inject(scene, seed=0, count=inject_count, kinds=INJECT_KINDS, version="injected"), spec_path)
+        kinds = list(INJECT_KINDS)
+        while True:  # a kind that fits nowhere in the scene (city has no side to lose) is left out
+            try:
+                injection = inject(scene, seed=0, count=inject_count, kinds=kinds, version="injected")
+                break
+            except InjectionError as exc:
+                if exc.value not in kinds or len(kinds) == 1:
+                    raise
+                kinds.remove(exc.value)
+        write_injection(injection, spec_path)
         found.append(("injected", str(spec_path)))
     rows = []
     for name, ref in found:
@@ -104,6 +135,8 @@ def main() -> None:
     ap.add_argument("--inject", type=int, default=6, help="changes to inject where a scene has no derived version")
     ap.add_argument("--jobs", type=int, default=1)
     ap.add_argument("--out", type=Path, default=Path("runs/reproduce"))
+    ap.add_argument("--reuse", action="store_true",
+                    help="keep a finished baseline run already in --out (same scene, made by this benchmark)")
     ap.add_argument("--json", action="store_true")
     args = ap.parse_args()
     args.out.mkdir(parents=True, exist_ok=True)
@@ -113,7 +146,9 @@ def main() -> None:
                   "out": str(args.out / f"{s}-baseline")} for s in args.scenes]
     for j in base_jobs:
         j["mode"] = "cold"
-    baselines = list(pool.map(run_job, base_jobs))
+    todo = [j for j in base_jobs if not (args.reuse and _finished(Path(j["out"])))]
+    done = dict(zip((j["out"] for j in todo), pool.map(run_job, todo)))
+    baselines = [done[j["out"]] if j["out"] in done else _reused(j) for j in base_jobs]
     for b in baselines:
         b["mode"] = "baseline"
     jobs = []
