@@ -310,30 +310,33 @@ class Explorer:
     def _recover(self, state: RunState) -> Iterator[Event]:
         """For each trace that is not complete: ask the verification hook, then go to the missing
         sides (or, for a trace with no views, approach from another side and orbit again)."""
+        for tid, trace in list(state.kb.traces.items()):
+            if trace.status != "completed" and trace.recovery is None:
+                yield from self._recover_one(state, tid, trace, state.nearest_scan_state)
+
+    def _recover_one(self, state: RunState, tid: str, trace: ObjectTrace, home) -> Iterator[Event]:
+        """Self-verification of one trace short of its views; ``home()``: where to walk afterwards."""
         kb = state.kb
-        for tid, trace in list(kb.traces.items()):
-            if trace.status == "completed":
-                continue
-            twin = documented_twin(trace, kb.traces.values())
-            if twin is not None:  # the same object, completed by another trace (a member of two groups)
-                reason = f"the same {trace.category} is completed by {twin.id}"
-                kb.add_recovery(tid, Recovery(False, "not_attempted", "", (), reason))
-                yield _event("recover", {"trace": tid, "retry": False, "reason": reason})
-                continue
-            exp = trace.expected
-            confirmed = {v.angle for v in trace.views if v.confirmed}
-            missing = tuple(a for a in (exp.angles if exp else ()) if a not in confirmed)
-            review = TraceReview(tid, trace.category, trace.status, missing, (), trace.failures[0].kind
-                                 if trace.failures else "", 1, state.budget.steps_left)
-            decision = self.brain.verify(review)
-            if not decision.retry:
-                kb.add_recovery(tid, Recovery(False, "not_attempted", "", (), decision.reason))
-                yield _event("recover", {"trace": tid, "retry": False, "reason": decision.reason})
-                continue
-            done = recover_trace(state.kit, state.driver, trace, decision, state.nearest_scan_state)
-            for path, rgb in done.images:
-                self.sink.image(path, rgb)
-            kb.add_recovery(tid, done.recovery, done.views)
-            yield _event("recover", {"trace": tid, "retry": True, "side": decision.side,
-                                    "recovered": done.recovery.result == "recovered",
-                                    "views_added": list(done.recovery.views_added)})
+        twin = documented_twin(trace, kb.traces.values())
+        if twin is not None:  # the same object, completed by another trace (a member of two groups)
+            reason = f"the same {trace.category} is completed by {twin.id}"
+            kb.add_recovery(tid, Recovery(False, "not_attempted", "", (), reason))
+            yield _event("recover", {"trace": tid, "retry": False, "reason": reason})
+            return
+        exp = trace.expected
+        confirmed = {v.angle for v in trace.views if v.confirmed}
+        missing = tuple(a for a in (exp.angles if exp else ()) if a not in confirmed)
+        review = TraceReview(tid, trace.category, trace.status, missing, (), trace.failures[0].kind
+                             if trace.failures else "", 1, state.budget.steps_left)
+        decision = self.brain.verify(review)
+        if not decision.retry:
+            kb.add_recovery(tid, Recovery(False, "not_attempted", "", (), decision.reason))
+            yield _event("recover", {"trace": tid, "retry": False, "reason": decision.reason})
+            return
+        done = recover_trace(state.kit, state.driver, trace, decision, home)
+        for path, rgb in done.images:
+            self.sink.image(path, rgb)
+        kb.add_recovery(tid, done.recovery, done.views)
+        yield _event("recover", {"trace": tid, "retry": True, "side": decision.side,
+                                "recovered": done.recovery.result == "recovered",
+                                "views_added": list(done.recovery.views_added)})

@@ -12,7 +12,7 @@ from pathlib import Path
 
 from ..errors import RunFolderError
 
-__all__ = ["plan_from_run", "baseline_steps", "load_run"]
+__all__ = ["plan_from_run", "merge_known", "baseline_steps", "load_run"]
 
 _WALKS = """PREFIX ekb: <urn:exploreai:ekb:>
 SELECT ?p ?i ?x ?z ?phase WHERE { ?p a ekb:NavigationPath ; ekb:hasWaypoint ?w .
@@ -38,6 +38,29 @@ def baseline_steps(ekb) -> int:
     return int(value.toPython()) if value is not None else 0
 
 
+def merge_known(known: list) -> list:
+    """One known object per object: estimates of one category nearer each other (in 3-D: bottles
+    stand one above the other) than :attr:`~.reproduce.Known.same_m` are one object (a chair
+    documented as a member of two tables' groups, or once more by itself from a later sweep).
+    The best-documented one is kept, with the others' sides and stands added."""
+    from dataclasses import replace
+
+    from .reproduce import gap
+
+    order = sorted(known, key=lambda k: (-len(k.sides), k.parent != "", k.trace_id))
+    kept: list = []
+    for k in order:
+        i = next((i for i, o in enumerate(kept) if o.category == k.category
+                  and gap(o.position, k.position, k.category) < max(o.same_m, k.same_m)), None)
+        if i is None:
+            kept.append(k)
+            continue
+        o = kept[i]
+        kept[i] = replace(o, sides=tuple(sorted(set(o.sides) | set(k.sides))),
+                          stands=tuple(dict.fromkeys(o.stands + k.stands)), views=tuple(dict.fromkeys(o.views + k.views)))
+    return kept
+
+
 def plan_from_run(run_dir: str | Path):
     """What a reproduction of the run in ``run_dir`` knows (see the module docstring). Duplicate
     traces of one object (two estimates of a car, from its end and its side) become one known
@@ -61,6 +84,7 @@ def plan_from_run(run_dir: str | Path):
                                t.parent, views))
         elif not t.parent:
             dead.append((t.category, t.position[0], t.position[2]))
+    known = merge_known(known)
     walked = []
     paths: dict[str, list[tuple[int, float, float]]] = {}
     for r in ekb.graph.query(_WALKS):

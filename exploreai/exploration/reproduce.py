@@ -23,10 +23,10 @@ from typing import Iterator
 
 from ..app import App
 from ..brain import Brain, RankContext
-from ..ekb import Failure, ObjectTrace, SelectedTarget, Skip
+from ..ekb import Failure, ObjectTrace, Recovery, SelectedTarget, Skip
 from ..errors import BudgetExhausted
 from ..perception import Detector
-from ..perception.tracking import HEIGHT_PRIOR_M, TYPICAL_LENGTH_M, Candidate
+from ..perception.tracking import ELEVATED, HEIGHT_PRIOR_M, TYPICAL_LENGTH_M, Candidate
 from .centre import Target
 from .engine import FAILED_WALK_WEIGHT, Event, ExploreConfig, Explorer, _event
 from .navigate import approach, approach_radius
@@ -35,7 +35,12 @@ from .scan import look
 from .sink import Sink
 from .state import RunState, Spot
 
-__all__ = ["Known", "Plan", "Reproducer", "tour_order", "visit_order", "SWEEP_SPACING_M"]
+__all__ = ["Known", "Plan", "Reproducer", "gap", "tour_order", "visit_order", "REVISIT_M", "SWEEP_SPACING_M"]
+
+#: an object found within this distance of its baseline place has its views re-taken from the
+#: baseline's stands (:mod:`~exploreai.exploration.revisit`); further off it is orbited afresh (the
+#: tracker's estimates of an unmoved object spread by up to ~0.45 m in the six scenes' runs)
+REVISIT_M = 0.5
 
 #: a reproduction sweeps all round wherever it documents an object and no sweep was made within
 #: this distance: what the baseline never had (an added object) is seen from the places it visits
@@ -65,6 +70,12 @@ class Known:
         return max(0.8, 0.5 * self.width_m)
 
     @property
+    def same_m(self) -> float:
+        """Two estimates of its category nearer each other than this (in 3-D) are one object: half its
+        typical length and 0.2 m, at least 0.3 m (a counter's stools stand 0.56 m apart)."""
+        return max(0.3, 0.5 * TYPICAL_LENGTH_M.get(self.category, 0.5) + 0.2)
+
+    @property
     def search_m(self) -> float:
         """How far from its old place a sweep there looks for it (a moved object)."""
         return max(3.0, 1.5 * self.width_m)
@@ -83,6 +94,13 @@ class Plan:
     dead_ends: tuple[tuple[str, float, float], ...] = ()
     # the ways its walks took, as (from, to) segments: free ground unless this run learns otherwise
     walked: tuple[tuple[tuple[float, float], tuple[float, float]], ...] = ()
+
+
+def gap(a: tuple[float, float, float], b: tuple[float, float, float], category: str) -> float:
+    """How far apart two estimates of one category lie: along the floor, and in 3-D for what stands
+    on something or hangs (bottles one shelf above another; a chair's estimated height varies with
+    the side it was seen from, so floor objects are compared on the floor)."""
+    return math.dist(a, b) if category in ELEVATED else math.dist((a[0], a[2]), (b[0], b[2]))
 
 
 def tour_order(start: tuple[float, float], points: list[tuple[float, float]]) -> list[int]:
@@ -135,6 +153,11 @@ class Reproducer(Explorer):
                  config: ExploreConfig = ExploreConfig(), sink: Sink | None = None) -> None:
         super().__init__(app, detector, brain, config, sink)
         self.plan = plan
+        self._member_stands: dict[str, tuple[tuple[float, float], ...]] = {}
+        for m in plan.known:
+            if m.parent:
+                self._member_stands[m.parent] = self._member_stands.get(m.parent, ()) + m.stands
+        self._seen_groups: set[str] = set()  # groups documented from their members' stands
         self.outcomes: dict[str, str] = {}
         self.added: list[str] = []
         self._looks = 0
@@ -169,7 +192,18 @@ class Reproducer(Explorer):
             self.outcomes[k.trace_id] = "covered"
             yield _event("reproduce", {"baseline": k.trace_id, "outcome": "covered"})
             return
-        cand = self._match(state, k, k.near_m, pending)
+        seen_with_group = k.parent in self._seen_groups
+        cand = self._match(state, k, REVISIT_M if seen_with_group else k.near_m, pending)
+        if cand is None and seen_with_group:
+            # its group was documented from the stands its members were seen from, and it was not
+            # among them: gone from there (or never there: a member the baseline took a neighbour for)
+            trace = self._unseen(state, k, Failure(
+                "target_lost", f"not among the members of its group seen from the stands {k.trace_id} was seen from",
+                state.driver.steps), "missing")
+            state.kb.add_recovery(trace.id, Recovery(False, "not_attempted", "", (),
+                                                     "looked for from its group's stands"))
+            yield _event("reproduce", {"baseline": k.trace_id, "outcome": "missing", "trace": trace.id})
+            return
         if cand is None:
             outcome = self._go_look(state, k)
             if outcome != "reached":
@@ -188,6 +222,9 @@ class Reproducer(Explorer):
                 trace = self._unseen(state, k, Failure(
                     "target_lost", f"no {k.category} within {k.search_m:.1f} m of where {k.trace_id} stood "
                     f"({k.xz[0]:.1f},{k.xz[1]:.1f}), looked at from ({x:.1f},{z:.1f})", state.driver.steps), "missing")
+                # self-verification would only look in the same place again
+                state.kb.add_recovery(trace.id, Recovery(False, "not_attempted", "", (),
+                                                         "looked for where the baseline had it, after a sweep there"))
                 yield _event("reproduce", {"baseline": k.trace_id, "outcome": "missing", "trace": trace.id})
                 return
         state.attempts[cand.id] = state.attempts.get(cand.id, 0) + 1
@@ -195,23 +232,30 @@ class Reproducer(Explorer):
         selected = SelectedTarget(f"reproduce {k.trace_id}: {k.category} {shift:.1f} m from its baseline place",
                                   1.0, state.cycle, ())
         state.cycle += 1  # one cycle per trace, as in a run: its near-view scan's id is the cycle's
-        moved = shift > k.near_m
-        skill = None if moved or not k.views else partial(revisit, views=k.views, known_xz=k.xz)
+        # where it stands as before (within its estimates' spread), its views are re-taken from the
+        # baseline's stands; moved further, the stands no longer face its sides, and it is orbited
+        skill = None if shift > REVISIT_M or not k.views else \
+            partial(revisit, views=k.views, known_xz=k.xz, extra=self._member_stands.get(k.trace_id, ()))
+        if skill is not None and k.trace_id in self._member_stands:
+            self._seen_groups.add(k.trace_id)
         trace = self._document(state, cand, selected, reverse=False, reproduces=k.trace_id, skill=skill)
         found = math.dist((trace.position[0], trace.position[2]), k.xz)
         outcome = "lost" if not trace.views else ("moved" if found > k.near_m else "confirmed")
         self.outcomes[k.trace_id] = outcome
-        if trace.views and not self._swept_near(state):
-            self._sweep_here(state)
-        self.sink.checkpoint(state.kb)
         yield _event("reproduce", {"baseline": k.trace_id, "outcome": outcome, "trace": trace.id,
                                   "status": trace.status, "shift_m": round(found, 2),
                                   "views": [v.angle for v in trace.views if v.confirmed]})
+        if trace.status == "partial":  # short of a side: self-verification now, while standing beside it
+            yield from self._recover_one(state, trace.id, state.kb.traces[trace.id], lambda: state.driver.pose.xz)
+        if trace.views and not self._swept_near(state):
+            self._sweep_here(state)
+        self.sink.checkpoint(state.kb)
 
     def _covered(self, state: RunState, k: Known) -> bool:
-        """Already documented in this run (a member of a group documented before, a neighbour)."""
-        return any(s.label == k.category and math.dist((s.x_m, s.z_m), k.xz) < max(k.near_m, s.same_m) * 0.75
-                   for s in state.documented)
+        """Already documented in this run (a member of a group documented before, a neighbour): a
+        trace of its category with views within :attr:`Known.same_m` of it."""
+        return any(t.category == k.category and t.views and gap(t.position, k.position, k.category) < k.same_m
+                   for t in state.kb.traces.values())
 
     def _match(self, state: RunState, k: Known, within_m: float, pending: list[Known]) -> Candidate | None:
         """The nearest candidate of ``k``'s category within ``within_m`` of its baseline place that
@@ -231,14 +275,21 @@ class Reproducer(Explorer):
         return min(fitting, key=lambda c: (math.dist((c.position[0], c.position[2]), k.xz), c.id), default=None)
 
     def _go_look(self, state: RunState, k: Known) -> str:
-        """Walk to a stand near ``k``'s baseline place (the free point at approach radius nearest to
-        where the baseline's cameras stood) and glance at it; the walk's outcome."""
+        """Walk to where the baseline's camera stood to see ``k`` (the nearest of its stands; the
+        body stood there, where ``k``'s estimated place may lie off the walkable ground), else to a
+        free point at approach radius from that place, and glance at it; the walk's outcome."""
         driver = state.driver
-        aim = HEIGHT_PRIOR_M.get(k.category, 0.8) / 2
-        target = Target(k.category, k.xz[0], k.xz[1], max(k.width_m, 0.3), aim)
-        towards = min(k.stands, key=lambda p: math.dist(p, driver.pose.xz), default=None)
-        outcome, _ = approach(driver, target, approach_radius(driver, target, state.kit.approach_margin_m),
-                              towards=towards)
+        outcome = "blocked"
+        for stand in sorted(k.stands, key=lambda p: math.dist(p, driver.pose.xz))[:2]:
+            outcome = driver.go_to(*stand, within_m=0.45, phase="far", max_replans=6)
+            if outcome == "reached":
+                break
+        if outcome != "reached":
+            aim = HEIGHT_PRIOR_M.get(k.category, 0.8) / 2
+            target = Target(k.category, k.xz[0], k.xz[1], max(k.width_m, 0.3), aim)
+            towards = min(k.stands, key=lambda p: math.dist(p, driver.pose.xz), default=None)
+            outcome, _ = approach(driver, target, approach_radius(driver, target, state.kit.approach_margin_m),
+                                  towards=towards)
         if outcome != "reached":
             return outcome
         self._looks += 1
@@ -267,14 +318,21 @@ class Reproducer(Explorer):
 
     @staticmethod
     def _estimate_of(state: RunState, c: Candidate) -> str | None:
-        """The trace of this run a candidate lies within (its category's, within three quarters of
-        its seen extent or half its typical length and 0.4 m): a big object's second estimate (a
-        sofa seen end-on), not a new object."""
+        """The trace of this run a candidate lies within: its category's, within three quarters of
+        its seen extent or half its typical length and 0.4 m (a big object's second estimate: a
+        sofa seen end-on), or, for something that stands on the floor, another floor object's within
+        half its typical length (another label for it: a bed taken for a sofa, a table for a chair;
+        what stands on things, a bottle on a table, is not judged so)."""
         cx, cz = c.position[0], c.position[2]
         reach = 0.5 * TYPICAL_LENGTH_M.get(c.label, 0.5) + 0.4
         for t in state.kb.traces.values():
-            if t.category == c.label and t.views and math.dist((t.position[0], t.position[2]), (cx, cz)) < \
-                    max(0.8, 0.75 * max(t.extent_m[0], t.extent_m[2]), reach):
+            if not t.views:
+                continue
+            d = math.dist((t.position[0], t.position[2]), (cx, cz))
+            if t.category == c.label and d < max(0.8, 0.75 * max(t.extent_m[0], t.extent_m[2]), reach):
+                return t.id
+            if t.category != c.label and c.label not in ELEVATED and t.category not in ELEVATED and \
+                    d < 0.5 * TYPICAL_LENGTH_M.get(t.category, 0.5):
                 return t.id
         return None
 
@@ -292,7 +350,8 @@ class Reproducer(Explorer):
                 elif (c.id, "estimate") not in state.skipped:
                     state.skipped.add((c.id, "estimate"))
                     kb.add_skip(Skip(f"k{len(state.skipped)}", c.id, c.label,
-                                     f"another estimate of {twin} (documented in this run)", state.cycle))
+                                     f"lies within {twin}, documented in this run (another estimate or label of it)",
+                                     state.cycle))
             ranked = self.brain.rank(infos, RankContext(state.task, cfg.sweep_steps * len(state.scans),
                                                         tuple(state.completed_labels), cfg.weights, False))
             labels = {i.id: i.label for i in infos}

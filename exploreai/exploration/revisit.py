@@ -31,6 +31,15 @@ from .views import REFIT_DEG, CaptureResult, Shot
 
 __all__ = ["revisit", "front_of"]
 
+#: how near a known stand the tester stops: a stand 0.3 m short of it on the way in can put the
+#: camera at the object's end (a sofa's end filling the frame, its box holding half of it)
+STAND_WITHIN_M = 0.15
+#: where the stand itself cannot be reached (the planner keeps more clearance than the body needs)
+STAND_NEAR_M = 0.45
+
+#: a group member's stand this near one of the anchor's (or another taken) gives no new frame
+EXTRA_APART_M = 0.5
+
 #: a fit of the faces seen turning the sides by more than this relabels them (as an orbit's refit does)
 TURNED_DEG = REFIT_DEG
 
@@ -47,13 +56,17 @@ def front_of(xz: tuple[float, float], views: tuple[tuple[str, float, float], ...
 
 def revisit(kit: Kit, driver: Driver, cand: Candidate, trace_id: str, selected: SelectedTarget,
             support: tuple[tuple[str, ...], tuple[str, ...]], anchor: bool = False, *,
-            views: tuple[tuple[str, float, float], ...], known_xz: tuple[float, float]) -> Documented:
+            views: tuple[tuple[str, float, float], ...], known_xz: tuple[float, float],
+            extra: tuple[tuple[float, float], ...] = ()) -> Documented:
     """Take ``cand``'s views from the stands ``views`` (side, x, z: an earlier run's, about the
-    object's place then, ``known_xz``: the object has not moved beyond its estimates' spread)."""
+    object's place then, ``known_xz``: the object has not moved beyond its estimates' spread), and
+    frames from the ``extra`` stands (where the earlier run saw a group's members from: the group's
+    skill looks for them in every frame taken here)."""
     target = aim_target(cand, anchor, driver.pose.y_m)
     width = target.width_m
     stands = [(side, x, z) for side, x, z in views if side in SIDE_OFFSET_DEG]
     front = front_of(known_xz, stands)
+    stands += [("", x, z) for x, z in extra if all(math.dist((x, z), (s[1], s[2])) > EXTRA_APART_M for s in stands)]
     first_wp = len(driver.waypoints)
     shots: list[Shot] = []
     reached = {s: False for s in CLOCKWISE}
@@ -64,10 +77,15 @@ def revisit(kit: Kit, driver: Driver, cand: Candidate, trace_id: str, selected: 
     while left:
         side, x, z = min(left, key=lambda s: math.dist(driver.pose.xz, (s[1], s[2])))
         left.remove((side, x, z))
-        if reached[side]:
+        if side and reached[side]:
             continue
+        if not side and any(math.dist((x, z), s.obs.pose.xz) <= EXTRA_APART_M for s in shots):
+            continue  # a member's stand beside one a frame was taken from already
         # the first walk is the far view's; from stand to stand it is the capture circuit (the orbit's phase)
-        outcome = driver.go_to(x, z, within_m=0.3, phase="far" if not walked else "orbit")
+        phase = "far" if not walked else "orbit"
+        outcome = driver.go_to(x, z, within_m=STAND_WITHIN_M, phase=phase)
+        if outcome != "reached":  # the map's clearance may not admit the very stand: near it will do
+            outcome = driver.go_to(x, z, within_m=STAND_NEAR_M, phase=phase, max_replans=4)
         walked = walked or outcome == "reached"
         if outcome != "reached":
             continue

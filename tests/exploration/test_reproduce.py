@@ -55,6 +55,20 @@ def test_members_are_visited_right_after_their_group():
     assert order == ["t2", "t1", "t1-m0", "t9-m0"]
 
 
+def test_estimates_of_one_object_become_one_known_object():
+    from exploreai.exploration.plan import merge_known
+
+    chair = Known("t1", "chair", (1.0, 0.5, 1.0), 0.5, ("front", "left"), ((1.0, 2.0),), views=(("front", 1.0, 2.0),))
+    # the same chair as a member of a table's group, 0.3 m off and seen at another height
+    again = Known("t2-m0", "chair", (1.3, 0.9, 1.0), 0.5, ("back",), ((1.0, 0.0),), "t2", (("back", 1.0, 0.0),))
+    neighbour = Known("t3", "chair", (2.2, 0.5, 1.0), 0.5, ("front",))  # the next chair, 1.2 m away
+    bottles = [Known(f"b{i}", "bottle", (5.0, 0.4 + 0.4 * i, 5.0), 0.08, ("front",)) for i in range(2)]  # shelves
+    merged = merge_known([chair, again, neighbour, *bottles])
+    assert [k.trace_id for k in merged] == ["t1", "b0", "b1", "t3"]
+    assert merged[0].sides == ("back", "front", "left") and merged[0].stands == ((1.0, 2.0), (1.0, 0.0))
+    assert merged[0].views == (("front", 1.0, 2.0), ("back", 1.0, 0.0))
+
+
 def test_the_front_is_read_from_the_stands_of_the_views():
     # an object at the origin whose front faces east (90°): the front view's camera stands east of it
     views = (("front", 2.0, 0.0), ("left", 0.0, -2.0), ("back", -2.0, 0.0))
