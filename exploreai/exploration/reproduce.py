@@ -293,7 +293,8 @@ class Reproducer(Explorer):
         if outcome != "reached":
             return outcome
         self._looks += 1
-        looked = look(state.kit, driver, state.tracker, f"l{self._looks}", state.cycle, k.xz)
+        looked = look(state.kit, driver, state.tracker, f"l{self._looks}", state.cycle, k.xz,
+                      aim_y_m=k.position[1] if k.category in ELEVATED else HEIGHT_PRIOR_M.get(k.category, 0.8) / 2)
         self._fold_scan(state, looked)
         return outcome
 

@@ -37,6 +37,11 @@ STAND_WITHIN_M = 0.15
 #: where the stand itself cannot be reached (the planner keeps more clearance than the body needs)
 STAND_NEAR_M = 0.45
 
+#: how far off the image centre (a share of the frame's width) a box may stay at a known stand: the
+#: stand already faces the side, so the view needs the target in frame, not centred to a few pixels
+#: (the orbit's 0.06 costs a turn and a tilt or two per view, a third of a reproduction's inputs)
+CENTRED_PX = 0.15
+
 #: a group member's stand this near one of the anchor's (or another taken) gives no new frame
 EXTRA_APART_M = 0.5
 
@@ -89,7 +94,7 @@ def revisit(kit: Kit, driver: Driver, cand: Candidate, trace_id: str, selected: 
         walked = walked or outcome == "reached"
         if outcome != "reached":
             continue
-        det = centre_on(driver, kit.detector, target, phase="near")
+        det = centre_on(driver, kit.detector, target, phase="near", tolerance_px=CENTRED_PX)
         if det is None:
             continue
         shown = nearest_side(angle_diff(front, heading_to(target.x_m, target.z_m, *driver.pose.xz)))

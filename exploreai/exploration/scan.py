@@ -7,6 +7,7 @@ tracker made of it; it writes nothing.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 from ..app import Action
@@ -40,10 +41,15 @@ def sweep(kit: Kit, driver: Driver, tracker: Tracker, cycle: int, steps: int = 1
 
 
 def look(kit: Kit, driver: Driver, tracker: Tracker, sid: str, cycle: int, toward_xz: tuple[float, float],
-         spread_deg: float = 35.0) -> Swept:
-    """A glance at one place: level, facing ``toward_xz``, then ``spread_deg`` to either side (three
-    frames; a reproduction looks where the baseline saw an object before it sweeps all round)."""
-    driver.pitch_to(0.0, "scan")
+         spread_deg: float = 35.0, aim_y_m: float | None = None) -> Swept:
+    """A glance at one place: facing ``toward_xz``, tilted to look at height ``aim_y_m`` there (level
+    when None: a hydrant 1.7 m off lies below a level frame), then ``spread_deg`` to either side
+    (three frames; a reproduction looks where the baseline saw an object before it sweeps all round)."""
+    pitch = 0.0
+    if aim_y_m is not None:
+        dist = max(0.3, math.dist(driver.pose.xz, toward_xz))
+        pitch = max(-45.0, min(30.0, math.degrees(math.atan2(aim_y_m - driver.pose.y_m, dist))))
+    driver.pitch_to(pitch, "scan")
     driver.face_point(*toward_xz, "scan")
     driver.act(Action.turn(-spread_deg), "scan")
     return _scan(kit, driver, tracker, sid, cycle, [spread_deg, spread_deg, 0.0])

@@ -121,9 +121,15 @@ def test_reproduction_of_the_unchanged_version_in_a_third_of_the_steps(baseline,
     assert run.steps <= budget
     assert run.ekb.run["reproducedFrom"].startswith(baseline.ekb.run_id)
     assert run.score is not None
-    # every object the baseline documented is documented again, none found missing or unreachable
-    assert "missing" not in rep.outcomes.values() and "unreachable" not in rep.outcomes.values()
-    assert sum(o in ("confirmed", "covered", "moved") for o in rep.outcomes.values()) >= len(rep.plan.known) - 1
+    # every real object the baseline documented (matched to a manifest target by the audit) is
+    # documented again, none found missing or unreachable; what the baseline took for an object and
+    # is not there (a detector's false chair by the coffee table) may be reported missing
+    traces = baseline.ekb.traces().set_index("trace_id")
+    real = [traces.loc[t.trace] for t in baseline.score.detail if t.trace is not None]
+    for row in real:
+        k = min((k for k in rep.plan.known if k.category == row.category),
+                key=lambda k: math.dist(k.xz, (row.x, row.z)))
+        assert rep.outcomes[k.trace_id] in ("confirmed", "covered", "moved"), (k, rep.outcomes[k.trace_id])
     # completeness: the baseline's targets completed again, within one (a detector box at one
     # stand can hold less of the target than the audit asks: the sofa's end, here)
     assert run.score.completed >= baseline.score.completed - 1
