@@ -50,7 +50,7 @@ def reproduce(base_run: str | Path, scene: str | None = None, *, out: str | Path
     import time
 
     from .app import make
-    from .runner import RunResult, _app_id, _score_and_audit, prepare
+    from .runner import RunResult, _app_id, _score_and_audit, drive, prepare
 
     plan = plan_from_run(base_run)
     ekb = load_run(base_run)
@@ -69,15 +69,7 @@ def reproduce(base_run: str | Path, scene: str | None = None, *, out: str | Path
                                  f"({app_id}); reproduce a run on a version of its own scene")
         run = prepare(app, out=out, brain=brain, detector=detector, step_budget=budget, max_scan_cycles=None,
                       seed=seed, video=video, run_id=run_id, replace=replace, plan=plan)
-        steps = 0
-        try:
-            for event in run.explorer.steps():
-                if event.kind == "done":
-                    steps = event.detail.get("steps", 0)
-                if on_event is not None:
-                    on_event(event, run.explorer)
-        finally:
-            video_path = run.close()
+        steps, video_path = drive(run, on_event)
         explorer = run.explorer
     finally:
         app.close()

@@ -14,7 +14,7 @@ from typing import Callable
 
 from .errors import ExploreAIError
 
-__all__ = ["RunResult", "TourResult", "explore", "prepare", "parse_task", "run_tour", "score_run", "audit_run",
+__all__ = ["RunResult", "TourResult", "drive", "explore", "prepare", "parse_task", "run_tour", "score_run", "audit_run",
            "DETECTORS"]
 
 _log = logging.getLogger(__name__)
@@ -160,6 +160,26 @@ def prepare(app="living-room", *, out: str | Path, task: str = "complete", brain
         explorer = Reproducer(driven, det, the_brain, plan, config, sink=sink)
     return Prepared(explorer, world, sink, owns)
 
+def drive(run: Prepared, on_event: Callable | None = None) -> tuple[int, Path | None]:
+    """Step a prepared run to its end (``on_event(event, explorer)`` after each decision) and close
+    it; returns the steps it spent and its video's path. A run that fails is closed too: its own
+    error is the one raised, a failed close noted on it."""
+    steps = 0
+    try:
+        for event in run.explorer.steps():
+            if event.kind == "done":
+                steps = event.detail.get("steps", 0)
+            if on_event is not None:
+                on_event(event, run.explorer)
+    except BaseException as exc:
+        try:
+            run.close()
+        except Exception as close_exc:
+            exc.add_note(f"closing the run folder also failed: {type(close_exc).__name__}: {close_exc}")
+        raise
+    return steps, run.close()
+
+
 def explore(app="living-room", *, out: str | Path, task: str = "complete", brain="rules", detector="yolo",
             grouped: bool = True, max_scan_cycles: int | None = 30, step_budget: int = 6000, seed: int = 0,
             ablate: str | None = None, width: int = 640, height: int = 360, video: bool = True,
@@ -182,20 +202,7 @@ def explore(app="living-room", *, out: str | Path, task: str = "complete", brain
                   max_scan_cycles=max_scan_cycles, step_budget=step_budget, seed=seed, ablate=ablate,
                   width=width, height=height, video=video, run_id=run_id, depth=depth, max_wall_s=max_wall_s,
                   replace=replace)
-    steps = 0
-    try:
-        for event in run.explorer.steps():
-            if event.kind == "done":
-                steps = event.detail.get("steps", 0)
-            if on_event is not None:
-                on_event(event, run.explorer)
-    except BaseException as exc:  # the run's own error is the one raised; a failed close is noted on it
-        try:
-            run.close()
-        except Exception as close_exc:
-            exc.add_note(f"closing the run folder also failed: {type(close_exc).__name__}: {close_exc}")
-        raise
-    video_path = run.close()
+    steps, video_path = drive(run, on_event)
     from .ekb import load
 
     ekb = load(out)

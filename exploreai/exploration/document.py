@@ -11,6 +11,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 from functools import partial
+from typing import NamedTuple
 
 from ..ekb import ExpectedViews, Failure, NavigationPath, ObjectTrace, SelectedTarget
 from ..ekb.records import View
@@ -26,7 +27,7 @@ from .sink import Image
 from .state import Kit
 from .views import CaptureResult, Shot, to_view
 
-__all__ = ["Documented", "document", "keep_views", "unwalled", "trace_position"]
+__all__ = ["Documented", "Judged", "document", "judge_views", "keep_views", "unwalled", "trace_position"]
 
 
 @dataclass(frozen=True)
@@ -87,6 +88,35 @@ def trace_position(scanned, seen, orbit_centre, width_m: float, agreed: bool = F
     return scanned
 
 
+class Judged(NamedTuple):
+    views: list[View]
+    images: list[Image]
+    kept_paths: list[str]
+    policy: object  # the brain's CapturePolicy
+    status: str
+    failures: list[Failure]
+    rationale: str
+
+
+def judge_views(kit: Kit, driver: Driver, cand: Candidate, shots, reached: dict[str, bool],
+                failures: list[Failure]) -> Judged:
+    """The views of ``shots`` kept, the capture policy for the sides ``reached``, the status it gives
+    (completed, partial, failed), ``failures`` with the missing views added, and the evidence record:
+    what every way of taking a target's views ends with (the orbit, the known stands)."""
+    views, images, kept_paths = keep_views(cand.id, shots, t_s=kit.clock())
+    policy = kit.brain.capture_policy(cand.label, reached)
+    confirmed = {v.angle for v in views if v.confirmed} & set(policy.angles)
+    complete = completes(confirmed, policy.angles, policy.required)
+    status = "completed" if complete else ("partial" if views else "failed")
+    failures = list(failures)
+    if views and not complete:
+        missing = [a for a in policy.angles if a not in confirmed]
+        failures.append(Failure("missing_view", f"missing {', '.join(missing)}", driver.steps))
+    rationale = kit.brain.record(cand.label, {"support": len(cand.frames), "confidence": cand.confidence,
+                                              "views": sorted(confirmed)})
+    return Judged(views, images, kept_paths, policy, status, failures, rationale)
+
+
 def aim_target(cand: Candidate, anchor: bool, eye_m: float) -> Target:
     """The target to walk to and look at: the candidate's estimate, aimed at its typical centre
     height; a group anchor taller than the eye (a shelf) holds members at every height and is
@@ -136,16 +166,8 @@ def document(kit: Kit, driver: Driver, cand: Candidate, trace_id: str, selected:
         failures.append(Failure("path_failure" if outcome == "failed" else "blocked",
                                 f"could not reach {goal[0]:.1f},{goal[1]:.1f}", driver.steps))
     shots: tuple[Shot, ...] = result.shots if result is not None else ()
-    views, images, kept_paths = keep_views(cand.id, shots, t_s=kit.clock())
-    policy = kit.brain.capture_policy(cand.label, reached)
-    confirmed = {v.angle for v in views if v.confirmed} & set(policy.angles)
-    complete = completes(confirmed, policy.angles, policy.required)
-    status = "completed" if complete else ("partial" if views else "failed")
-    if views and not complete:
-        missing = [a for a in policy.angles if a not in confirmed]
-        failures.append(Failure("missing_view", f"missing {', '.join(missing)}", driver.steps))
-    rationale = kit.brain.record(cand.label, {"support": len(cand.frames), "confidence": cand.confidence,
-                                              "views": sorted(confirmed)})
+    views, images, kept_paths, policy, status, failures, rationale = judge_views(kit, driver, cand, shots, reached,
+                                                                                 failures)
     found = crossing([r for r in (view_ray(s.obs, s.det) for s in result.taken) if r is not None]) \
         if result is not None else None
     position = trace_position(cand.position, found.xz if found else None, result.centre_xz if result else None,

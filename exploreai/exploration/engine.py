@@ -202,16 +202,9 @@ class Explorer:
     def _select(self, state: RunState):
         """Rank the candidates and record the skips; the chosen one's ranking, or what to do
         instead: ``scout`` (walked to a frontier: sweep there), ``again`` (rank once more), ``stop``."""
-        cfg, kb = self.config, state.kb
-        infos = [state.candidate_info(c) for c in state.tracker.candidates]
-        ranked = state.ranked = self.brain.rank(infos, RankContext(
-            state.task, cfg.sweep_steps * len(state.scans), tuple(state.completed_labels), cfg.weights,
-            state.second_look))
-        labels = {i.id: i.label for i in infos}
-        for r in ranked:
-            if not r.selected and r.reason != "ranked lower" and (r.candidate, r.reason) not in state.skipped:
-                state.skipped.add((r.candidate, r.reason))
-                kb.add_skip(Skip(f"k{len(state.skipped)}", r.candidate, labels[r.candidate], r.reason, state.cycle))
+        cfg = self.config
+        ranked = state.ranked = self._rank(state, [state.candidate_info(c) for c in state.tracker.candidates],
+                                           state.second_look)
         chosen = next((r for r in ranked if r.selected), None)
         scouting = state.task.mode == "complete" and state.scouted < cfg.explore_sweeps and \
             (cfg.max_scan_cycles is None or state.cycle < cfg.max_scan_cycles // 3)
@@ -230,6 +223,19 @@ class Explorer:
             state.second_look = True
             return "again"
         return "stop"
+
+    def _rank(self, state: RunState, infos: list, second_look: bool) -> list:
+        """The brain's ranking of ``infos``; each new reason a candidate is passed over for is
+        recorded as a Skip (once per candidate and reason)."""
+        cfg, kb = self.config, state.kb
+        ranked = self.brain.rank(infos, RankContext(state.task, cfg.sweep_steps * len(state.scans),
+                                                    tuple(state.completed_labels), cfg.weights, second_look))
+        labels = {i.id: i.label for i in infos}
+        for r in ranked:
+            if not r.selected and r.reason != "ranked lower" and (r.candidate, r.reason) not in state.skipped:
+                state.skipped.add((r.candidate, r.reason))
+                kb.add_skip(Skip(f"k{len(state.skipped)}", r.candidate, labels[r.candidate], r.reason, state.cycle))
+        return ranked
 
     def _trace(self, state: RunState, chosen) -> Iterator[Event]:
         """Document the chosen candidate, fold its trace in, return to the scan state, rescan."""

@@ -22,7 +22,7 @@ from functools import partial
 from typing import Iterator
 
 from ..app import App
-from ..brain import Brain, RankContext
+from ..brain import Brain
 from ..ekb import Failure, ObjectTrace, Recovery, SelectedTarget, Skip
 from ..errors import BudgetExhausted
 from ..perception import Detector
@@ -341,7 +341,7 @@ class Reproducer(Explorer):
     def _added(self, state: RunState) -> Iterator[Event]:
         """Document the candidates the sweeps gave that no known object accounts for, best first
         (the brain's ranking, as in any run), until none is worth a walk."""
-        cfg, kb = self.config, state.kb
+        kb = state.kb
         for _ in range(4 * len(state.tracker.candidates) + 1):
             infos = []
             for c in state.tracker.candidates:
@@ -353,13 +353,7 @@ class Reproducer(Explorer):
                     kb.add_skip(Skip(f"k{len(state.skipped)}", c.id, c.label,
                                      f"lies within {twin}, documented in this run (another estimate or label of it)",
                                      state.cycle))
-            ranked = self.brain.rank(infos, RankContext(state.task, cfg.sweep_steps * len(state.scans),
-                                                        tuple(state.completed_labels), cfg.weights, False))
-            labels = {i.id: i.label for i in infos}
-            for r in ranked:
-                if not r.selected and r.reason != "ranked lower" and (r.candidate, r.reason) not in state.skipped:
-                    state.skipped.add((r.candidate, r.reason))
-                    kb.add_skip(Skip(f"k{len(state.skipped)}", r.candidate, labels[r.candidate], r.reason, state.cycle))
+            ranked = self._rank(state, infos, False)
             chosen = next((r for r in ranked if r.selected), None)
             if chosen is None:
                 return

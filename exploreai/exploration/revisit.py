@@ -21,12 +21,12 @@ import numpy as np
 from ..ekb import ExpectedViews, Failure, NavigationPath, ObjectTrace, SelectedTarget
 from ..perception.tracking import Candidate
 from ..rays import crossing, view_ray
-from ..sides import CLOCKWISE, SIDE_OFFSET_DEG, angle_diff, completes, heading_to, nearest_quarter, nearest_side
+from ..sides import CLOCKWISE, SIDE_OFFSET_DEG, angle_diff, heading_to, nearest_quarter, nearest_side
 from .centre import centre_on
-from .document import Documented, aim_target, keep_views, trace_position, unwalled
+from .document import Documented, aim_target, judge_views, trace_position, unwalled
+from .face import square_axis, surface_points
 from .motion import Driver
 from .state import Kit
-from .face import square_axis, surface_points
 from .views import REFIT_DEG, CaptureResult, Shot
 
 __all__ = ["revisit", "front_of"]
@@ -121,16 +121,8 @@ def revisit(kit: Kit, driver: Driver, cand: Candidate, trace_id: str, selected: 
     if open_sides:
         notes.append(f"{', '.join(open_sides)} not reached from the known stands but not walled off on the map: "
                      f"expected")
-    kept, images, kept_paths = keep_views(cand.id, shots, t_s=kit.clock())
-    policy = kit.brain.capture_policy(cand.label, reached)
-    confirmed = {v.angle for v in kept if v.confirmed} & set(policy.angles)
-    complete = completes(confirmed, policy.angles, policy.required)
-    status = "completed" if complete else ("partial" if kept else "failed")
-    if kept and not complete:
-        missing = [a for a in policy.angles if a not in confirmed]
-        failures.append(Failure("missing_view", f"missing {', '.join(missing)}", driver.steps))
-    rationale = kit.brain.record(cand.label, {"support": len(cand.frames), "confidence": cand.confidence,
-                                              "views": sorted(confirmed)})
+    kept, images, kept_paths, policy, status, failures, rationale = judge_views(kit, driver, cand, shots, reached,
+                                                                                failures)
     position = trace_position(cand.position, found.xz if found else None, None, width,
                               agreed=bool(found and found.agreed))
     outcome = "reached" if shots else "failed"
