@@ -42,7 +42,8 @@ def reproduce(base_run: str | Path, scene: str | None = None, *, out: str | Path
               video: bool = True, depth: bool = True, replace: bool = False, run_id: str | None = None,
               spawn: dict | None = None, on_event: Callable | None = None) -> ReproduceResult:
     """Reproduce the run in ``base_run`` on ``scene`` (a built-in scene or version, ``bar@missing-stool``,
-    a spec file or an app id; by default the baseline's own app) into ``out``, within ``budget``
+    a spec file, an app id or an :class:`~exploreai.app.App` the caller closes; by default the
+    baseline's own app) into ``out``, within ``budget``
     steps (by default as many as the baseline spent). ``spawn``: the world's spawn overrides
     (``spawn_jitter_m`` ...), as for a jittered benchmark run. Raises
     :class:`~exploreai.errors.RunFolderError` for a baseline folder that is no run and
@@ -58,9 +59,13 @@ def reproduce(base_run: str | Path, scene: str | None = None, *, out: str | Path
         budget = max(1, baseline_steps(ekb))
     if budget <= 0:
         raise ExploreAIError(f"--budget: must be a positive number of steps (got {budget})")
-    app_id = _app_id(scene) if scene else str(ekb.run.get("appId", ""))
-    extra = {"depth": depth, **(spawn or {})} if app_id.startswith("world:") else {}
-    app = make(app_id, width=width, height=height, **extra)
+    owns = scene is None or isinstance(scene, str)
+    if owns:
+        app_id = _app_id(scene) if scene else str(ekb.run.get("appId", ""))
+        extra = {"depth": depth, **(spawn or {})} if app_id.startswith("world:") else {}
+        app = make(app_id, width=width, height=height, **extra)
+    else:  # an App the caller made (and closes)
+        app, app_id = scene, scene.info.app_id
     t0 = time.perf_counter()
     try:
         name = app.info.name or app_id.split(":", 1)[-1].split("@")[0]
@@ -72,7 +77,8 @@ def reproduce(base_run: str | Path, scene: str | None = None, *, out: str | Path
         steps, video_path = drive(run, on_event)
         explorer = run.explorer
     finally:
-        app.close()
+        if owns:
+            app.close()
     from .ekb import load
 
     new = load(out)

@@ -94,6 +94,12 @@ def test_a_folder_that_is_no_run_or_a_run_of_another_scene_is_refused(baseline, 
         reproduce(tmp_path / "nowhere", "living-room", out=tmp_path / "out")
     with pytest.raises(ExploreAIError, match="the baseline explored scene 'living-room', not 'bar'"):
         reproduce(baseline.folder, "bar", out=tmp_path / "out")
+    from exploreai.world.app import WorldApp
+
+    with WorldApp("cabin", width=160, height=90) as app:  # an app of the caller's, left open for it to close
+        with pytest.raises(ExploreAIError, match="not 'cabin'"):
+            reproduce(baseline.folder, app, out=tmp_path / "out")
+        assert app.reset(seed=0) is not None
     assert not (tmp_path / "out").exists()  # refused before anything was written
 
 
