@@ -11,7 +11,7 @@ from typing import Optional
 import typer
 
 from . import __version__
-from .brain import BRAINS, HOOKS
+from .brain import HOOKS
 from .errors import ExploreAIError
 from .runner import DETECTORS
 
@@ -23,7 +23,6 @@ app = typer.Typer(add_completion=False, no_args_is_help=True, rich_markup_mode=N
                   help="Explore black-box 3D apps and keep what was seen as a queryable knowledge base.")
 
 #: the choices the options offer (typer lists them in --help and refuses anything else)
-BrainChoice = enum.Enum("BrainChoice", {name: name for name in BRAINS}, type=str)
 DetectorChoice = enum.Enum("DetectorChoice", {name: name for name in DETECTORS}, type=str)
 HookChoice = enum.Enum("HookChoice", {name: name for name in HOOKS}, type=str)
 
@@ -51,6 +50,31 @@ def main_options(
 def _fail(message: str) -> None:
     typer.echo(f"error: {message}", err=True)
     raise typer.Exit(2)
+
+
+BRAIN_HELP = ("the decision brain: rules, llm:MODEL (any litellm model string: gpt-5-mini, claude-haiku-4-5, "
+              "gemini/gemini-2.5-flash, openai/NAME with --api-base) or replay:RUN_DIR (a recorded run's decisions)")
+
+
+def _make_brain(brain: str, api_base: Optional[str], mock_model: Optional[str], ask: str):
+    """The brain the options name, built before anything runs (a bad name fails here, clearly)."""
+    from .brain import make_brain
+
+    if mock_model not in (None, "rules"):
+        _fail(f"--mock-model {mock_model!r}: the one scripted model is 'rules' (answers as the rules brain would)")
+    if mock_model and not brain.startswith("llm:"):
+        _fail(f"--mock-model needs --brain llm:MODEL (got --brain {brain!r})")
+    responder = None
+    if mock_model:
+        from .brain.scripted import RulesResponder
+
+        responder = RulesResponder()
+    try:
+        if brain.startswith("llm:"):
+            return make_brain(brain, api_base=api_base, responder=responder, ask=ask)
+        return make_brain(brain)
+    except (ExploreAIError, ValueError) as exc:
+        _fail(str(exc))
 
 
 def _pose(text: str) -> tuple[float, float, float]:
@@ -126,7 +150,12 @@ def explore(
     scene: str = typer.Argument(..., help="a built-in scene (bar, cabin@blocked-door, ...), an app id or a spec path"),
     out: Path = typer.Option(..., help="the run folder to write (must be new or empty)"),
     task: str = typer.Option("complete", help='"complete" or "target:QUERY" (e.g. "target:check the shelf bottles")'),
-    brain: BrainChoice = typer.Option("rules", help="the decision brain"),
+    brain: str = typer.Option("rules", help=BRAIN_HELP),
+    api_base: Optional[str] = typer.Option(None, "--api-base", help="an OpenAI-compatible server for llm:openai/NAME"),
+    mock_model: Optional[str] = typer.Option(None, "--mock-model", help="rules: script the llm brain's model offline "
+                                             "(litellm's mock_response, answering as the rules brain would)"),
+    ask: str = typer.Option("choices", help="llm brain: call the model where its answer can change something "
+                                            "(choices) or at every hook (all)"),
     detector: DetectorChoice = typer.Option("yolo", help="yolo (the shipped weights) or oracle (upper-bound ablation only)"),
     grouped: bool = typer.Option(True, "--grouped/--ungrouped", help="functional groups as one trace"),
     budget: int = typer.Option(6000, help="step budget: the most inputs sent to the app (a hard cap)"),
@@ -148,8 +177,9 @@ def explore(
 
     from .runner import explore as run_explore
 
+    the_brain = _make_brain(brain, api_base, mock_model, ask)
     summary = _explore_with_progress(run_explore, scene, dict(
-        out=out, task=task, brain=brain.value, detector=detector.value, grouped=grouped, step_budget=budget,
+        out=out, task=task, brain=the_brain, detector=detector.value, grouped=grouped, step_budget=budget,
         max_scan_cycles=cycles or None, seed=seed, ablate=ablate.value if ablate else None, width=width, height=height,
         video=video, depth=depth, max_wall_s=wall_s, manifest=manifest),
         quiet=as_json)
@@ -200,7 +230,15 @@ def _explore_with_progress(run_explore, scene: str, kwargs: dict, quiet: bool = 
             if "heading_object" in summary:
                 typer.echo(f"  (crediting views by camera heading alone: object {summary['heading_object']:.3f}  "
                            f"view {summary['heading_view']:.3f})")
+        if summary.get("model_calls"):
+            typer.echo(_usage_line(summary))
     return summary
+
+
+def _usage_line(s: dict) -> str:
+    return (f"model {s['model']}: {s['model_calls']} calls for {s['decisions']} decisions, {s['tokens_in']:,} tokens in "
+            f"/ {s['tokens_out']:,} out, ${s['cost_usd']:.4f}; {s['fallbacks']} decisions fell back to rules"
+            + (f"; {s['replay_mismatches']} replay mismatches" if s.get("replay_mismatches") else ""))
 
 
 @app.command()
@@ -211,7 +249,9 @@ def reproduce(
                                                    "(living-room@rearranged), an app id or a spec path (default: "
                                                    "the baseline's own app)"),
     budget: Optional[int] = typer.Option(None, help="step budget (default: as many steps as the baseline spent)"),
-    brain: BrainChoice = typer.Option("rules", help="the decision brain"),
+    brain: str = typer.Option("rules", help=BRAIN_HELP),
+    api_base: Optional[str] = typer.Option(None, "--api-base", help="an OpenAI-compatible server for llm:openai/NAME"),
+    mock_model: Optional[str] = typer.Option(None, "--mock-model", help="rules: script the llm brain's model offline"),
     detector: DetectorChoice = typer.Option("yolo", help="yolo (the shipped weights) or oracle (upper-bound ablation only)"),
     seed: int = typer.Option(0, help="the run's seed (the app's reset)"),
     video: bool = typer.Option(True, "--video/--no-video", help="a 5 FPS video of the run (run.mp4)"),
@@ -226,7 +266,8 @@ def reproduce(
 
     from .reproduction import reproduce as run_reproduce
 
-    result = run_reproduce(base_run, scene, out=out, budget=budget, brain=brain.value, detector=detector.value,
+    the_brain = _make_brain(brain, api_base, mock_model, "choices")
+    result = run_reproduce(base_run, scene, out=out, budget=budget, brain=the_brain, detector=detector.value,
                            seed=seed, video=video)
     summary = result.summary()
     if as_json:
@@ -583,6 +624,10 @@ def evaluate_diff(scenes: str = typer.Option("all", help="comma-separated built-
 from .cli_diff import register as _register_diff  # noqa: E402 (diff, approve)
 
 _register_diff(app)
+
+from .cli_ablate import register as _register_ablate  # noqa: E402 (ablate)
+
+_register_ablate(app, _make_brain, _print_table)
 
 
 def main() -> None:

@@ -21,6 +21,7 @@ __all__ = [
     "BudgetExhausted",
     "DetectorError",
     "InjectionError",
+    "ModelCallError",
 ]
 
 
@@ -102,3 +103,17 @@ class InjectionError(ExploreAIError, ValueError):
         self.field, self.problem, self.value = field, problem, value
         got = "" if value is None else f" (got {value!r})"
         super().__init__(f"inject: {field}: {problem}{got}")
+
+
+class ModelCallError(ExploreAIError):
+    """One call of a decision hook to a model failed, or its answer was unusable.
+
+    ``kind`` is one of :data:`exploreai.brain.answers.FAILURE_KINDS` (``timeout``, ``rate_limit``,
+    ``provider_error``, ``invalid_json``, ``schema``, ``unknown_id``, ``unknown_category``,
+    ``refusal``, ``replay_mismatch``). The LLM brain records it against the ModelCall and falls
+    back to the rules decision; a run never dies of one. ``str(err)`` is one line.
+    """
+
+    def __init__(self, kind: str, detail: str = "") -> None:
+        self.kind, self.detail = kind, detail
+        super().__init__(f"{kind}: {detail}" if detail else kind)

@@ -37,6 +37,9 @@ class RunResult:
     def summary(self) -> dict:
         out = {"run": self.ekb.run_id, "folder": str(self.folder), "traces": len(self.ekb.traces()),
                "steps": self.steps, "wall_s": round(self.wall_s, 1)}
+        usage = self.ekb.model_usage()
+        if usage["model_calls"]:
+            out.update({"model": self.ekb.run.get("model", ""), **usage, "cost_usd": round(usage["cost_usd"], 6)})
         if self.score is not None:
             out.update({k: round(v, 4) if isinstance(v, float) else v for k, v in self.score.summary().items()})
             out["scorer"] = "audited" if self.audit is not None else "heading-only"

@@ -46,6 +46,17 @@ class BrainWrapper:
     def verify(self, review: TraceReview) -> VerifyDecision:
         return self.brain.verify(review)
 
+    def drain_calls(self) -> list:
+        return self.brain.drain_calls()
+
+    def prompt_templates(self) -> dict[str, tuple[str, str]]:
+        return self.brain.prompt_templates()
+
+    def __getattr__(self, name: str):  # the wrapped brain's model, settings, counters
+        if name == "brain":
+            raise AttributeError(name)
+        return getattr(self.brain, name)
+
 
 class WithoutPlanning(BrainWrapper):
     """The nearest high-confidence detection first: no semantics, no repeat or diversity reasoning."""

@@ -1,4 +1,4 @@
-"""The decisions the paper gives the LLM, one method each. Brains do no I/O."""
+"""The decisions the paper gives the LLM, one method each. A brain's only I/O is its model client's."""
 
 from __future__ import annotations
 
@@ -40,4 +40,14 @@ class Brain(Protocol):
 
     def verify(self, review: TraceReview) -> VerifyDecision:
         """Self-verification: retry an incomplete trace (from which side) or give up."""
+        ...
+
+    def drain_calls(self) -> list:
+        """The model calls (:class:`~exploreai.ekb.ModelCall`) made since the last drain; the
+        engine writes them into the EKB and links them to the traces they decided. A brain that
+        calls no model returns none."""
+        ...
+
+    def prompt_templates(self) -> dict[str, tuple[str, str]]:
+        """The prompt templates the brain uses, hook -> (version, text), written into the run's EKB."""
         ...

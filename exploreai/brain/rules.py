@@ -71,6 +71,12 @@ class RulesBrain:
         self.weights = weights or ScoreWeights()
         self.max_retries = max_retries
 
+    def drain_calls(self) -> list:
+        return []  # no model is called
+
+    def prompt_templates(self) -> dict[str, tuple[str, str]]:
+        return {}
+
     # task interpretation -------------------------------------------------------------------
     def interpret(self, query: str, known: tuple[str, ...]) -> Task:
         text = (query or "").strip()

@@ -21,6 +21,14 @@ from .vocab import run_iri
 
 __all__ = ["EKB", "load"]
 
+_USAGE = """PREFIX ekb: <urn:exploreai:ekb:>
+SELECT (COUNT(?c) AS ?model_calls) (SUM(IF(?a = 1, 1, 0)) AS ?decisions) (SUM(?tin) AS ?tokens_in)
+       (SUM(?tout) AS ?tokens_out) (SUM(?cost) AS ?cost_usd) (SUM(IF(?fb, 1, 0)) AS ?fallbacks)
+       (SUM(IF(?o = "replay_mismatch", 1, 0)) AS ?replay_mismatches) WHERE {
+  ?c a ekb:ModelCall ; ekb:tokensIn ?tin ; ekb:tokensOut ?tout ; ekb:costUsd ?cost .
+  OPTIONAL { ?c ekb:attempt ?a } OPTIONAL { ?c ekb:fellBack ?fb } OPTIONAL { ?c ekb:outcome ?o }
+}"""
+
 
 class EKB:
     """One run's knowledge base, read-only. Create with :func:`load` or :meth:`from_kb`."""
@@ -63,6 +71,16 @@ class EKB:
     def query(self, sparql: str) -> pd.DataFrame | bool:
         """Run a read-only SPARQL query (updates are refused)."""
         return run_query(self.graph, sparql)
+
+    def model_usage(self) -> dict:
+        """The run's model calls in total: calls (tries), decisions (first tries), tokens in and out,
+        cost in US dollars, decisions that fell back to the rules brain, replay mismatches."""
+        df = self.query(_USAGE)
+        row = df.iloc[0].to_dict() if len(df) else {}
+        out = {k: int(row.get(k) or 0) for k in ("model_calls", "decisions", "tokens_in", "tokens_out", "fallbacks",
+                                                 "replay_mismatches")}
+        out["cost_usd"] = float(row.get("cost_usd") or 0.0)
+        return out
 
     def preset(self, name: str, **params) -> pd.DataFrame:
         """A named query, e.g. ``preset("lost-views", category="shelf")``; see ``PRESETS``."""

@@ -150,13 +150,39 @@ class KnowledgeBase:
         return s
 
     def add_model_call(self, call: ModelCall) -> URIRef:
+        """One call of a decision hook to a model; a try that failed carries its Failure."""
         s = self._iri("call", call.id)
         self.model_calls.append(call)
-        self._emit([(self.iri, EKB.hasModelCall, s), (s, RDF.type, EKB.ModelCall), (s, EKB.hook, call.hook),
-                    (s, EKB.model, call.model), (s, EKB.prompt, call.prompt), (s, EKB.response, call.response),
-                    (s, EKB.tokensIn, call.tokens_in), (s, EKB.tokensOut, call.tokens_out),
-                    (s, EKB.latencySeconds, float(call.latency_s)), (s, EKB.costUsd, float(call.cost_usd))])
+        out: list[Triple] = [
+            (self.iri, EKB.hasModelCall, s), (s, RDF.type, EKB.ModelCall), (s, EKB.hook, call.hook),
+            (s, EKB.model, call.model), (s, EKB.prompt, call.prompt), (s, EKB.response, call.response),
+            (s, EKB.tokensIn, call.tokens_in), (s, EKB.tokensOut, call.tokens_out),
+            (s, EKB.latencySeconds, float(call.latency_s)), (s, EKB.costUsd, float(call.cost_usd)),
+            (s, EKB.attempt, call.attempt), (s, EKB.inputDigest, call.digest or None),
+            (s, EKB.promptTemplate, call.template or None), (s, EKB.outcome, call.outcome),
+            (s, EKB.fellBack, call.fallback)]
+        if call.outcome != "accepted":
+            fi = self._iri("call", call.id, "failure")
+            out += [(s, EKB.hasFailure, fi), (fi, RDF.type, EKB.Failure), (fi, EKB.kind, call.outcome),
+                    (fi, EKB.detail, call.error or None)]
+        self._emit(out)
         return s
+
+    def add_prompt_template(self, name: str, version: str, text: str) -> URIRef:
+        """A prompt template the run's brain used (the paper releases its prompts with its artifact)."""
+        s = self._iri("template", f"{name}@{version}")
+        self._emit([(self.iri, EKB.usedTemplate, s), (s, RDF.type, EKB.PromptTemplate), (s, EKB.hook, name),
+                    (s, EKB.templateVersion, version), (s, EKB.templateText, text)])
+        return s
+
+    def link_calls(self, trace_id: str, call_ids: tuple[str, ...]) -> None:
+        """Model calls behind a later decision on a recorded trace (its self-verification)."""
+        if not call_ids:
+            return
+        trace = self.traces[trace_id]
+        self.traces[trace_id] = replace(trace, model_calls=trace.model_calls + tuple(call_ids))
+        t = self._iri("trace", trace_id)
+        self._emit([(t, EKB.decidedBy, self._iri("call", c)) for c in call_ids])
 
     def _view_triples(self, trace_iri: URIRef, trace_id: str, index: int, v: View) -> list[Triple]:
         vi = self._iri("trace", trace_id, "view", f"{index}-{v.angle}")

@@ -170,7 +170,7 @@ class Failure:
 @dataclass(frozen=True)
 class ModelCall:
     id: str
-    hook: str  # task | rank | capture | record | verify
+    hook: str  # task | rank | capture | blocked | record | verify
     model: str
     prompt: str
     response: str
@@ -178,6 +178,12 @@ class ModelCall:
     tokens_out: int = 0
     latency_s: float = 0.0
     cost_usd: float = 0.0
+    attempt: int = 1  # 1 for the first try of a decision, 2.. for its retries
+    digest: str = ""  # the inputs' digest (hook + messages): the replay cassette's key
+    template: str = ""  # the prompt template and its version, e.g. "rank@v1"
+    outcome: str = "accepted"  # accepted, or the failure kind (timeout, invalid_json, unknown_id, ...)
+    error: str = ""  # what was wrong, when not accepted (secrets redacted)
+    fallback: bool = False  # the decision's last try failed: the rules brain decided instead
 
 
 @dataclass(frozen=True)

@@ -108,9 +108,9 @@ class RunWriter:
         self._thread.start()
         return self.folder
 
-    def _write(self, targets, coverage) -> None:
+    def _write(self, targets, coverage, calls) -> None:
         try:
-            write_metric_frames(self.folder / "metrics.duckdb", targets, coverage)
+            write_metric_frames(self.folder / "metrics.duckdb", targets, coverage, calls)
         except BaseException as exc:  # raised by the next checkpoint or close
             self._error = exc
 

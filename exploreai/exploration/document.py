@@ -112,8 +112,9 @@ def judge_views(kit: Kit, driver: Driver, cand: Candidate, shots, reached: dict[
     if views and not complete:
         missing = [a for a in policy.angles if a not in confirmed]
         failures.append(Failure("missing_view", f"missing {', '.join(missing)}", driver.steps))
-    rationale = kit.brain.record(cand.label, {"support": len(cand.frames), "confidence": cand.confidence,
-                                              "views": sorted(confirmed)})
+    evidence = {"support": len(cand.frames), "confidence": cand.confidence, "views": sorted(confirmed)}
+    short = [a for a in policy.angles if a not in confirmed] if not complete else []
+    rationale = kit.brain.record(cand.label, evidence | ({"missing": short} if short else {}))
     return Judged(views, images, kept_paths, policy, status, failures, rationale)
 
 

@@ -15,6 +15,7 @@ The explorer sees the app only through an opaque facade (``info``, ``reset``, ``
 
 from __future__ import annotations
 
+import json
 import logging
 import time
 from dataclasses import dataclass, field, replace
@@ -90,8 +91,11 @@ def _run_info(cfg: ExploreConfig, info: AppInfo, task, brain: Brain, detector, r
     app_id = info.app_id
     scene = info.name or app_id.split(":", 1)[-1].split("@")[0]
     version = info.version or (app_id.split("@", 1)[1] if "@" in app_id else "base")
+    settings = getattr(brain, "settings", None)
     return RunInfo(cfg.run_id, app_id, scene, version, task.mode, task.query, task.categories,
-                   cfg.grouped and task.grouped, brain.name, detector=detector.name,
+                   cfg.grouped and task.grouped, brain.name, model=getattr(brain, "model", ""),
+                   config_json=json.dumps({"brain": settings}, sort_keys=True) if settings else "{}",
+                   detector=detector.name,
                    score_weights=cfg.weights.as_tuple(), max_scan_cycles=cfg.max_scan_cycles or 0,
                    step_budget=cfg.step_budget, seed=cfg.seed, started_at=time.strftime("%Y-%m-%dT%H:%M:%S"),
                    risk_notes=task.risk_notes, build_sha256=info.build, width=info.width, height=info.height,
@@ -172,11 +176,22 @@ class Explorer:
         app = WallClockLimit(limited, cfg.max_wall_s) if cfg.max_wall_s is not None else limited
         kb = KnowledgeBase(_run_info(cfg, self.app.info, task, self.brain, self.detector, reproduced_from))
         state = self.state = RunState(kit, task, kb, Driver.start(app, seed=cfg.seed), Tracker(), limited, anchors)
+        for hook, (version, text) in self.brain.prompt_templates().items():
+            kb.add_prompt_template(hook, version, text)
+        self._calls(state)  # the task interpretation's
         state.scan_states.append(state.driver.pose.xz)
         return state
 
+    def _calls(self, state: RunState) -> tuple[str, ...]:
+        """The brain's model calls since the last look, into the EKB; their ids."""
+        calls = self.brain.drain_calls()
+        for call in calls:
+            state.kb.add_model_call(call)
+        return tuple(c.id for c in calls)
+
     def _finish(self, state: RunState) -> Iterator[Event]:
         """Close the EKB (the recovery pass or the budget's end behind it) and checkpoint it."""
+        self._calls(state)
         state.kb.finish(time.strftime("%Y-%m-%dT%H:%M:%S"), state.kit.clock())
         self.sink.checkpoint(state.kb)
         yield _event("done", {"traces": len(state.kb.traces), "steps": state.driver.steps})
@@ -230,6 +245,7 @@ class Explorer:
         cfg, kb = self.config, state.kb
         ranked = self.brain.rank(infos, RankContext(state.task, cfg.sweep_steps * len(state.scans),
                                                     tuple(state.completed_labels), cfg.weights, second_look))
+        state.rank_calls = self._calls(state)
         labels = {i.id: i.label for i in infos}
         for r in ranked:
             if not r.selected and r.reason != "ranked lower" and (r.candidate, r.reason) not in state.skipped:
@@ -283,7 +299,7 @@ class Explorer:
         except BudgetExhausted as exc:  # the target in hand is recorded, not dropped
             kb.add_trace(ObjectTrace(tid, cand.label, cand.position, "failed", selected=selected,
                                      failures=(Failure("budget_exhausted", str(exc), driver.steps),),
-                                     reproduces=reproduces))
+                                     reproduces=reproduces, model_calls=self._trace_calls(state)))
             raise
         for path, rgb in doc.images:
             self.sink.image(path, rgb)
@@ -298,8 +314,7 @@ class Explorer:
                 kb.add_scan(grouped.scan)
             trace = grouped.trace
             state.documented += [Spot(m.category, m.position[0], m.position[2], 0.8) for m in trace.members]
-        if reproduces:
-            trace = replace(trace, reproduces=reproduces)
+        trace = replace(trace, reproduces=reproduces or trace.reproduces, model_calls=self._trace_calls(state))
         kb.add_trace(trace)
         if trace.status == "completed":
             state.completed_labels.append(cand.label)
@@ -311,6 +326,11 @@ class Explorer:
             state.failures[cand.id] = state.failures.get(cand.id, 0) + FAILED_WALK_WEIGHT
             state.failed_spots += [Spot(cand.label, cand.position[0], cand.position[2], 0.8)] * FAILED_WALK_WEIGHT
         return trace
+
+    def _trace_calls(self, state: RunState) -> tuple[str, ...]:
+        """The calls behind a trace: the ranking that chose it, then those made documenting it."""
+        ids, state.rank_calls = state.rank_calls + self._calls(state), ()
+        return ids
 
     # ---------------------------------------------------------------- RecoverMissingTrace
     def _recover(self, state: RunState) -> Iterator[Event]:
@@ -336,12 +356,14 @@ class Explorer:
                              if trace.failures else "", 1, state.budget.steps_left)
         decision = self.brain.verify(review)
         if not decision.retry:
+            kb.link_calls(tid, self._calls(state))
             kb.add_recovery(tid, Recovery(False, "not_attempted", "", (), decision.reason))
             yield _event("recover", {"trace": tid, "retry": False, "reason": decision.reason})
             return
         done = recover_trace(state.kit, state.driver, trace, decision, home)
         for path, rgb in done.images:
             self.sink.image(path, rgb)
+        kb.link_calls(tid, self._calls(state))
         kb.add_recovery(tid, done.recovery, done.views)
         yield _event("recover", {"trace": tid, "retry": True, "side": decision.side,
                                 "recovered": done.recovery.result == "recovered",

@@ -216,5 +216,6 @@ def group_members(kit: Kit, driver: Driver, tracker: Tracker, task: Task, doc: D
             views=tuple(views), expected=ExpectedViews(policy.angles, policy.required, policy.reason),
             failures=() if complete else (Failure("missing_view", f"missing {', '.join(missing)}", driver.steps),),
             rationale=kit.brain.record(c.label, {"support": len(c.frames), "confidence": c.confidence,
-                                                 "group": name, "views": [v.angle for v in views]})))
+                                                 "group": name, "views": [v.angle for v in views]}
+                                       | ({} if complete else {"missing": missing}))))
     return Grouped(replace(trace, group=name, members=tuple(members)), scan, tuple(images), det_ids)

@@ -73,6 +73,7 @@ class RunState:
     failed_spots: list[Spot] = field(default_factory=list)
     documented: list[Spot] = field(default_factory=list)
     skipped: set[tuple[str, str]] = field(default_factory=set)  # (candidate, reason) already recorded
+    rank_calls: tuple[str, ...] = ()  # the model calls of the ranking in hand (linked to the trace it chooses)
     completed_labels: list[str] = field(default_factory=list)
     # (tracker frame, label, box) -> (detection id, scan id): links a candidate's sightings to the EKB
     det_ids: dict[tuple, tuple[str, str]] = field(default_factory=dict)

@@ -1,0 +1,233 @@
+"""The LLM brain: every hook of :class:`~exploreai.brain.Brain` answered by a model through a
+:class:`~exploreai.brain.client.ModelClient` (litellm, or a replay of a recorded run).
+
+A planner, not a controller: one ranking call per rescan over a compact table of the eligible
+candidates (the rules brain's top ``top_k``, with their rules scores); a capture-policy call per
+trace; a blocked-orbit call; an evidence record; a verification call per incomplete trace; never
+a call per frame. ``ask="choices"`` (the default) calls the model only where its answer changes
+what the tester does: two or more eligible candidates; one to three sides reachable; a blocked
+orbit with a side within reach or the other way still to try; an incomplete trace with views
+missing, unless the budget or the retry limit already decides. Evidence rationales change no
+action, so under ``choices`` the rules template writes them; ``ask="all"`` calls the model at
+every hook, as the paper's tester does.
+
+Each try is a :class:`~exploreai.ekb.ModelCall` (hook, prompt, reply, tokens, latency, cost,
+outcome). A reply that is not JSON, of the wrong shape, naming an id that is not a candidate or a
+label the detector lacks, a refusal, a timeout, a rate limit, a provider error: tried again (up to
+``max_attempts``, with exponential backoff for the transport's failures), then the rules brain
+decides that call and the last try is marked ``fallback``. A run never dies of a model error.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import replace
+
+from ..ekb.records import ModelCall
+from ..errors import ModelCallError
+from ..sides import ANGLES
+from .answers import TRANSPORT_KINDS, json_schema, parse
+from .client import ModelClient, redact
+from .prompts import TEMPLATES, digest, messages, render, retry_note
+from .rules import COMPLETE_GROUPS, RulesBrain
+from .types import (CandidateInfo, CapturePolicy, OrbitDecision, RankContext, Ranked, Task, TraceReview,
+                    VerifyDecision)
+
+__all__ = ["LLMBrain", "ASK"]
+
+ASK = ("choices", "all")
+_COLS = ("id", "label", "dist_m", "frames", "tries", "fails", "score")
+
+
+class LLMBrain:
+    def __init__(self, client: ModelClient, *, ask: str = "choices", top_k: int = 4, max_attempts: int = 3,
+                 backoff_s: float = 1.0, sleep=time.sleep, rules: RulesBrain | None = None) -> None:
+        if ask not in ASK:
+            raise ValueError(f"ask={ask!r}: choose one of {', '.join(ASK)}")
+        self.client, self.ask, self.top_k = client, ask, top_k
+        self.max_attempts, self.backoff_s, self.sleep = max_attempts, backoff_s, sleep
+        self.rules = rules or RulesBrain()
+        self.model = client.model
+        self.name = f"llm:{client.model}"
+        self._calls: list[ModelCall] = []
+        self._n = 0
+        self.decisions = 0  # decisions the model was asked for
+        self.fallbacks = 0  # of them, decided by the rules brain after the model's tries failed
+        self.mismatches: list[str] = []  # replay: calls whose inputs differed from the recording
+        self.replay_of = ""  # replay: the run folder the answers come from
+
+    def __repr__(self) -> str:
+        return f"LLMBrain({self.client!r}, ask={self.ask!r})"
+
+    @property
+    def settings(self) -> dict:
+        """What decides which calls are made (a replay must use the same)."""
+        out = {"model": self.model, "ask": self.ask, "top_k": self.top_k, "max_attempts": self.max_attempts}
+        return out | ({"replay_of": self.replay_of} if self.replay_of else {})
+
+    # ------------------------------------------------------------------ the run's side
+    def drain_calls(self) -> list[ModelCall]:
+        """The calls made since the last drain (the engine writes them into the EKB)."""
+        out, self._calls = self._calls, []
+        return out
+
+    def prompt_templates(self) -> dict[str, tuple[str, str]]:
+        return {h: (t.version, t.text()) for h, t in TEMPLATES.items()}
+
+    # ------------------------------------------------------------------ one decision
+    def _ask(self, hook: str, data: dict, decide, fallback):
+        """``decide(answer)`` on the model's validated answer, else ``fallback()``."""
+        self.decisions += 1
+        msgs = messages(hook, data)
+        schema = json_schema(hook)
+        for attempt in range(1, self.max_attempts + 1):
+            key = digest(hook, msgs)
+            try:
+                done = self.client.call(hook, msgs, schema)
+            except ModelCallError as exc:
+                self._record(hook, msgs, key, attempt, "", None, exc)
+                if exc.kind == "replay_mismatch":
+                    self.mismatches.append(exc.detail)
+                    break
+                if exc.kind in TRANSPORT_KINDS and attempt < self.max_attempts and not self.client.replaying:
+                    self.sleep(self.backoff_s * 2 ** (attempt - 1))
+                continue
+            try:
+                value = decide(parse(hook, done.text))
+            except ModelCallError as exc:
+                self._record(hook, msgs, key, attempt, done.text, done, exc)
+                msgs = msgs + [{"role": "assistant", "content": done.text[:400]}, retry_note(exc.kind, exc.detail)]
+                continue
+            self._record(hook, msgs, key, attempt, done.text, done, None)
+            return value
+        self.fallbacks += 1
+        self._calls[-1] = replace(self._calls[-1], fallback=True)
+        return fallback()
+
+    def _record(self, hook, msgs, key, attempt, text, done, exc: ModelCallError | None) -> None:
+        self._n += 1
+        self._calls.append(ModelCall(
+            f"m{self._n:04d}", hook, self.model, redact(render(msgs)), redact(text),
+            done.tokens_in if done else 0, done.tokens_out if done else 0, round(done.latency_s, 4) if done else 0.0,
+            done.cost_usd if done else 0.0, attempt, key, TEMPLATES[hook].name,
+            "accepted" if exc is None else exc.kind, "" if exc is None else redact(exc.detail)))
+
+    # ------------------------------------------------------------------ task interpretation
+    def interpret(self, query: str, known: tuple[str, ...]) -> Task:
+        text = (query or "").strip()
+
+        def decide(a) -> Task:
+            if a.mode == "complete":
+                groups = _groups(a.groups, known) if a.groups is not None else COMPLETE_GROUPS
+                return Task("complete", text, tuple(known), True, groups, a.notes)
+            cats = tuple(dict.fromkeys(a.categories))
+            bad = [c for c in cats if c not in known]
+            if bad:
+                raise ModelCallError("unknown_category", f"categories {bad} are not labels the detector knows")
+            groups = _groups(a.groups or [], known)
+            return Task("target", text, cats, bool(groups), groups, a.notes)
+
+        return self._ask("task", {"request": text, "labels": list(known)}, decide,
+                         lambda: self.rules.interpret(query, known))
+
+    # ------------------------------------------------------------------ target selection
+    def rank(self, candidates: list[CandidateInfo], ctx: RankContext) -> list[Ranked]:
+        ranked = self.rules.rank(candidates, ctx)
+        eligible = [r for r in ranked if r.selected or r.reason == "ranked lower"][: self.top_k]
+        if len(eligible) < (1 if self.ask == "all" else 2):
+            return ranked
+        info = {c.id: c for c in candidates}
+        rows = [[r.candidate, info[r.candidate].label, round(info[r.candidate].distance_m, 1), info[r.candidate].support,
+                 info[r.candidate].attempts, info[r.candidate].failures, round(r.score, 3)] for r in eligible]
+        task = ctx.task
+        data = {"cols": list(_COLS), "rows": rows}
+        if task.mode != "complete":
+            data = {"request": task.query, "scope": list(task.categories), **data}
+        ids = {r.candidate for r in eligible}
+
+        def decide(a) -> list[Ranked]:
+            if a.pick is not None and a.pick not in ids:
+                raise ModelCallError("unknown_id", f"pick {a.pick!r} is not one of the rows' ids")
+            out = []
+            for r in ranked:
+                if r.candidate == a.pick:
+                    out.append(replace(r, selected=True, reason=a.why.strip()[:200] or r.reason))
+                elif r.selected:
+                    out.append(replace(r, selected=False, reason="ranked lower"))
+                else:
+                    out.append(r)
+            return out
+
+        return self._ask("rank", data, decide, lambda: ranked)
+
+    # ------------------------------------------------------------------ capture policy
+    def capture_policy(self, label: str, reachable: dict[str, bool]) -> CapturePolicy:
+        reached = [a for a in ANGLES if reachable.get(a)]
+        if self.ask != "all" and len(reached) in (0, 4):
+            return self.rules.capture_policy(label, reachable)
+
+        def decide(a) -> CapturePolicy:
+            views = tuple(s for s in ANGLES if s in a.views)
+            if reached and not views:
+                raise ModelCallError("schema", "views: empty although sides were reached")
+            if a.need > len(views):
+                raise ModelCallError("schema", f"need: {a.need} views required but only {len(views)} chosen")
+            return CapturePolicy(views, a.need, a.why.strip()[:200] or "the model's capture policy")
+
+        return self._ask("capture", {"label": label, "reachable": reached}, decide,
+                         lambda: self.rules.capture_policy(label, reachable))
+
+    def when_blocked(self, label: str, captured: tuple[str, ...], missing: tuple[str, ...],
+                     within_reach: tuple[str, ...], first_way: bool) -> OrbitDecision:
+        rules = lambda: self.rules.when_blocked(label, captured, missing, within_reach, first_way)  # noqa: E731
+        if self.ask != "all" and not within_reach and not first_way:
+            return rules()
+
+        def decide(a) -> OrbitDecision:
+            bad = [s for s in a.at_angle if s not in within_reach]
+            if bad:
+                raise ModelCallError("schema", f"at_angle: {bad} are not within reach ({list(within_reach)})")
+            if a.other_way and not first_way:
+                raise ModelCallError("schema", "other_way: the other way round was already tried")
+            at = tuple(s for s in within_reach if s in a.at_angle)
+            return OrbitDecision(at, a.other_way, a.why.strip()[:200] or "the model's decision")
+
+        data = {"label": label, "captured": list(captured), "missing": list(missing),
+                "within_reach": list(within_reach), "first_way": first_way}
+        return self._ask("blocked", data, decide, rules)
+
+    # ------------------------------------------------------------------ evidence recording
+    def record(self, label: str, evidence: dict) -> str:
+        if self.ask != "all":  # the rationale changes no action: the rules template writes it
+            return self.rules.record(label, evidence)
+        data = {"label": label, **{k: (round(v, 2) if isinstance(v, float) else v) for k, v in evidence.items()}}
+        return self._ask("record", data, lambda a: a.rationale.strip(), lambda: self.rules.record(label, evidence))
+
+    # ------------------------------------------------------------------ self-verification
+    def verify(self, review: TraceReview) -> VerifyDecision:
+        forced = (review.failure == "budget_exhausted" or review.budget_left <= 0
+                  or review.attempts >= self.rules.max_retries)
+        if forced or (self.ask != "all" and not review.missing_angles):
+            return self.rules.verify(review)
+
+        def decide(a) -> VerifyDecision:
+            if a.retry and not a.side:
+                raise ModelCallError("schema", "side: a retry needs the side to approach from")
+            return VerifyDecision(a.retry, a.side if a.retry else "", a.why.strip()[:200] or "the model's decision")
+
+        data = {"label": review.label, "status": review.status, "missing": list(review.missing_angles),
+                "blocked": list(review.blocked_angles), "failure": review.failure, "attempts": review.attempts,
+                "budget_left": review.budget_left}
+        return self._ask("verify", data, decide, lambda: self.rules.verify(review))
+
+
+def _groups(raw: list[list[str]], known: tuple[str, ...]) -> tuple[tuple[str, tuple[str, ...]], ...]:
+    out = []
+    for g in raw:
+        if len(g) < 2:
+            raise ModelCallError("schema", f"groups: {g!r} needs a name and an anchor")
+        bad = [c for c in g[1:] if c not in known]
+        if bad:
+            raise ModelCallError("unknown_category", f"group {g[0]!r}: {bad} are not labels the detector knows")
+        out.append((g[0], tuple(g[1:])))
+    return tuple(out)
