@@ -46,6 +46,9 @@ class BrainWrapper:
     def verify(self, review: TraceReview) -> VerifyDecision:
         return self.brain.verify(review)
 
+    def verify_all(self, reviews: list[TraceReview]) -> list[VerifyDecision]:
+        return self.brain.verify_all(reviews)
+
     def drain_calls(self) -> list:
         return self.brain.drain_calls()
 
@@ -103,6 +106,9 @@ class WithoutVerification(BrainWrapper):
 
     def verify(self, review: TraceReview) -> VerifyDecision:
         return VerifyDecision(False, "", "self-verification switched off")
+
+    def verify_all(self, reviews: list[TraceReview]) -> list[VerifyDecision]:
+        return [self.verify(r) for r in reviews]
 
 
 ABLATIONS: dict[str, type[BrainWrapper]] = {w.hook: w for w in (WithoutPlanning, WithoutMultiview,

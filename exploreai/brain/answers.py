@@ -17,7 +17,7 @@ from pydantic import BaseModel, ConfigDict, Field, ValidationError
 from ..errors import ModelCallError
 
 __all__ = ["FAILURE_KINDS", "TRANSPORT_KINDS", "SCHEMAS", "TaskAnswer", "RankAnswer", "CaptureAnswer",
-           "BlockedAnswer", "RecordAnswer", "VerifyAnswer", "parse", "json_schema"]
+           "BlockedAnswer", "RecordAnswer", "VerifyRow", "VerifyAnswer", "parse", "json_schema"]
 
 #: why a try's answer was not used: the transport's, then the answer's
 TRANSPORT_KINDS = ("timeout", "rate_limit", "provider_error")
@@ -61,10 +61,15 @@ class RecordAnswer(_Answer):
     rationale: str = Field(min_length=1, max_length=400)
 
 
-class VerifyAnswer(_Answer):
+class VerifyRow(_Answer):
+    trace: str
     retry: bool
     side: Literal["front", "left", "back", "right", ""] = ""
     why: str = ""
+
+
+class VerifyAnswer(_Answer):
+    decisions: list[VerifyRow]
 
 
 SCHEMAS: dict[str, type[_Answer]] = {"task": TaskAnswer, "rank": RankAnswer, "capture": CaptureAnswer,

@@ -3,8 +3,8 @@
 
 A planner, not a controller: one ranking call per rescan over a compact table of the eligible
 candidates (the rules brain's top ``top_k``, with their rules scores); a capture-policy call per
-trace; a blocked-orbit call; an evidence record; a verification call per incomplete trace; never
-a call per frame. ``ask="choices"`` (the default) calls the model only where its answer changes
+trace; a blocked-orbit call; an evidence record; a verification call over the incomplete traces (a table, ``VERIFY_ROWS`` a
+call); never a call per frame. ``ask="choices"`` (the default) calls the model only where its answer changes
 what the tester does: two or more eligible candidates; one to three sides reachable; a blocked
 orbit with a side within reach or the other way still to try; an incomplete trace with views
 missing, unless the budget or the retry limit already decides. Evidence rationales change no
@@ -33,10 +33,12 @@ from .rules import COMPLETE_GROUPS, RulesBrain
 from .types import (CandidateInfo, CapturePolicy, OrbitDecision, RankContext, Ranked, Task, TraceReview,
                     VerifyDecision)
 
-__all__ = ["LLMBrain", "ASK"]
+__all__ = ["LLMBrain", "ASK", "VERIFY_ROWS"]
 
 ASK = ("choices", "all")
 _COLS = ("id", "label", "dist_m", "frames", "tries", "fails", "score")
+_VERIFY_COLS = ("trace", "label", "status", "missing", "failure", "attempts")
+VERIFY_ROWS = 30  # incomplete traces per verification call
 
 
 class LLMBrain:
@@ -205,20 +207,46 @@ class LLMBrain:
 
     # ------------------------------------------------------------------ self-verification
     def verify(self, review: TraceReview) -> VerifyDecision:
-        forced = (review.failure == "budget_exhausted" or review.budget_left <= 0
-                  or review.attempts >= self.rules.max_retries)
-        if forced or (self.ask != "all" and not review.missing_angles):
-            return self.rules.verify(review)
+        return self.verify_all([review])[0]
 
-        def decide(a) -> VerifyDecision:
-            if a.retry and not a.side:
-                raise ModelCallError("schema", "side: a retry needs the side to approach from")
-            return VerifyDecision(a.retry, a.side if a.retry else "", a.why.strip()[:200] or "the model's decision")
+    def verify_all(self, reviews: list[TraceReview]) -> list[VerifyDecision]:
+        """One call per ``VERIFY_ROWS`` incomplete traces (a table), the rest decided by the rules:
+        those the budget or the retry limit decides and, under ``choices``, those with no view missing."""
+        out: list[VerifyDecision | None] = [None] * len(reviews)
+        asked = []
+        for i, r in enumerate(reviews):
+            forced = r.failure == "budget_exhausted" or r.budget_left <= 0 or r.attempts >= self.rules.max_retries
+            if forced or (self.ask != "all" and not r.missing_angles):
+                out[i] = self.rules.verify(r)
+            else:
+                asked.append(i)
+        for start in range(0, len(asked), VERIFY_ROWS):
+            chunk = asked[start:start + VERIFY_ROWS]
+            for i, d in zip(chunk, self._verify_rows([reviews[i] for i in chunk])):
+                out[i] = d
+        return out
 
-        data = {"label": review.label, "status": review.status, "missing": list(review.missing_angles),
-                "blocked": list(review.blocked_angles), "failure": review.failure, "attempts": review.attempts,
-                "budget_left": review.budget_left}
-        return self._ask("verify", data, decide, lambda: self.rules.verify(review))
+    def _verify_rows(self, reviews: list[TraceReview]) -> list[VerifyDecision]:
+        ids = [r.trace for r in reviews]
+
+        def decide(a) -> list[VerifyDecision]:
+            got = {d.trace: d for d in a.decisions}
+            unknown = [t for t in got if t not in ids]
+            if unknown:
+                raise ModelCallError("unknown_id", f"traces {unknown[:3]} are not rows")
+            lacking = [t for t in ids if t not in got]
+            if lacking:
+                raise ModelCallError("schema", f"decisions: no decision for {lacking[:3]}")
+            bad = [t for t, d in got.items() if d.retry and not d.side]
+            if bad:
+                raise ModelCallError("schema", f"side: a retry needs the side to approach from ({bad[:3]})")
+            return [VerifyDecision(got[t].retry, got[t].side if got[t].retry else "",
+                                   got[t].why.strip()[:200] or "the model's decision") for t in ids]
+
+        data = {"budget_left": reviews[0].budget_left, "cols": list(_VERIFY_COLS),
+                "rows": [[r.trace, r.label, r.status, list(r.missing_angles), r.failure,
+                          r.attempts] for r in reviews]}
+        return self._ask("verify", data, decide, lambda: [self.rules.verify(r) for r in reviews])
 
 
 def _groups(raw: list[list[str]], known: tuple[str, ...]) -> tuple[tuple[str, tuple[str, ...]], ...]:

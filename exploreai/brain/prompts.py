@@ -50,8 +50,9 @@ TEMPLATES: dict[str, Template] = {t.hook: t for t in (
                         '{"at_angle":[side],"other_way":bool,"why":str}'),
     Template("record", 'Write the evidence rationale (one sentence, at most 30 words): why it matters for '
                        'regression checks, what supports it. {"rationale":str}'),
-    Template("verify", 'An incomplete trace: retry it before the run ends, and from which side? '
-                       '{"retry":bool,"side":"front"|"left"|"back"|"right"|"","why":str}'),
+    Template("verify", 'Incomplete traces (DATA.rows): retry each before the run ends, and from which side? '
+                       'One decision per row. {"decisions":[{"trace":id,"retry":bool,'
+                       '"side":"front"|"left"|"back"|"right"|"","why":str}]}'),
 )}
 
 

@@ -42,6 +42,11 @@ class Brain(Protocol):
         """Self-verification: retry an incomplete trace (from which side) or give up."""
         ...
 
+    def verify_all(self, reviews: list[TraceReview]) -> list[VerifyDecision]:
+        """Self-verification of every incomplete trace at once (the EKB reviewed before it is
+        saved), one decision per review, in order."""
+        ...
+
     def drain_calls(self) -> list:
         """The model calls (:class:`~exploreai.ekb.ModelCall`) made since the last drain; the
         engine writes them into the EKB and links them to the traces they decided. A brain that

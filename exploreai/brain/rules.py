@@ -189,6 +189,9 @@ class RulesBrain:
         return "; ".join(parts)
 
     # self-verification ---------------------------------------------------------------------
+    def verify_all(self, reviews: list[TraceReview]) -> list[VerifyDecision]:
+        return [self.verify(r) for r in reviews]
+
     def verify(self, review: TraceReview) -> VerifyDecision:
         if review.failure == "budget_exhausted" or review.budget_left <= 0:
             return VerifyDecision(False, "", "budget exhausted")

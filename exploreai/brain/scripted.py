@@ -45,9 +45,13 @@ def rules_answer(hook: str, data: dict, rules: RulesBrain | None = None) -> dict
         evidence = {k: v for k, v in data.items() if k != "label"}
         return {"rationale": rules.record(data["label"], evidence)}
     if hook == "verify":
-        d = rules.verify(TraceReview("", data["label"], data["status"], tuple(data["missing"]),
-                                     tuple(data["blocked"]), data["failure"], data["attempts"], data["budget_left"]))
-        return {"retry": d.retry, "side": d.side, "why": d.reason}
+        out = []
+        for row in data["rows"]:
+            r = dict(zip(data["cols"], row))
+            d = rules.verify(TraceReview(r["trace"], r["label"], r["status"], tuple(r["missing"] or ()), (),
+                                         r["failure"], r["attempts"], data["budget_left"]))
+            out.append({"trace": r["trace"], "retry": d.retry, "side": d.side, "why": d.reason})
+        return {"decisions": out}
     raise KeyError(hook)
 
 

@@ -334,14 +334,30 @@ class Explorer:
 
     # ---------------------------------------------------------------- RecoverMissingTrace
     def _recover(self, state: RunState) -> Iterator[Event]:
-        """For each trace that is not complete: ask the verification hook, then go to the missing
-        sides (or, for a trace with no views, approach from another side and orbit again)."""
-        for tid, trace in list(state.kb.traces.items()):
-            if trace.status != "completed" and trace.recovery is None:
-                yield from self._recover_one(state, tid, trace, state.nearest_scan_state)
+        """For each trace that is not complete: ask the verification hook (for all of them at once,
+        the EKB reviewed before it is saved), then go to the missing sides (or, for a trace with
+        no views, approach from another side and orbit again)."""
+        todo = [(tid, t) for tid, t in state.kb.traces.items() if t.status != "completed" and t.recovery is None]
+        reviews = {tid: self._review(state, tid, t) for tid, t in todo
+                   if documented_twin(t, state.kb.traces.values()) is None}
+        decided = dict(zip(reviews, self.brain.verify_all(list(reviews.values())))) if reviews else {}
+        calls = self._calls(state)
+        for tid in reviews:
+            state.kb.link_calls(tid, calls)
+        for tid, _ in todo:
+            yield from self._recover_one(state, tid, state.kb.traces[tid], state.nearest_scan_state, decided.get(tid))
 
-    def _recover_one(self, state: RunState, tid: str, trace: ObjectTrace, home) -> Iterator[Event]:
-        """Self-verification of one trace short of its views; ``home()``: where to walk afterwards."""
+    @staticmethod
+    def _review(state: RunState, tid: str, trace: ObjectTrace) -> TraceReview:
+        exp = trace.expected
+        confirmed = {v.angle for v in trace.views if v.confirmed}
+        missing = tuple(a for a in (exp.angles if exp else ()) if a not in confirmed)
+        return TraceReview(tid, trace.category, trace.status, missing, (), trace.failures[0].kind
+                           if trace.failures else "", 1, state.budget.steps_left)
+
+    def _recover_one(self, state: RunState, tid: str, trace: ObjectTrace, home, decision=None) -> Iterator[Event]:
+        """Self-verification of one trace short of its views; ``home()``: where to walk afterwards;
+        ``decision``: the verification hook's, when it was already asked (else it is asked here)."""
         kb = state.kb
         twin = documented_twin(trace, kb.traces.values())
         if twin is not None:  # the same object, completed by another trace (a member of two groups)
@@ -349,12 +365,8 @@ class Explorer:
             kb.add_recovery(tid, Recovery(False, "not_attempted", "", (), reason))
             yield _event("recover", {"trace": tid, "retry": False, "reason": reason})
             return
-        exp = trace.expected
-        confirmed = {v.angle for v in trace.views if v.confirmed}
-        missing = tuple(a for a in (exp.angles if exp else ()) if a not in confirmed)
-        review = TraceReview(tid, trace.category, trace.status, missing, (), trace.failures[0].kind
-                             if trace.failures else "", 1, state.budget.steps_left)
-        decision = self.brain.verify(review)
+        if decision is None:
+            decision = self.brain.verify(self._review(state, tid, trace))
         if not decision.retry:
             kb.link_calls(tid, self._calls(state))
             kb.add_recovery(tid, Recovery(False, "not_attempted", "", (), decision.reason))

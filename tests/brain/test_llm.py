@@ -177,3 +177,25 @@ def test_bad_brain_names_say_what_is_allowed():
     for name in ("gpt", "llm:", "replay:"):
         with pytest.raises(ExploreAIError, match="rules, llm:MODEL"):
             make_brain(name)
+
+
+def test_self_verification_is_one_call_over_a_table_of_the_incomplete_traces():
+    from exploreai.brain.llm import VERIFY_ROWS
+
+    reviews = [TraceReview(f"t{i:03d}", "chair", "partial", ("back",) if i % 3 else (), (), "missing_view", 1, 500)
+               for i in range(2 * VERIFY_ROWS)]
+    b = brain()  # ask="choices": the traces with no view missing are the rules'
+    assert b.verify_all(reviews) == RulesBrain().verify_all(reviews)
+    calls = b.drain_calls()
+    rows = [len(json.loads(c.prompt.rsplit("DATA: ", 1)[1])["rows"]) for c in calls]
+    assert [c.hook for c in calls] == ["verify", "verify"] and sum(rows) == sum(1 for r in reviews if r.missing_angles)
+    assert max(rows) == VERIFY_ROWS
+
+
+def test_a_verification_reply_lacking_a_row_is_asked_again():
+    reviews = [REVIEW, TraceReview("t002", "sofa", "partial", ("front",), (), "missing_view", 1, 900)]
+    half = '{"decisions": [{"trace": "t001", "retry": true, "side": "back", "why": "back is open"}]}'
+    b = brain({("verify", 1): half}, sleep=lambda s: None)
+    assert b.verify_all(reviews) == RulesBrain().verify_all(reviews)
+    calls = b.drain_calls()
+    assert [c.outcome for c in calls] == ["schema", "accepted"] and "no decision for ['t002']" in calls[0].error

@@ -151,9 +151,9 @@ def test_one_wrapper_per_hook_from_a_registry_and_every_other_decision_is_the_br
     assert tuple(ABLATIONS) == HOOKS  # one wrapper per ablatable hook, chosen by its name
     calls = {"interpret": ("inspect chairs", KNOWN), "capture_policy": ("shelf", {"front": True}),
              "when_blocked": ("shelf", ("front",), ("back",), (), True), "record": ("chair", {"support": 2}),
-             "verify": (review(),)}
+             "verify": (review(),), "verify_all": ([review(), review(missing_angles=())],)}
     overridden = {"planning": {"rank"}, "multiview": {"capture_policy", "when_blocked"}, "recording": {"record"},
-                  "verification": {"verify"}}
+                  "verification": {"verify", "verify_all"}}
     for hook, wrapper in ABLATIONS.items():
         ablated = ablate(brain, hook)
         assert isinstance(ablated, wrapper) and isinstance(ablated, BrainWrapper) and ablated.brain is brain
