@@ -7,7 +7,7 @@ trace; a blocked-orbit call; an evidence record; a verification call over the in
 call); never a call per frame. ``ask="choices"`` (the default) calls the model only where its answer changes
 what the tester does: two or more eligible candidates; one to three sides reachable; a blocked
 orbit with a side within reach or the other way still to try; an incomplete trace with views
-missing, unless the budget or the retry limit already decides. Evidence rationales change no
+missing, unless the budget already decides. Evidence rationales change no
 action, so under ``choices`` the rules template writes them; ``ask="all"`` calls the model at
 every hook, as the paper's tester does.
 
@@ -37,7 +37,7 @@ __all__ = ["LLMBrain", "ASK", "VERIFY_ROWS"]
 
 ASK = ("choices", "all")
 _COLS = ("id", "label", "dist_m", "frames", "tries", "fails", "score")
-_VERIFY_COLS = ("trace", "label", "status", "missing", "failure", "attempts")
+_VERIFY_COLS = ("trace", "label", "status", "missing", "failure")
 VERIFY_ROWS = 30  # incomplete traces per verification call
 
 
@@ -211,11 +211,11 @@ class LLMBrain:
 
     def verify_all(self, reviews: list[TraceReview]) -> list[VerifyDecision]:
         """One call per ``VERIFY_ROWS`` incomplete traces (a table), the rest decided by the rules:
-        those the budget or the retry limit decides and, under ``choices``, those with no view missing."""
+        those the budget decides and, under ``choices``, those with no view missing."""
         out: list[VerifyDecision | None] = [None] * len(reviews)
         asked = []
         for i, r in enumerate(reviews):
-            forced = r.failure == "budget_exhausted" or r.budget_left <= 0 or r.attempts >= self.rules.max_retries
+            forced = r.failure == "budget_exhausted" or r.budget_left <= 0
             if forced or (self.ask != "all" and not r.missing_angles):
                 out[i] = self.rules.verify(r)
             else:
@@ -244,8 +244,7 @@ class LLMBrain:
                                    got[t].why.strip()[:200] or "the model's decision") for t in ids]
 
         data = {"budget_left": reviews[0].budget_left, "cols": list(_VERIFY_COLS),
-                "rows": [[r.trace, r.label, r.status, list(r.missing_angles), r.failure,
-                          r.attempts] for r in reviews]}
+                "rows": [[r.trace, r.label, r.status, list(r.missing_angles), r.failure] for r in reviews]}
         return self._ask("verify", data, decide, lambda: [self.rules.verify(r) for r in reviews])
 
 

@@ -195,8 +195,6 @@ class RulesBrain:
     def verify(self, review: TraceReview) -> VerifyDecision:
         if review.failure == "budget_exhausted" or review.budget_left <= 0:
             return VerifyDecision(False, "", "budget exhausted")
-        if review.attempts >= self.max_retries:
-            return VerifyDecision(False, "", f"gave up after {review.attempts} attempts")
         if not review.missing_angles and review.failure not in ("target_lost", "path_failure", "blocked",
                                                                 "no_confirmation"):
             return VerifyDecision(False, "", "nothing missing")
@@ -206,10 +204,7 @@ class RulesBrain:
             # estimates past the walkable ground), each costing a long walk
             return VerifyDecision(False, "", f"{review.failure.replace('_', ' ')}: no way there was found; "
                                              "not retried")
-        open_sides = [a for a in review.missing_angles if a not in review.blocked_angles]
-        if open_sides:
-            return VerifyDecision(True, open_sides[0], f"{open_sides[0]} view missing and not known to be blocked")
-        if review.missing_angles:
+        if review.missing_angles:  # recovery visits every missing side, this one first
             side = review.missing_angles[0]
-            return VerifyDecision(True, side, f"{side} blocked on the first orbit: try the other way round")
+            return VerifyDecision(True, side, f"{side} view missing")
         return VerifyDecision(True, "front", f"{review.failure.replace('_', ' ')}: rescan and approach again")

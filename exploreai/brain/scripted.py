@@ -48,8 +48,8 @@ def rules_answer(hook: str, data: dict, rules: RulesBrain | None = None) -> dict
         out = []
         for row in data["rows"]:
             r = dict(zip(data["cols"], row))
-            d = rules.verify(TraceReview(r["trace"], r["label"], r["status"], tuple(r["missing"] or ()), (),
-                                         r["failure"], r["attempts"], data["budget_left"]))
+            d = rules.verify(TraceReview(r["trace"], r["label"], r["status"], tuple(r["missing"] or ()),
+                                         r["failure"], data["budget_left"]))
             out.append({"trace": r["trace"], "retry": d.retry, "side": d.side, "why": d.reason})
         return {"decisions": out}
     raise KeyError(hook)

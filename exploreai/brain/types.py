@@ -96,9 +96,7 @@ class TraceReview:
     label: str
     status: str
     missing_angles: tuple[str, ...]
-    blocked_angles: tuple[str, ...]
     failure: str  # the failure kind, or ""
-    attempts: int
     budget_left: int  # steps
 
 

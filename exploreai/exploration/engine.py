@@ -352,8 +352,8 @@ class Explorer:
         exp = trace.expected
         confirmed = {v.angle for v in trace.views if v.confirmed}
         missing = tuple(a for a in (exp.angles if exp else ()) if a not in confirmed)
-        return TraceReview(tid, trace.category, trace.status, missing, (), trace.failures[0].kind
-                           if trace.failures else "", 1, state.budget.steps_left)
+        return TraceReview(tid, trace.category, trace.status, missing,
+                           trace.failures[0].kind if trace.failures else "", state.budget.steps_left)
 
     def _recover_one(self, state: RunState, tid: str, trace: ObjectTrace, home, decision=None) -> Iterator[Event]:
         """Self-verification of one trace short of its views; ``home()``: where to walk afterwards;

@@ -32,7 +32,7 @@ LABELS = ("chair", "table", "shelf", "bottle", "sofa")
 CANDS = [CandidateInfo("c1", "chair", 2.0, 6, 0.04, 0.9), CandidateInfo("c2", "table", 3.5, 9, 0.08, 0.95),
          CandidateInfo("c3", "sofa", 6.0, 2, 0.02, 0.5), CandidateInfo("c4", "chair", 1.0, 4, 0.03, 0.8, done=True)]
 CTX = RankContext(Task("complete", "", LABELS), scan_frames=36)
-REVIEW = TraceReview("t001", "chair", "partial", ("back", "left"), (), "missing_view", 1, 900)
+REVIEW = TraceReview("t001", "chair", "partial", ("back", "left"), "missing_view", 900)
 
 
 def decisions(b):
@@ -74,7 +74,7 @@ def test_choices_asks_only_where_the_answer_can_change_what_the_tester_does():
     b.capture_policy("chair", {a: True for a in ("front", "left", "back", "right")})  # all four: no choice
     b.rank(CANDS[3:], CTX)  # nothing eligible
     b.record("chair", {"support": 3, "views": ["front"]})  # a rationale changes no action
-    b.verify(TraceReview("t", "chair", "failed", (), (), "budget_exhausted", 1, 0))  # the budget decides
+    b.verify(TraceReview("t", "chair", "failed", (), "budget_exhausted", 0))  # the budget decides
     assert b.drain_calls() == []
     b.rank(CANDS, CTX)
     assert [c.hook for c in b.drain_calls()] == ["rank"]
@@ -182,7 +182,7 @@ def test_bad_brain_names_say_what_is_allowed():
 def test_self_verification_is_one_call_over_a_table_of_the_incomplete_traces():
     from exploreai.brain.llm import VERIFY_ROWS
 
-    reviews = [TraceReview(f"t{i:03d}", "chair", "partial", ("back",) if i % 3 else (), (), "missing_view", 1, 500)
+    reviews = [TraceReview(f"t{i:03d}", "chair", "partial", ("back",) if i % 3 else (), "missing_view", 500)
                for i in range(2 * VERIFY_ROWS)]
     b = brain()  # ask="choices": the traces with no view missing are the rules'
     assert b.verify_all(reviews) == RulesBrain().verify_all(reviews)
@@ -193,7 +193,7 @@ def test_self_verification_is_one_call_over_a_table_of_the_incomplete_traces():
 
 
 def test_a_verification_reply_lacking_a_row_is_asked_again():
-    reviews = [REVIEW, TraceReview("t002", "sofa", "partial", ("front",), (), "missing_view", 1, 900)]
+    reviews = [REVIEW, TraceReview("t002", "sofa", "partial", ("front",), "missing_view", 900)]
     half = '{"decisions": [{"trace": "t001", "retry": true, "side": "back", "why": "back is open"}]}'
     b = brain({("verify", 1): half}, sleep=lambda s: None)
     assert b.verify_all(reviews) == RulesBrain().verify_all(reviews)

@@ -100,18 +100,15 @@ def test_capture_policy_from_what_the_orbit_reached(brain):
 
 
 def review(**kw):
-    base = dict(trace="t", label="chair", status="partial", missing_angles=("back",), blocked_angles=(), failure="",
-                attempts=0, budget_left=500)
+    base = dict(trace="t", label="chair", status="partial", missing_angles=("back",), failure="", budget_left=500)
     base.update(kw)
     return TraceReview(**base)
 
 
 def test_verification_decisions(brain):
     assert brain.verify(review()).retry and brain.verify(review()).side == "back"
-    other_way = brain.verify(review(blocked_angles=("back",)))
-    assert other_way.retry and "other way round" in other_way.reason
+    assert brain.verify(review(missing_angles=("left", "back"))).side == "left"  # recovery visits both
     assert not brain.verify(review(budget_left=0)).retry
-    assert not brain.verify(review(attempts=2)).retry
     assert not brain.verify(review(missing_angles=(), status="completed")).retry
     # a target the near view lost is retried from the far side (a car between its neighbours in a
     # garage is made out from there)
