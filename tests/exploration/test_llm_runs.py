@@ -31,6 +31,7 @@ def runs(tmp_path_factory):
     auth = litellm.AuthenticationError(message=f"Incorrect API key provided: {KEY}", llm_provider="openai",
                                        model="gpt-5-mini")
     failing = {("task", 1): litellm.Timeout(message="timed out", model="gpt-5-mini", llm_provider="openai"),
+               ("task", 2): '{"mode": "target", "categories": ["unicorn"]}',
                ("rank", 1): litellm.RateLimitError(message="slow down", llm_provider="openai", model="gpt-5-mini"),
                ("rank", 3): "this is not JSON", ("rank", 4): '{"pick": "c-not-a-row", "why": "x"}',
                ("capture", 1): '{"views": ["up"], "need": 2}', ("capture", 3): "I'm sorry, I can't do that.",
@@ -43,7 +44,9 @@ def runs(tmp_path_factory):
     finally:
         del os.environ["OPENAI_API_KEY"]
     replayed = explore("living-room", out=base / "replay", brain=make_brain(f"replay:{base / 'llm'}"), **SMALL)
-    return {"rules": rules, "llm": scripted, "failing": failed, "replay": replayed}
+    elsewhere = explore("living-room@rearranged", out=base / "elsewhere", brain=make_brain(f"replay:{base / 'llm'}"),
+                        **SMALL)
+    return {"rules": rules, "llm": scripted, "failing": failed, "replay": replayed, "elsewhere": elsewhere}
 
 
 def outcome(result):
@@ -84,8 +87,8 @@ def test_a_run_completes_through_every_failure_class_with_each_recorded(runs):
         SELECT ?hook ?outcome ?kind ?fb WHERE { ?c a ekb:ModelCall ; ekb:hook ?hook ; ekb:outcome ?outcome ;
         ekb:fellBack ?fb . OPTIONAL { ?c ekb:hasFailure ?f . ?f ekb:kind ?kind } }""")
     bad = rows[rows["outcome"] != "accepted"]
-    assert set(bad["outcome"]) == {"timeout", "rate_limit", "invalid_json", "unknown_id", "schema", "refusal",
-                                   "provider_error"}
+    assert set(bad["outcome"]) == {"timeout", "unknown_category", "rate_limit", "invalid_json", "unknown_id", "schema",
+                                   "refusal", "provider_error"}
     assert (bad["kind"] == bad["outcome"]).all()  # each failure is a Failure node on its call
     assert ekb.model_usage()["fallbacks"] == 1 and rows[rows["fb"].astype(bool)]["hook"].tolist() == ["blocked"]
 
@@ -119,6 +122,16 @@ def test_a_replayed_run_reproduces_the_original_ekb(runs):
     assert replay.ekb.model_usage()["replay_mismatches"] == 0
     assert normalised(replay.folder, replay.ekb.run_id) == normalised(original.folder, original.ekb.run_id)
     assert re.search(r'"replay_of": "[^"]+llm"', replay.ekb.run["configJson"])
+
+
+def test_a_replay_on_another_version_reports_each_call_it_cannot_answer_and_completes(runs):
+    other = runs["elsewhere"]
+    assert other.ekb.run.get("endedAt") and len(other.ekb.traces()) > 0
+    usage = other.ekb.model_usage()
+    assert usage["replay_mismatches"] >= 1 and usage["fallbacks"] == usage["replay_mismatches"]
+    detail = other.ekb.query("""PREFIX ekb: <urn:exploreai:ekb:>
+        SELECT ?d WHERE { ?c ekb:hasFailure ?f . ?f ekb:kind "replay_mismatch" ; ekb:detail ?d }""")["d"]
+    assert all(re.match(r"\w+ call \d+", d) for d in detail)  # which hook, which of its calls, what differed
 
 
 def test_the_cli_runs_the_llm_brain_offline_and_prints_its_cost(tmp_path):
