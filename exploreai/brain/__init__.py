@@ -12,8 +12,8 @@ from .types import (CandidateInfo, CapturePolicy, OrbitDecision, RankContext, Ra
 __all__ = ["ABLATIONS", "Brain", "BrainWrapper", "CandidateInfo", "CapturePolicy", "HOOKS", "OrbitDecision", "RankContext", "Ranked",
            "RulesBrain", "ScoreWeights", "Task", "TraceReview", "VerifyDecision", "ablate", "BRAINS", "make_brain"]
 
-#: the brains by name; ``llm:MODEL`` and ``replay:RUN_DIR`` take an argument after the colon
-BRAINS = {"rules": RulesBrain, "llm": None, "replay": None}
+#: the brains ``make_brain`` builds, by name (``llm:`` and ``replay:`` take an argument after the colon)
+BRAINS = ("rules", "llm:MODEL", "replay:RUN_DIR")
 
 
 def make_brain(name: str = "rules", *, api_base: str | None = None, ask: str = "choices", responder=None,
@@ -36,4 +36,4 @@ def make_brain(name: str = "rules", *, api_base: str | None = None, ask: str = "
         from .replay import replay_brain
 
         return replay_brain(arg.strip())
-    raise ExploreAIError(f"brain {name!r}: choose rules, llm:MODEL (a litellm model string) or replay:RUN_DIR")
+    raise ExploreAIError(f"brain {name!r}: choose {', '.join(BRAINS[:-1])} (a litellm model string) or {BRAINS[-1]}")

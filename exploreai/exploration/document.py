@@ -109,12 +109,11 @@ def judge_views(kit: Kit, driver: Driver, cand: Candidate, shots, reached: dict[
     complete = completes(confirmed, policy.angles, policy.required)
     status = "completed" if complete else ("partial" if views else "failed")
     failures = list(failures)
+    missing = [] if complete else [a for a in policy.angles if a not in confirmed]
     if views and not complete:
-        missing = [a for a in policy.angles if a not in confirmed]
         failures.append(Failure("missing_view", f"missing {', '.join(missing)}", driver.steps))
     evidence = {"support": len(cand.frames), "confidence": cand.confidence, "views": sorted(confirmed)}
-    short = [a for a in policy.angles if a not in confirmed] if not complete else []
-    rationale = kit.brain.record(cand.label, evidence | ({"missing": short} if short else {}))
+    rationale = kit.brain.record(cand.label, evidence | ({"missing": missing} if missing else {}))
     return Judged(views, images, kept_paths, policy, status, failures, rationale)
 
 
