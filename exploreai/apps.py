@@ -8,7 +8,7 @@ from __future__ import annotations
 
 from .app.registry import register
 
-__all__ = ["make_world_app", "list_world_apps"]
+__all__ = ["make_world_app", "list_world_apps", "make_bridge_app"]
 
 
 def make_world_app(name: str, **kwargs):
@@ -25,3 +25,13 @@ def list_world_apps() -> list[str]:
 
 
 register("world", make_world_app, list_world_apps)
+
+
+def make_bridge_app(name: str, **kwargs):
+    """``bridge:tcp://HOST:PORT[?timeout=S]``: an app served over the bridge (``exploreai serve``)."""
+    from .bridge.client import BridgeApp
+
+    return BridgeApp(name, **kwargs)
+
+
+register("bridge", make_bridge_app)

@@ -630,11 +630,18 @@ from .cli_ablate import register as _register_ablate  # noqa: E402 (ablate)
 _register_ablate(app, _make_brain, _print_table)
 
 
+from .cli_serve import register as _register_serve  # noqa: E402 (serve)
+
+_register_serve(app)
+
+
 def main() -> None:
     try:
         app()
     except ExploreAIError as exc:
         typer.echo(f"error: {exc}", err=True)
+        for note in getattr(exc, "__notes__", ()):
+            typer.echo(f"  {note}", err=True)
         sys.exit(2)
 
 

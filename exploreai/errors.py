@@ -13,6 +13,7 @@ __all__ = [
     "AppError",
     "UnknownAppError",
     "ActionError",
+    "BridgeError",
     "EnvironmentSetupError",
     "RunFolderError",
     "QueryError",
@@ -54,6 +55,23 @@ class UnknownAppError(AppError, KeyError):
 
 class ActionError(AppError, ValueError):
     """An action is not one the app understands, or its amount is out of range."""
+
+
+class BridgeError(AppError):
+    """An app behind the bridge (``bridge:tcp://HOST:PORT``) failed to answer as the protocol says.
+
+    ``kind`` is one of ``refused`` (nothing listening), ``timeout`` (no reply in time),
+    ``disconnected`` (the connection closed mid-run), ``malformed`` (a message that does not parse
+    or does not fit the handshake: a frame of the wrong size, a non-finite pose), ``version`` (the
+    two sides speak different protocol versions) or ``remote`` (the app reported an error of its
+    own). ``str(err)`` is one line naming the address, the request and what was wrong.
+    """
+
+    KINDS = ("refused", "timeout", "disconnected", "malformed", "version", "remote")
+
+    def __init__(self, kind: str, detail: str) -> None:
+        self.kind, self.detail = kind, detail
+        super().__init__(f"bridge {kind}: {detail}")
 
 
 class EnvironmentSetupError(ExploreAIError, RuntimeError):

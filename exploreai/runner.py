@@ -12,7 +12,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Callable
 
-from .errors import ExploreAIError
+from .errors import AppError, ExploreAIError
 
 __all__ = ["RunResult", "TourResult", "drive", "explore", "prepare", "parse_task", "run_tour", "score_run", "audit_run",
            "DETECTORS"]
@@ -36,7 +36,7 @@ class RunResult:
 
     def summary(self) -> dict:
         out = {"run": self.ekb.run_id, "folder": str(self.folder), "traces": len(self.ekb.traces()),
-               "steps": self.steps, "wall_s": round(self.wall_s, 1)}
+               "steps": self.steps, "wall_s": round(self.wall_s, 1), "end": self.ekb.run.get("endReason", "")}
         usage = self.ekb.model_usage()
         if usage["model_calls"]:
             out.update({"model": self.ekb.run.get("model", ""), **usage, "cost_usd": round(usage["cost_usd"], 6)})
@@ -141,7 +141,7 @@ def prepare(app="living-room", *, out: str | Path, task: str = "complete", brain
     if owns:
         app_id = _app_id(app)
         # the embedded world offers a depth image, as AI2-THOR and most engines do: a tester uses it
-        extra = {"depth": depth} if app_id.startswith("world:") else {}
+        extra = {"depth": depth} if app_id.startswith(("world:", "bridge:")) else {}
         world = make(app_id, width=width, height=height, **extra)
     else:
         world = app
@@ -179,6 +179,10 @@ def drive(run: Prepared, on_event: Callable | None = None) -> tuple[int, Path | 
             run.close()
         except Exception as close_exc:
             exc.add_note(f"closing the run folder also failed: {type(close_exc).__name__}: {close_exc}")
+        else:
+            if isinstance(exc, AppError):
+                exc.add_note(f"what the run recorded before the app failed is in {run.sink.folder} "
+                             "(its EKB loads; the failure is on the run, endReason app_failed)")
         raise
     return steps, run.close()
 

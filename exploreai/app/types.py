@@ -135,3 +135,4 @@ class AppInfo:
     name: str = ""  # the app's (or scene's) name, as it reports it
     version: str = ""  # its version ("base" for the first)
     build: str = ""  # a checksum of the build, where the app reports one
+    transport: str = ""  # where the app runs when not in this process (a bridge's tcp://HOST:PORT)

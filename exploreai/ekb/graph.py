@@ -16,7 +16,7 @@ from oxrdflib._converter import from_ox, to_ox
 from rdflib import RDF, XSD, Graph, Literal, URIRef
 
 from .oxterms import OxTerms
-from .records import (CoveragePoint, ModelCall, ObjectTrace, Recovery, RunInfo, Scan, Skip, View)
+from .records import (CoveragePoint, Failure, ModelCall, ObjectTrace, Recovery, RunInfo, Scan, Skip, View)
 from .vocab import EKB, PREFIXES, run_iri, thing_iri
 
 __all__ = ["KnowledgeBase", "new_graph", "TERM_PROPERTIES"]
@@ -71,6 +71,7 @@ class KnowledgeBase:
         self.traces: dict[str, ObjectTrace] = {}
         self.coverage: list[CoveragePoint] = []
         self.model_calls: list[ModelCall] = []
+        self.run_failures: list[Failure] = []
         self.finished = False
         self._pending: list[ox.Triple] = []
         self._ox = OxTerms()
@@ -119,7 +120,7 @@ class KnowledgeBase:
                (s, EKB.seed, r.seed), (s, EKB.configJson, r.config_json), (s, EKB.riskNotes, r.risk_notes),
                (s, EKB.buildSha256, r.build_sha256), (s, EKB.frameWidth, r.width or None),
                (s, EKB.frameHeight, r.height or None), (s, EKB.hfovDeg, float(r.hfov_deg) if r.hfov_deg else None),
-               (s, EKB.reproducedFrom, r.reproduced_from or None)]
+               (s, EKB.reproducedFrom, r.reproduced_from or None), (s, EKB.appTransport, r.transport or None)]
         if r.started_at:
             out.append((s, EKB.startedAt, Literal(r.started_at, datatype=XSD.dateTime)))
         out += [(s, EKB.targetCategory, c) for c in r.target_categories]
@@ -291,6 +292,14 @@ class KnowledgeBase:
         self.traces[trace_id] = replace(trace, recovery=recovery, views=trace.views + tuple(views))
         self._emit(out)
 
+    def add_run_failure(self, failure: Failure) -> URIRef:
+        """A failure of the run itself, not of one trace (the app hung, disconnected, sent garbage)."""
+        self.run_failures.append(failure)
+        fi = self._iri("failure", str(len(self.run_failures) - 1))
+        self._emit([(self.iri, EKB.hasFailure, fi), (fi, RDF.type, EKB.Failure), (fi, EKB.kind, failure.kind),
+                    (fi, EKB.detail, failure.detail), (fi, EKB.step, failure.step)])
+        return fi
+
     def add_coverage(self, point: CoveragePoint) -> None:
         self.coverage.append(point)
 
@@ -299,8 +308,9 @@ class KnowledgeBase:
             return "recovered"
         return trace.status
 
-    def finish(self, ended_at: str = "", wall_s: float = 0.0) -> None:
-        """Close the run: final statuses, end time and model-usage totals."""
+    def finish(self, ended_at: str = "", wall_s: float = 0.0, end: str = "finished") -> None:
+        """Close the run: final statuses, end time, how it ended (``finished``, ``budget_exhausted``,
+        ``app_failed``) and model-usage totals."""
         if self.finished:
             return
         out: list[Triple] = []
@@ -309,7 +319,7 @@ class KnowledgeBase:
         s = self.iri
         if ended_at:
             out.append((s, EKB.endedAt, Literal(ended_at, datatype=XSD.dateTime)))
-        out += [(s, EKB.wallSeconds, float(wall_s)),
+        out += [(s, EKB.wallSeconds, float(wall_s)), (s, EKB.endReason, end),
                 (s, EKB.tokensIn, sum(c.tokens_in for c in self.model_calls)),
                 (s, EKB.tokensOut, sum(c.tokens_out for c in self.model_calls)),
                 (s, EKB.costUsd, float(sum(c.cost_usd for c in self.model_calls)))]

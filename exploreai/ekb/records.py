@@ -49,6 +49,7 @@ class RunInfo:
     height: int = 0
     hfov_deg: float = 0.0
     reproduced_from: str = ""  # the baseline run a reproduction planned from (its run id and folder)
+    transport: str = ""  # where the app ran when not in this process (a bridge's tcp://HOST:PORT)
 
 
 @dataclass(frozen=True)

@@ -25,8 +25,9 @@ from typing import Iterator
 from ..app import App, AppInfo, StepLimit, WallClockLimit, opaque
 from ..brain import Brain, RankContext, ScoreWeights, TraceReview, ablate
 from ..ekb import CoveragePoint, Failure, KnowledgeBase, ObjectTrace, Recovery, RunInfo, SelectedTarget, Skip
-from ..errors import BudgetExhausted
+from ..errors import AppError, BudgetExhausted
 from ..perception import Detector, Tracker, opaque_detector
+from .config import ExploreConfig, run_info
 from .document import document
 from .group import group_members
 from .motion import Driver
@@ -39,30 +40,6 @@ from .state import Kit, RunState, Spot, same_object_m
 __all__ = ["ExploreConfig", "Event", "Explorer"]
 
 _log = logging.getLogger(__name__)
-
-
-@dataclass(frozen=True)
-class ExploreConfig:
-    query: str = ""  # "" = complete exploration; otherwise the target query ("inspect cars")
-    # None: no cap on scan cycles (the run ends when nothing is left to document or sweep from).
-    # The default stays the paper's 30 cycles and 6,000 steps: lifted, the six scenes scored less
-    # (bar's 218 traces and their recoveries ran into 12,000 steps) though the places of the
-    # generalisation benchmark scored more (docs/exploration.md, session 10)
-    max_scan_cycles: int | None = 30
-    step_budget: int = 6000
-    max_wall_s: float | None = None  # optional wall-clock budget (a run using it is not reproducible)
-    sweep_steps: int = 12
-    orbit_steps: int = 36
-    approach_margin_m: float = 0.9  # approach radius beyond the target's half width
-    seed: int = 0
-    weights: ScoreWeights = field(default_factory=ScoreWeights)
-    ablate: str | None = None
-    grouped: bool = True  # group members (chairs of a table, bottles of a shelf) into one group trace
-    # complete exploration first sweeps from up to this many frontiers (doorways, unseen parts of
-    # a hall), as a tester walks through every room before documenting: far rooms are not left
-    # for cycles that never come
-    explore_sweeps: int = 6
-    run_id: str = "run"
 
 
 #: how much a candidate that came to nothing counts as failed (three failures: no second walk
@@ -83,23 +60,6 @@ def _event(kind: str, detail: dict) -> Event:
     """The event, logged (selections and returns at DEBUG, the rest at INFO)."""
     _log.log(logging.DEBUG if kind in ("select", "return") else logging.INFO, "%s %s", kind, detail)
     return Event(kind, detail)
-
-
-def _run_info(cfg: ExploreConfig, info: AppInfo, task, brain: Brain, detector, reproduced_from: str = "") -> RunInfo:
-    """What the run records of itself: the app's id, its name and version as the app reports them
-    (else read off the id: ``world:bar@blocked-door``), its build checksum and camera."""
-    app_id = info.app_id
-    scene = info.name or app_id.split(":", 1)[-1].split("@")[0]
-    version = info.version or (app_id.split("@", 1)[1] if "@" in app_id else "base")
-    settings = getattr(brain, "settings", None)
-    return RunInfo(cfg.run_id, app_id, scene, version, task.mode, task.query, task.categories,
-                   cfg.grouped and task.grouped, brain.name, model=getattr(brain, "model", ""),
-                   config_json=json.dumps({"brain": settings}, sort_keys=True) if settings else "{}",
-                   detector=detector.name,
-                   score_weights=cfg.weights.as_tuple(), max_scan_cycles=cfg.max_scan_cycles or 0,
-                   step_budget=cfg.step_budget, seed=cfg.seed, started_at=time.strftime("%Y-%m-%dT%H:%M:%S"),
-                   risk_notes=task.risk_notes, build_sha256=info.build, width=info.width, height=info.height,
-                   hfov_deg=info.hfov_deg, reproduced_from=reproduced_from)
 
 
 class Explorer:
@@ -138,7 +98,22 @@ class Explorer:
 
     # ---------------------------------------------------------------- the loop
     def steps(self) -> Iterator[Event]:
-        """The run, one event per decision; the sink has the final checkpoint when ``done`` is yielded."""
+        """The run, one event per decision; the sink has the final checkpoint when ``done`` is yielded.
+
+        An app that fails mid-run (a bridge's hang, a dropped connection, a malformed frame) ends
+        it: what was recorded is kept and checkpointed with the failure (an ``app_failed`` event,
+        then ``done``), and the app's error is raised."""
+        self.state, self._kb = None, None
+        try:
+            yield from self._steps()
+        except BudgetExhausted:
+            raise
+        except AppError as exc:
+            if self._kb is not None and not self._kb.finished:
+                yield from self._app_failed(exc)
+            raise
+
+    def _steps(self) -> Iterator[Event]:
         cfg = self.config
         state = self._begin()
         kit, kb = state.kit, state.kb
@@ -174,7 +149,7 @@ class Explorer:
         anchors = frozenset(cats[0] for _, cats in task.groups if cats) if grouped else frozenset()
         limited = StepLimit(self.app, cfg.step_budget)
         app = WallClockLimit(limited, cfg.max_wall_s) if cfg.max_wall_s is not None else limited
-        kb = KnowledgeBase(_run_info(cfg, self.app.info, task, self.brain, self.detector, reproduced_from))
+        kb = self._kb = KnowledgeBase(run_info(cfg, self.app.info, task, self.brain, self.detector, reproduced_from))
         state = self.state = RunState(kit, task, kb, Driver.start(app, seed=cfg.seed), Tracker(), limited, anchors)
         for hook, (version, text) in self.brain.prompt_templates().items():
             kb.add_prompt_template(hook, version, text)
@@ -189,15 +164,34 @@ class Explorer:
             state.kb.add_model_call(call)
         return tuple(c.id for c in calls)
 
-    def _finish(self, state: RunState) -> Iterator[Event]:
+    def _finish(self, state: RunState, end: str = "") -> Iterator[Event]:
         """Close the EKB (the recovery pass or the budget's end behind it) and checkpoint it."""
         self._calls(state)
-        state.kb.finish(time.strftime("%Y-%m-%dT%H:%M:%S"), state.kit.clock())
+        end = state.end = end or state.end
+        state.kb.finish(time.strftime("%Y-%m-%dT%H:%M:%S"), state.kit.clock(), end)
         self.sink.checkpoint(state.kb)
-        yield _event("done", {"traces": len(state.kb.traces), "steps": state.driver.steps})
+        yield _event("done", {"traces": len(state.kb.traces), "steps": state.driver.steps, "end": end})
+
+    def _app_failed(self, exc: AppError) -> Iterator[Event]:
+        """The app failed: the run's failure, and what it left undone, into the EKB; then closed."""
+        state, kb = self.state, self._kb
+        steps = state.driver.steps if state is not None else 0
+        kind = f"app_{getattr(exc, 'kind', 'error')}"
+        kb.add_run_failure(Failure(kind, str(exc), steps))
+        for tid, trace in kb.traces.items():
+            if trace.status != "completed" and trace.recovery is None:
+                kb.add_recovery(tid, Recovery(False, "not_attempted", "", (), f"the app failed ({exc})"))
+        yield _event("app_failed", {"kind": kind, "steps": steps, "reason": str(exc)})
+        if state is not None:
+            yield from self._finish(state, "app_failed")
+        else:  # it failed at reset: the run has its header and the failure
+            kb.finish(time.strftime("%Y-%m-%dT%H:%M:%S"), 0.0, "app_failed")
+            self.sink.checkpoint(kb)
+            yield _event("done", {"traces": 0, "steps": 0, "end": "app_failed"})
 
     def _budget_spent(self, state: RunState, exc: BudgetExhausted) -> Event:
         """What self-verification never reached is recorded as not attempted."""
+        state.end = "budget_exhausted"
         for tid, trace in state.kb.traces.items():
             if trace.status != "completed" and trace.recovery is None:
                 state.kb.add_recovery(tid, Recovery(False, "not_attempted", "", (), f"budget exhausted ({exc})"))

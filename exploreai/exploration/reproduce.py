@@ -162,7 +162,7 @@ class Reproducer(Explorer):
         self.added: list[str] = []
         self._looks = 0
 
-    def steps(self) -> Iterator[Event]:
+    def _steps(self) -> Iterator[Event]:
         plan = self.plan
         state = self._begin(reproduced_from=f"{plan.run_id} {plan.folder}")
         state.driver.wedge_guard = True

@@ -81,6 +81,7 @@ class RunState:
     scouted: int = 0
     second_look: bool = False
     ranked: list = field(default_factory=list)  # the last ranking (score terms of every candidate)
+    end: str = "finished"  # how the run ended: finished | budget_exhausted | app_failed
 
     def candidate_info(self, c: Candidate) -> CandidateInfo:
         """What the planner is told about a candidate. Failures are remembered by place, not by

@@ -88,8 +88,20 @@ class WorldOracle:
         return self.world.grid.is_free(x, z)
 
 
-def oracle_for(app: WorldApp) -> WorldOracle:
-    """The oracle of a running world app, at the app's resolution and field of view."""
-    if not isinstance(app, WorldApp):
+def oracle_for(app) -> WorldOracle:
+    """The oracle of a running world app, at the app's resolution and field of view. A world
+    served over the bridge (``exploreai serve world:bar``) has its oracle read from the scene
+    it names, on this side, and only if that scene's checksum is the one the served app reported:
+    no ground truth crosses the wire."""
+    if isinstance(app, WorldApp):
+        return WorldOracle(app._open(), app.width, app.height, app.hfov_deg)
+    info = getattr(app, "info", None)
+    if info is None or not info.transport or not info.app_id.startswith("world:"):
         raise TypeError(f"no oracle for {type(app).__name__}: ground truth exists only for world apps")
-    return WorldOracle(app._open(), app.width, app.height, app.hfov_deg)
+    from ..world.spec import scene_sha256
+
+    world = load_world(info.app_id.split(":", 1)[1])
+    if scene_sha256(world.spec) != info.build:
+        raise TypeError(f"no oracle for {info.app_id} at {info.transport}: the served scene's checksum "
+                        f"{info.build[:12]} is not this machine's ({scene_sha256(world.spec)[:12]})")
+    return WorldOracle(world, info.width, info.height, info.hfov_deg)

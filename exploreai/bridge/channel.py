@@ -1,0 +1,65 @@
+"""One framed connection: send a message, receive one, with a deadline; socket errors become
+:class:`~exploreai.errors.BridgeError` kinds (``timeout``, ``disconnected``, ``malformed``)."""
+
+from __future__ import annotations
+
+import socket
+
+import numpy as np
+
+from ..errors import BridgeError
+from . import wire
+
+__all__ = ["Channel"]
+
+
+class Channel:
+    """A connected socket speaking the wire format. ``peer`` names the other side in errors."""
+
+    def __init__(self, sock: socket.socket, peer: str, timeout_s: float | None) -> None:
+        self.sock, self.peer, self.timeout_s = sock, peer, timeout_s
+        sock.settimeout(timeout_s)
+        sock.setsockopt(socket.IPPROTO_TCP, socket.TCP_NODELAY, 1)
+
+    def send(self, header: dict, blobs: dict[str, np.ndarray] | None = None, request: str = "") -> None:
+        try:
+            self.sock.sendall(wire.encode(header, blobs))
+        except socket.timeout:
+            raise BridgeError("timeout", f"{self.peer}: could not send {request or header['type']} within "
+                                         f"{self.timeout_s:g} s") from None
+        except OSError as exc:
+            raise BridgeError("disconnected", f"{self.peer}: sending {request or header['type']} failed "
+                                              f"({exc.strerror or exc})") from None
+
+    def receive(self, request: str) -> tuple[dict, dict[str, np.ndarray]]:
+        """The next message (header, arrays); ``request`` says what it answers, for errors."""
+        where = f"{self.peer}: reply to {request}"
+        head = self._exactly(wire.header_length(self._exactly(4, where, first=True), where), where)
+        header = wire.decode_header(bytes(head), where)
+        sizes = wire.blob_sizes(header, where)
+        payload = self._exactly(sum(s for *_, s in sizes), where) if sizes else b""
+        return header, wire.decode_blobs(sizes, payload)
+
+    def _exactly(self, n: int, where: str, first: bool = False) -> bytearray:
+        buf = bytearray(n)
+        view, got = memoryview(buf), 0
+        while got < n:
+            try:
+                k = self.sock.recv_into(view[got:])
+            except socket.timeout:
+                raise BridgeError("timeout", f"{where}: nothing within {self.timeout_s:g} s "
+                                             "(the app hangs, or is too slow for --timeout)") from None
+            except OSError as exc:
+                raise BridgeError("disconnected", f"{where}: the connection failed ({exc.strerror or exc})") from None
+            if k == 0:
+                if first and got == 0:
+                    raise BridgeError("disconnected", f"{where}: the app closed the connection")
+                raise BridgeError("disconnected", f"{where}: the connection closed {got} bytes into a {n}-byte read")
+            got += k
+        return buf
+
+    def close(self) -> None:
+        try:
+            self.sock.close()
+        except OSError:
+            pass
