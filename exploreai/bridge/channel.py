@@ -20,10 +20,13 @@ class Channel:
         self.sock, self.peer, self.timeout_s = sock, peer, timeout_s
         sock.settimeout(timeout_s)
         sock.setsockopt(socket.IPPROTO_TCP, socket.TCP_NODELAY, 1)
+        for option in (socket.SO_SNDBUF, socket.SO_RCVBUF):  # a frame and its depth in one go
+            sock.setsockopt(socket.SOL_SOCKET, option, 1 << 22)
 
     def send(self, header: dict, blobs: dict[str, np.ndarray] | None = None, request: str = "") -> None:
         try:
-            self.sock.sendall(wire.encode(header, blobs))
+            for part in wire.encode_parts(header, blobs):
+                self.sock.sendall(part)
         except socket.timeout:
             raise BridgeError("timeout", f"{self.peer}: could not send {request or header['type']} within "
                                          f"{self.timeout_s:g} s") from None

@@ -21,7 +21,7 @@ from ..errors import BridgeError
 
 __all__ = [
     "PROTOCOL", "VERSION", "MAX_HEADER_BYTES", "MAX_BLOB_BYTES", "DTYPES",
-    "encode", "header_length", "decode_header", "blob_sizes", "decode_blobs",
+    "encode", "encode_parts", "header_length", "decode_header", "blob_sizes", "decode_blobs",
     "hello", "info_message", "info_from", "action_message", "action_from",
     "observation_message", "observation_from", "error_message",
 ]
@@ -36,6 +36,12 @@ _LEN = struct.Struct(">I")
 
 def encode(header: dict, blobs: dict[str, np.ndarray] | None = None) -> bytes:
     """One message: the header (with its ``blobs`` list filled in from ``blobs``) and the arrays."""
+    return b"".join(encode_parts(header, blobs))
+
+
+def encode_parts(header: dict, blobs: dict[str, np.ndarray] | None = None) -> list:
+    """:func:`encode`'s message as buffers to send one after another (the arrays' own memory,
+    not copied when C-ordered)."""
     arrays = []
     if blobs:
         listed = []
@@ -44,10 +50,10 @@ def encode(header: dict, blobs: dict[str, np.ndarray] | None = None) -> bytes:
             if dtype is None:
                 raise ValueError(f"blob {name!r}: dtype {a.dtype} is not one of {', '.join(DTYPES)}")
             listed.append({"name": name, "dtype": dtype, "shape": list(a.shape)})
-            arrays.append(np.ascontiguousarray(a, DTYPES[dtype]).tobytes())
+            arrays.append(memoryview(np.ascontiguousarray(a, DTYPES[dtype])).cast("B"))
         header = {**header, "blobs": listed}
     head = json.dumps(header, separators=(",", ":"), allow_nan=False).encode()
-    return b"".join([_LEN.pack(len(head)), head, *arrays])
+    return [_LEN.pack(len(head)) + head, *arrays]
 
 
 def decode_header(head: bytes, where: str) -> dict:
