@@ -8,7 +8,7 @@ from __future__ import annotations
 
 from .app.registry import register
 
-__all__ = ["make_world_app", "list_world_apps", "make_bridge_app"]
+__all__ = ["make_world_app", "list_world_apps", "make_bridge_app", "make_thor_app"]
 
 
 def make_world_app(name: str, **kwargs):
@@ -35,3 +35,13 @@ def make_bridge_app(name: str, **kwargs):
 
 
 register("bridge", make_bridge_app)
+
+
+def make_thor_app(name: str, **kwargs):
+    """``thor:<scene>`` (``thor:FloorPlan203``): AI2-THOR; it needs its Unity build (not on these machines)."""
+    from .thor.app import ThorApp
+
+    return ThorApp(name, **kwargs)
+
+
+register("thor", make_thor_app)

@@ -141,7 +141,7 @@ def prepare(app="living-room", *, out: str | Path, task: str = "complete", brain
     if owns:
         app_id = _app_id(app)
         # the embedded world offers a depth image, as AI2-THOR and most engines do: a tester uses it
-        extra = {"depth": depth} if app_id.startswith(("world:", "bridge:")) else {}
+        extra = {"depth": depth} if app_id.startswith(("world:", "bridge:", "thor:")) else {}
         world = make(app_id, width=width, height=height, **extra)
     else:
         world = app

@@ -6,6 +6,7 @@ enforces it.
 """
 
 from .protocol import GroundTruthObject, Oracle
+from .thor import ThorOracle
 from .world import WorldOracle, oracle_for
 
-__all__ = ["GroundTruthObject", "Oracle", "WorldOracle", "oracle_for"]
+__all__ = ["GroundTruthObject", "Oracle", "ThorOracle", "WorldOracle", "oracle_for"]
