@@ -170,6 +170,10 @@ def explore(
     depth: bool = typer.Option(True, "--depth/--rgb-only", help="use the app's depth image when it has one"),
     manifest: Optional[Path] = typer.Option(None, help="a frozen manifest to score the run against (default: the "
                                                        "built-in scene's, when there is one)"),
+    explorer: str = typer.Option("agent", help="agent (the ExploreAI engine), or a baseline tester at the same "
+                                               "budget: random (a monkey), sweep (a lawn-mower over the learned "
+                                               "map), frontier (nearest-frontier exploration); a baseline saves "
+                                               "every frame it confirms an object in"),
     as_json: bool = typer.Option(False, "--json", help="print the summary as JSON"),
 ) -> None:
     """Explore an app: sweep, select, approach, orbit, verify; writes the EKB run folder and scores it."""
@@ -177,6 +181,15 @@ def explore(
 
     from .runner import explore as run_explore
 
+    if explorer != "agent":
+        from .runner import explore_baseline
+
+        result = explore_baseline(scene, out=out, explorer=explorer, detector=detector.value, frame_budget=budget,
+                                  seed=seed, width=width, height=height, depth=depth, manifest=manifest)
+        summary = _print_summary(result, quiet=as_json)
+        if as_json:
+            typer.echo(json.dumps(summary, indent=2))
+        return
     the_brain = _make_brain(brain, api_base, mock_model, ask)
     summary = _explore_with_progress(run_explore, scene, dict(
         out=out, task=task, brain=the_brain, detector=detector.value, grouped=grouped, step_budget=budget,
@@ -217,6 +230,10 @@ def _explore_with_progress(run_explore, scene: str, kwargs: dict, quiet: bool = 
             live.update(line())
 
         result = run_explore(scene, on_event=on_event, **kwargs)
+    return _print_summary(result, quiet)
+
+
+def _print_summary(result, quiet: bool = False) -> dict:
     summary = result.summary()
     if not quiet:
         typer.echo(f"run {summary['run']}: {summary['traces']} traces, {summary['steps']} steps, "

@@ -14,7 +14,7 @@ from typing import Callable
 
 from .errors import AppError, ExploreAIError
 
-__all__ = ["RunResult", "TourResult", "drive", "explore", "prepare", "parse_task", "run_tour", "score_run", "audit_run",
+__all__ = ["RunResult", "TourResult", "drive", "explore", "explore_baseline", "prepare", "parse_task", "run_tour", "score_run", "audit_run",
            "DETECTORS"]
 
 _log = logging.getLogger(__name__)
@@ -217,6 +217,58 @@ def explore(app="living-room", *, out: str | Path, task: str = "complete", brain
     result = RunResult(Path(out), ekb, scored, video_path, steps, time.perf_counter() - t0, audited)
     _log.info("run %s: %s", out, result.summary())
     return result
+
+def explore_baseline(app="living-room", *, out: str | Path, explorer: str = "frontier", detector="yolo",
+                     frame_budget: int = 6000, seed: int = 0, width: int = 640, height: int = 360,
+                     depth: bool = True, manifest: str | Path | None = None, run_id: str | None = None,
+                     replace: bool = False, checkpoints: dict[int, str | Path] | None = None) -> RunResult:
+    """A baseline tester instead of the agent (``explorer``: random, sweep or frontier; see
+    :mod:`exploreai.exploration.baselines`), scored as :func:`explore` scores the agent.
+    ``checkpoints``: {frames: folder}: the run's EKB as it stood after that many frames, each
+    written as a run folder of its own (what the same run would have left with that budget)."""
+    import time
+
+    from .app import make
+    from .ekb import load
+    from .exploration.baselines import EXPLORERS, BaselineConfig, BaselineExplorer
+    from .runfolder import FolderSink, claim_folder
+
+    if explorer not in EXPLORERS:
+        raise ExploreAIError(f"explorer {explorer!r}: choose one of agent, {', '.join(EXPLORERS)}")
+    if isinstance(detector, str) and detector not in DETECTORS:
+        make_detector(detector, None)
+    t0 = time.perf_counter()
+    out = claim_folder(out, replace=replace)
+    extra_dirs = {f: claim_folder(d, replace=replace) for f, d in (checkpoints or {}).items()}
+    owns = isinstance(app, str)
+    world = make(_app_id(app), width=width, height=height,
+                 **({"depth": depth} if _app_id(app).startswith(("world:", "bridge:", "thor:")) else {})) \
+        if owns else app
+
+    def write(folder):
+        def sink_kb(kb, images):
+            sink = FolderSink(folder)
+            for path, rgb in images:
+                sink.image(path, rgb)
+            sink.checkpoint(kb)
+            sink.close()
+        return sink_kb
+
+    try:
+        det = make_detector(detector, world)
+        sink = FolderSink(out)
+        config = BaselineConfig(explorer, frame_budget, seed, run_id or out.name, checkpoints=tuple(extra_dirs))
+        baseline = BaselineExplorer(world, det, config, sink,
+                                    on_budget=lambda frames, kb, images: write(extra_dirs[frames])(kb, images))
+        baseline.run()
+        sink.close()
+    finally:
+        if owns:
+            world.close()
+    ekb = load(out)
+    scored, audited = _score_and_audit(ekb, manifest, None)
+    return RunResult(Path(out), ekb, scored, None, baseline.steps_spent, time.perf_counter() - t0, audited)
+
 
 def score_run(ekb, manifest: str | Path | None = None, scene: str | Path | None = None):
     """The score of a run against ``manifest`` or the frozen manifest of the run's scene (None when
