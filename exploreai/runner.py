@@ -180,7 +180,7 @@ def drive(run: Prepared, on_event: Callable | None = None) -> tuple[int, Path | 
         except Exception as close_exc:
             exc.add_note(f"closing the run folder also failed: {type(close_exc).__name__}: {close_exc}")
         else:
-            if isinstance(exc, AppError):
+            if isinstance(exc, AppError) and getattr(run.explorer, "recorded", False):
                 exc.add_note(f"what the run recorded before the app failed is in {run.sink.folder} "
                              "(its EKB loads; the failure is on the run, endReason app_failed)")
         raise
@@ -237,6 +237,9 @@ def explore_baseline(app="living-room", *, out: str | Path, explorer: str = "fro
         raise ExploreAIError(f"explorer {explorer!r}: choose one of agent, {', '.join(EXPLORERS)}")
     if isinstance(detector, str) and detector not in DETECTORS:
         make_detector(detector, None)
+    late = sorted(f for f in (checkpoints or {}) if not 0 < f < frame_budget)
+    if late:
+        raise ExploreAIError(f"checkpoints: {late[0]} frames is not below the frame budget ({frame_budget})")
     t0 = time.perf_counter()
     out = claim_folder(out, replace=replace)
     extra_dirs = {f: claim_folder(d, replace=replace) for f, d in (checkpoints or {}).items()}
@@ -260,8 +263,10 @@ def explore_baseline(app="living-room", *, out: str | Path, explorer: str = "fro
         config = BaselineConfig(explorer, frame_budget, seed, run_id or out.name, checkpoints=tuple(extra_dirs))
         baseline = BaselineExplorer(world, det, config, sink,
                                     on_budget=lambda frames, kb, images: write(extra_dirs[frames])(kb, images))
-        baseline.run()
-        sink.close()
+        try:
+            baseline.run()
+        finally:
+            sink.close()
     finally:
         if owns:
             world.close()

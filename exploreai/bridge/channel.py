@@ -4,6 +4,7 @@
 from __future__ import annotations
 
 import socket
+import time
 
 import numpy as np
 
@@ -35,19 +36,27 @@ class Channel:
                                               f"({exc.strerror or exc})") from None
 
     def receive(self, request: str) -> tuple[dict, dict[str, np.ndarray]]:
-        """The next message (header, arrays); ``request`` says what it answers, for errors."""
+        """The next message (header, arrays), whole within the timeout; ``request`` says what it
+        answers, for errors."""
         where = f"{self.peer}: reply to {request}"
-        head = self._exactly(wire.header_length(self._exactly(4, where, first=True), where), where)
-        header = wire.decode_header(bytes(head), where)
-        sizes = wire.blob_sizes(header, where)
-        payload = self._exactly(sum(s for *_, s in sizes), where) if sizes else b""
+        deadline = None if self.timeout_s is None else time.monotonic() + self.timeout_s
+        try:
+            head = self._exactly(wire.header_length(self._exactly(4, where, deadline, first=True), where), where,
+                                 deadline)
+            header = wire.decode_header(bytes(head), where)
+            sizes = wire.blob_sizes(header, where)
+            payload = self._exactly(sum(s for *_, s in sizes), where, deadline) if sizes else b""
+        finally:
+            self.sock.settimeout(self.timeout_s)
         return header, wire.decode_blobs(sizes, payload)
 
-    def _exactly(self, n: int, where: str, first: bool = False) -> bytearray:
+    def _exactly(self, n: int, where: str, deadline: float | None, first: bool = False) -> bytearray:
         buf = bytearray(n)
         view, got = memoryview(buf), 0
         while got < n:
             try:
+                if deadline is not None:  # the whole reply within the timeout, not each piece of it
+                    self.sock.settimeout(max(1e-3, deadline - time.monotonic()))
                 k = self.sock.recv_into(view[got:])
             except socket.timeout:
                 raise BridgeError("timeout", f"{where}: nothing within {self.timeout_s:g} s "

@@ -73,6 +73,8 @@ class BridgeApp(AppBase):
         """Connect and shake hands (done on first use; call it to fail early)."""
         if self._channel is not None:
             return self
+        if self._broken is not None:
+            raise BridgeError(self._broken.kind, f"{self.peer}: the connection failed earlier ({self._broken.detail})")
         try:
             sock = socket.create_connection((self.host, self.port), timeout=self.timeout_s)
         except socket.timeout:
@@ -142,7 +144,8 @@ class BridgeApp(AppBase):
         if self._broken is not None:
             raise BridgeError(self._broken.kind, f"{self.peer}: not sending {what}: the connection failed "
                                                  f"earlier ({self._broken.detail})")
-        assert self._channel is not None
+        if self._channel is None:
+            raise AppError(f"{self.peer}: not open; call open() (or reset()) first")
         try:
             self._channel.send(request, request=what)
             header, blobs = self._channel.receive(what)
@@ -159,6 +162,7 @@ class BridgeApp(AppBase):
 
     def _fail(self, exc: BridgeError):
         self._broken = exc
-        if self._channel is not None:
-            self._channel.close()
+        channel, self._channel = self._channel, None
+        if channel is not None:
+            channel.close()
         raise exc

@@ -10,6 +10,7 @@ ends the session (the client has lost its place), not the server.
 from __future__ import annotations
 
 import logging
+import math
 import socket
 from typing import Callable
 
@@ -115,18 +116,19 @@ class BridgeServer:
                 if seed is not None and (not isinstance(seed, int) or isinstance(seed, bool)):
                     return wire.error_message("protocol", f"reset: 'seed' must be an integer or null "
                                                           f"(got {seed!r})"), None
-                return wire.observation_message(self.app.reset(seed=seed))
+                return _sendable(wire.observation_message(self.app.reset(seed=seed)))
             if kind == "act":
                 action = wire.action_from(header, "act")
-                return wire.observation_message(self.app.act(action))
+                return _sendable(wire.observation_message(self.app.act(action)))
             return wire.error_message("protocol", f"unknown request type {kind!r} "
                                                   "(hello, reset, act, close)"), None
         except BridgeError as exc:
             return wire.error_message("protocol", exc.detail), None
         except ActionError as exc:
             return wire.error_message("action", str(exc)), None
-        except AppError as exc:
-            return wire.error_message("app", str(exc)), None
+        except Exception as exc:  # the app's own failure (an AppError, or a bug of its): the session goes on
+            return wire.error_message("app", f"{type(exc).__name__}: {exc}" if not isinstance(exc, AppError)
+                                      else str(exc)), None
 
     def close(self) -> None:
         sock, self._sock = self._sock, None
@@ -142,6 +144,15 @@ class BridgeServer:
 
     def __exit__(self, *exc: object) -> None:
         self.close()
+
+
+def _sendable(message: tuple[dict, dict]) -> tuple[dict, dict]:
+    """An observation the protocol can carry; a non-finite pose is the app's error, not a crash."""
+    header, blobs = message
+    bad = [k for k, v in header["pose"].items() if not math.isfinite(v)]
+    if bad or not math.isfinite(header["hfov_deg"]):
+        raise AppError(f"the app's observation has a non-finite {('pose.' + bad[0]) if bad else 'hfov_deg'}")
+    return header, blobs
 
 
 def _try_send(channel: Channel, header: dict) -> None:

@@ -30,6 +30,7 @@ PROTOCOL = "exploreai-bridge"
 VERSION = 1
 MAX_HEADER_BYTES = 1 << 16  # a header is a few hundred bytes; anything near this is not one
 MAX_BLOB_BYTES = 1280 * 720 * 4 * 2  # the largest frame an app may send, with room to spare
+MAX_BLOBS = 4  # rgb and depth_m today; room for two more arrays in a later version
 DTYPES = {"uint8": np.dtype("uint8"), "float32": np.dtype("<f4")}
 _LEN = struct.Struct(">I")
 
@@ -80,14 +81,15 @@ def header_length(length: bytes, where: str) -> int:
 def blob_sizes(header: dict, where: str) -> list[tuple[str, np.dtype, tuple[int, ...], int]]:
     """``(name, dtype, shape, bytes)`` of each blob the header lists, checked."""
     listed = header.get("blobs", [])
-    if not isinstance(listed, list):
-        raise BridgeError("malformed", f"{where}: 'blobs' must be a list (got {listed!r})")
+    if not isinstance(listed, list) or len(listed) > MAX_BLOBS:
+        raise BridgeError("malformed", f"{where}: 'blobs' must be a list of at most {MAX_BLOBS} arrays "
+                                       f"(got {str(listed)[:80]})")
     out = []
     for i, b in enumerate(listed):
         if not isinstance(b, dict):
             raise BridgeError("malformed", f"{where}: blobs[{i}] must be an object (got {b!r})")
         name, dtype, shape = b.get("name"), b.get("dtype"), b.get("shape")
-        if not isinstance(name, str) or dtype not in DTYPES:
+        if not isinstance(name, str) or not isinstance(dtype, str) or dtype not in DTYPES:
             raise BridgeError("malformed", f"{where}: blobs[{i}]: needs a name and a dtype in "
                                            f"{', '.join(DTYPES)} (got {b!r})")
         if not isinstance(shape, list) or not all(isinstance(d, int) and d >= 0 for d in shape):
@@ -136,11 +138,11 @@ def info_from(d: object, where: str) -> AppInfo:
     if not (16 <= width <= 1280 and 16 <= height <= 720):
         raise BridgeError("malformed", f"{where}: frame size must be within 16x16..1280x720 (got {width}x{height})")
     hfov = float(_field(d, "hfov_deg", (int, float), where))
-    if not 1.0 <= hfov <= 179.0:
+    if not 1.0 <= hfov <= 179.0:  # NaN fails this too
         raise BridgeError("malformed", f"{where}: hfov_deg must be within 1..179 (got {hfov})")
     names = _field(d, "controls", list, where, [c.value for c in Control])
     known = {c.value: c for c in Control}
-    controls = tuple(known[n] for n in names if n in known)
+    controls = tuple(known[n] for n in names if isinstance(n, str) and n in known)
     return AppInfo(_field(d, "app_id", str, where), width, height, hfov, bool(_field(d, "has_depth", bool, where)),
                    controls, name=_field(d, "name", str, where, ""), version=_field(d, "version", str, where, ""),
                    build=_field(d, "build", str, where, ""))
@@ -153,9 +155,12 @@ def action_message(action: Action) -> dict:
 def action_from(d: dict, where: str) -> Action:
     known = {c.value: c for c in Control}
     control = d.get("control")
-    if control not in known:
+    if not isinstance(control, str) or control not in known:
         raise BridgeError("malformed", f"{where}: 'control' must be one of {', '.join(known)} (got {control!r})")
-    return Action(known[control], float(_field(d, "amount", (int, float), where, 0.0)))
+    amount = float(_field(d, "amount", (int, float), where, 0.0))
+    if not math.isfinite(amount):
+        raise BridgeError("malformed", f"{where}: 'amount' must be finite (got {amount})")
+    return Action(known[control], amount)
 
 
 def observation_message(obs: Observation) -> tuple[dict, dict[str, np.ndarray]]:
@@ -190,7 +195,10 @@ def observation_from(header: dict, blobs: dict[str, np.ndarray], info: AppInfo, 
     if depth_m is not None and (depth_m.dtype != DTYPES["float32"] or depth_m.shape != (h, w)):
         raise BridgeError("malformed", f"{where}: 'depth_m' must be float32 of shape ({h}, {w}) "
                                        f"(got {depth_m.dtype} {tuple(depth_m.shape)})")
-    return Observation(rgb, Pose(**values), float(_field(header, "hfov_deg", (int, float), where, info.hfov_deg)),
+    hfov = float(_field(header, "hfov_deg", (int, float), where, info.hfov_deg))
+    if not 1.0 <= hfov <= 179.0:  # NaN fails this too
+        raise BridgeError("malformed", f"{where}: hfov_deg must be within 1..179 (got {hfov})")
+    return Observation(rgb, Pose(**values), hfov,
                        int(_field(header, "step", int, where)), bool(_field(header, "blocked", bool, where, False)),
                        depth_m)
 

@@ -180,7 +180,16 @@ class DiffReport:
 
 
 def _load(run) -> EKB:
-    return run if isinstance(run, EKB) else load(run)
+    """A run to diff; one whose app failed mid-run is refused: what it never reached would read
+    as missing objects, regressions that are not."""
+    ekb = run if isinstance(run, EKB) else load(run)
+    if ekb.run.get("endReason") == "app_failed":
+        failure = ekb.query("PREFIX ekb: <urn:exploreai:ekb:> SELECT ?d WHERE { ?r a ekb:Run ; ekb:hasFailure ?f . "
+                            "?f ekb:detail ?d }")
+        why = f" ({failure['d'][0]})" if len(failure) else ""
+        raise RunFolderError(str(ekb.folder or ekb.run_id), f"ended because its app failed{why}: a partial run "
+                                                            "cannot be diffed; run it again")
+    return ekb
 
 
 def diff(baseline, candidate, policy: Tolerance = Tolerance(), base_reruns=(), cand_reruns=()) -> DiffReport:

@@ -227,14 +227,21 @@ def _random(driver: Driver, rng: random.Random, cfg: BaselineConfig):
 
 
 def _sweep_stops(driver: Driver, spacing: float, visited: list) -> list[tuple[float, float]]:
-    """Stops ``spacing`` apart over the known free cells, lane by lane (boustrophedon), not near a visited one."""
+    """Stops on a lattice ``spacing`` apart, anchored at the map's centre (the start), over the
+    known free cells, lane by lane in boustrophedon order, not near a visited one. The lattice
+    does not move as the map grows: a stop once visited stays visited."""
     grid = driver.map
     step = max(1, int(round(spacing / grid.res_m)))
     free = (grid.grid == FREE) | (grid.grid == WALKED)
     rows = np.flatnonzero(free.any(axis=1))
+    if not len(rows):
+        return []
+    anchor = grid.n // 2
+    first = rows.min() + (anchor - rows.min()) % step
     stops = []
-    for lane, r in enumerate(range(rows.min() if len(rows) else 0, (rows.max() + 1) if len(rows) else 0, step)):
-        cols = [c for c in range(0, grid.n, step) if free[r, c]]
+    for r in range(first, rows.max() + 1, step):
+        lane = (r - anchor) // step
+        cols = [c for c in range(anchor % step, grid.n, step) if free[r, c]]
         for c in (cols if lane % 2 == 0 else cols[::-1]):
             xz = grid.centre(r, c)
             if all(math.dist(xz, v) > spacing / 2 for v in visited):

@@ -25,7 +25,7 @@ from typing import Iterator
 from ..app import App, AppInfo, StepLimit, WallClockLimit, opaque
 from ..brain import Brain, RankContext, ScoreWeights, TraceReview, ablate
 from ..ekb import CoveragePoint, Failure, KnowledgeBase, ObjectTrace, Recovery, RunInfo, SelectedTarget, Skip
-from ..errors import AppError, BudgetExhausted
+from ..errors import ActionError, AppError, BudgetExhausted
 from ..perception import Detector, Tracker, opaque_detector
 from .config import ExploreConfig, run_info
 from .document import document
@@ -106,12 +106,17 @@ class Explorer:
         self.state, self._kb = None, None
         try:
             yield from self._steps()
-        except BudgetExhausted:
+        except (BudgetExhausted, ActionError):  # a budget is handled inside; a refused input is ours
             raise
         except AppError as exc:
             if self._kb is not None and not self._kb.finished:
                 yield from self._app_failed(exc)
             raise
+
+    @property
+    def recorded(self) -> bool:
+        """Whether this run has opened its EKB (an app that fails before its handshake leaves none)."""
+        return getattr(self, "_kb", None) is not None
 
     def _steps(self) -> Iterator[Event]:
         cfg = self.config
@@ -290,9 +295,12 @@ class Explorer:
         take = skill or partial(document, reverse=reverse)
         try:
             doc = take(state.kit, driver, cand, tid, selected, state.support(cand), cand.label in state.anchors)
-        except BudgetExhausted as exc:  # the target in hand is recorded, not dropped
+        except (BudgetExhausted, AppError) as exc:  # the target in hand is recorded, not dropped
+            if isinstance(exc, ActionError) and not isinstance(exc, BudgetExhausted):
+                raise
+            kind = "budget_exhausted" if isinstance(exc, BudgetExhausted) else f"app_{getattr(exc, 'kind', 'error')}"
             kb.add_trace(ObjectTrace(tid, cand.label, cand.position, "failed", selected=selected,
-                                     failures=(Failure("budget_exhausted", str(exc), driver.steps),),
+                                     failures=(Failure(kind, str(exc), driver.steps),),
                                      reproduces=reproduces, model_calls=self._trace_calls(state)))
             raise
         for path, rgb in doc.images:

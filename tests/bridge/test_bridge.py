@@ -100,7 +100,8 @@ def test_a_bad_address_is_refused_before_connecting(address, message):
 
 # ---------------------------------------------------------------- apps that misbehave
 class Fault(Wrapper):
-    """The world, failing at its ``after``-th act: it hangs, crashes or sends a half frame."""
+    """The world, failing at its ``after``-th act: it hangs, crashes (raises), reports a NaN pose,
+    sends a half frame, or (``drop``) its bridge drops the connection."""
 
     def __init__(self, app, mode: str, after: int) -> None:
         super().__init__(app)
@@ -115,32 +116,41 @@ class Fault(Wrapper):
                 self.release.wait(30)
             elif self.mode == "crash":
                 raise RuntimeError("the app crashed")
+            elif self.mode == "nan-pose":
+                return Observation(obs.rgb, Pose(float("nan"), 1.6, 0.0, 0.0), obs.hfov_deg, obs.step)
             elif self.mode == "half-frame":
                 return Observation(obs.rgb[: obs.rgb.shape[0] // 2], obs.pose, obs.hfov_deg, obs.step)
         return obs
 
 
+class Dropping(BridgeServer):
+    """Drops the connection instead of answering the app's ``after``-th act."""
+
+    def session(self, channel):
+        self.channel = channel
+        super().session(channel)
+
+    def reply(self, header):
+        app = self.app
+        if header["type"] == "act" and app.mode == "drop" and app.acts + 1 >= app.after:
+            self.channel.sock.shutdown(socket.SHUT_RDWR)
+        return super().reply(header)
+
+
 def _serve(app, server_cls=BridgeServer):
     server = server_cls(app).open()
-
-    def run():
-        try:
-            server.serve()
-        except RuntimeError:
-            server.close()  # a crashed app takes its server down, and the connection with it
-
-    threading.Thread(target=run, daemon=True).start()
+    threading.Thread(target=server.serve, daemon=True).start()
     return server
 
 
-@pytest.mark.parametrize("mode, kind", [("hang", "timeout"), ("crash", "disconnected"),
-                                        ("half-frame", "malformed")])
+@pytest.mark.parametrize("mode, kind", [("hang", "timeout"), ("drop", "disconnected"),
+                                        ("half-frame", "malformed"), ("crash", "remote"), ("nan-pose", "remote")])
 def test_an_app_that_fails_mid_run_ends_it_with_its_failure_recorded(tmp_path, mode, kind):
     from exploreai.ekb import load
     from exploreai.runner import explore
 
     fault = Fault(make("world:living-room", width=192, height=108, depth=True), mode, after=260)
-    server = _serve(fault)
+    server = _serve(fault, Dropping)
     address, t0 = server.address, time.perf_counter()
     try:
         with pytest.raises(BridgeError) as err:
@@ -159,6 +169,8 @@ def test_an_app_that_fails_mid_run_ends_it_with_its_failure_recorded(tmp_path, m
     # the 260th input is the one that failed: 259 were answered
     assert list(failures["kind"]) == [f"app_{kind}"] and int(failures["step"][0]) == 259
     assert len(ekb.traces()) >= 1  # the trace documented before step 260 is kept
+    if mode in ("crash", "nan-pose"):  # the app's own error, reported by its server, which goes on serving
+        assert "RuntimeError: the app crashed" in str(err.value) or "non-finite pose.x_m" in str(err.value)
     scans = ekb.query("PREFIX ekb: <urn:exploreai:ekb:> SELECT ?s WHERE { ?s a ekb:Scan }")
     assert len(scans) >= 1
 
@@ -244,6 +256,59 @@ def test_nothing_listening_is_refused_and_the_cli_says_so(tmp_path):
     result = CliRunner().invoke(app, ["explore", f"bridge:tcp://127.0.0.1:{port}", "--out", str(tmp_path / "r"),
                                       "--detector", "oracle", "--no-video"])
     assert result.exit_code != 0 and isinstance(result.exception, BridgeError)
+
+
+@pytest.mark.parametrize("request_header, message", [
+    ({"type": "act", "control": [], "amount": 1}, "'control' must be one of"),
+    ({"type": "act", "control": "turn", "amount": float("nan")}, "'amount' must be finite"),
+    ({"type": "act", "control": "turn", "amount": 1, "blobs": [{"name": "x", "dtype": [], "shape": [1]}]},
+     "needs a name and a dtype"),
+    ({"type": "act", "control": "turn", "amount": 1, "blobs": [{"name": "x", "dtype": "uint8", "shape": [1]}] * 9},
+     "at most 4 arrays"),
+])
+def test_a_malformed_request_is_answered_and_the_server_goes_on(request_header, message):
+    import json
+
+    server = _serve(make("world:living-room", width=64, height=36))
+    try:
+        host, port, _ = parse_address(server.address)
+        for _ in range(2):  # the second connection is served as the first was
+            bad = Channel(socket.create_connection((host, port)), server.address, 5)
+            bad.send(wire.hello())
+            bad.receive("hello")
+            head = json.dumps(request_header).encode()  # NaN as JSON allows it, bypassing encode()
+            bad.sock.sendall(len(head).to_bytes(4, "big") + head)
+            header, _ = bad.receive("act")
+            assert header["type"] == "error" and header["kind"] == "protocol" and message in header["message"]
+            bad.close()
+    finally:
+        server.close()
+
+
+def test_a_reply_trickled_byte_by_byte_still_times_out():
+    listener = socket.create_server(("127.0.0.1", 0))
+    stop = threading.Event()
+
+    def trickle():
+        conn, _ = listener.accept()
+        conn.recv(1024)
+        conn.sendall((100).to_bytes(4, "big"))  # a 100-byte header follows...
+        while not stop.is_set():  # ...a byte every 0.2 s: no single read waits the 1 s timeout
+            try:
+                conn.sendall(b" ")
+            except OSError:
+                return
+            time.sleep(0.2)
+
+    threading.Thread(target=trickle, daemon=True).start()
+    t0 = time.perf_counter()
+    try:
+        with pytest.raises(BridgeError) as err:
+            BridgeApp(f"tcp://127.0.0.1:{listener.getsockname()[1]}?timeout=1").open()
+    finally:
+        stop.set()
+        listener.close()
+    assert err.value.kind == "timeout" and time.perf_counter() - t0 < 5
 
 
 def test_the_server_survives_a_client_that_breaks_the_protocol():
