@@ -145,7 +145,14 @@ def main() -> None:
     ap.add_argument("--out", type=Path, default=Path("runs/baselines"))
     ap.add_argument("--plot", type=Path, default=None)
     ap.add_argument("--json", action="store_true")
+    ap.add_argument("--report", type=Path, default=None, help="print the table of an earlier results.json (runs nothing)")
     args = ap.parse_args()
+    if args.report:
+        result = json.loads(args.report.read_text())
+        if args.plot:
+            plot(result["table"], args.plot)
+        report(result)
+        return
     budgets = sorted(set(args.budget_frames))
     jobs = []
     for scene in args.scenes:
@@ -171,6 +178,13 @@ def main() -> None:
     if args.json:
         print(json.dumps(result, indent=2))
         return
+    report(result)
+
+
+def report(result: dict) -> None:
+    """The table, per-scene figures and the engine's frames by phase, from a results.json."""
+    table, rows, budgets = result["table"], result["rows"], result["budgets"]
+    wall, jobs = result["wall_s"], result["jobs"]
     print(f"{'explorer':>9} {'budget':>6} {'object':>7} {'view':>6} {'frames':>8} {'views':>6} {'frames/view':>11}")
     for r in table:
         fpv = "-" if r["frames_per_view"] is None else f"{r['frames_per_view']:.1f}"
@@ -185,7 +199,7 @@ def main() -> None:
         frames = sum(r["frames"] for r in agent)
         print(f"engine's frames at {max(budgets)} by phase (of {frames}): " +
               ", ".join(f"{k} {v} ({v / frames:.0%})" for k, v in sorted(total.items(), key=lambda kv: -kv[1])))
-    print(f"wall time {wall / 60:.1f} min with {args.jobs} jobs")
+    print(f"wall time {wall / 60:.1f} min with {jobs} jobs")
 
 
 if __name__ == "__main__":

@@ -8,7 +8,7 @@ from __future__ import annotations
 
 from .app.registry import register
 
-__all__ = ["make_world_app", "list_world_apps", "make_bridge_app", "make_thor_app"]
+__all__ = ["make_world_app", "list_world_apps", "make_bridge_app", "make_thor_app", "make_doom_app", "list_doom_apps"]
 
 
 def make_world_app(name: str, **kwargs):
@@ -45,3 +45,17 @@ def make_thor_app(name: str, **kwargs):
 
 
 register("thor", make_thor_app)
+
+
+def make_doom_app(name: str, **kwargs):
+    """``doom:freedoom2/MAP01`` (``doom:PATH.wad/MAP03``, ``@VERSION`` for an edited map): ViZDoom, headless."""
+    from .doom.app import DoomApp
+
+    return DoomApp(name, **kwargs)
+
+
+def list_doom_apps() -> list[str]:
+    return [f"freedoom2/MAP{i:02d}" for i in range(1, 33)]
+
+
+register("doom", make_doom_app, list_doom_apps)

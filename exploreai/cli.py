@@ -383,12 +383,18 @@ app.add_typer(manifest_cli, name="manifest")
 
 
 @manifest_cli.command("draft")
-def manifest_draft(scene: str = typer.Argument(..., help="built-in scene, scene@version or spec .yaml"),
+def manifest_draft(scene: str = typer.Argument(..., help="built-in scene, scene@version, spec .yaml, or a Doom "
+                                                         "map (doom:freedoom2/MAP01)"),
                    out: Path = typer.Option(..., help="draft manifest to write (YAML)")) -> None:
     """Draft a manifest from ground truth: visible objects and reachable orbit sides."""
     from .evaluation.manifest import draft_manifest, save_manifest
 
-    m = draft_manifest(scene)
+    if scene.startswith("doom:"):
+        from .evaluation.doom_manifest import draft_doom_manifest
+
+        m = draft_doom_manifest(scene.split(":", 1)[1])
+    else:
+        m = draft_manifest(scene)
     save_manifest(m, out)
     typer.echo(f"{len(m.targets)} targets, {len(m.excluded)} excluded -> {out} (review it, then `manifest freeze`)")
 
@@ -444,7 +450,8 @@ def score(run_dir: Path = typer.Argument(..., help="a run folder"),
     """Object / view / path / log completeness of a run against a frozen manifest.
 
     World runs are audited: a side counts only where re-rendering the view's recorded camera
-    pose shows the target in its recorded box, from that side (see docs/evaluation.md)."""
+    pose shows the target in its recorded box, from that side (see docs/evaluation.md). Runs of
+    other apps (doom:, thor:) are scored by heading (``--audit`` refuses them)."""
     import json
 
     from .ekb import load
@@ -455,7 +462,8 @@ def score(run_dir: Path = typer.Argument(..., help="a run folder"),
     path = manifest or _default_manifest(ekb)
     m = load_manifest(path)
     checks = ()
-    if heading_only:
+    world = str(ekb.run.get("appId", "")).startswith("world:") or scene is not None
+    if heading_only or (not world and not audit):  # other apps: nothing to re-render views with here
         result, scorer = score_run(ekb, m), "heading-only"
     else:
         from .evaluation.audit import audit as audit_run, oracle_for_run

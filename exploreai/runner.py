@@ -81,6 +81,12 @@ def make_detector(kind, app):
         from .evaluation.oracle_detector import OracleDetector
         from .oracle import oracle_for
 
+        from .doom.app import DoomApp
+
+        if isinstance(app, DoomApp):  # a Doom map: its label buffer, its things' categories
+            from .oracle.doom import TARGET_CATEGORIES, DoomOracle
+
+            return OracleDetector(DoomOracle.for_app(app), classes=TARGET_CATEGORIES)
         return OracleDetector(oracle_for(app))
     raise ExploreAIError(f"detector {kind!r}: choose one of {', '.join(DETECTORS)} (or pass a Detector)")
 
@@ -141,7 +147,7 @@ def prepare(app="living-room", *, out: str | Path, task: str = "complete", brain
     if owns:
         app_id = _app_id(app)
         # the embedded world offers a depth image, as AI2-THOR and most engines do: a tester uses it
-        extra = {"depth": depth} if app_id.startswith(("world:", "bridge:", "thor:")) else {}
+        extra = {"depth": depth} if app_id.startswith(("world:", "bridge:", "thor:", "doom:")) else {}
         world = make(app_id, width=width, height=height, **extra)
     else:
         world = app
@@ -245,7 +251,7 @@ def explore_baseline(app="living-room", *, out: str | Path, explorer: str = "fro
     extra_dirs = {f: claim_folder(d, replace=replace) for f, d in (checkpoints or {}).items()}
     owns = isinstance(app, str)
     world = make(_app_id(app), width=width, height=height,
-                 **({"depth": depth} if _app_id(app).startswith(("world:", "bridge:", "thor:")) else {})) \
+                 **({"depth": depth} if _app_id(app).startswith(("world:", "bridge:", "thor:", "doom:")) else {})) \
         if owns else app
 
     def write(folder):

@@ -35,7 +35,7 @@ def test_registry_makes_world_apps_lazily():
 
 @pytest.mark.parametrize("bad, message", [
     ("nothing", "app id must look like 'namespace:name' (got 'nothing')"),
-    ("nosuch:bar", "no app namespace 'nosuch'; registered: world, bridge, thor"),
+    ("nosuch:bar", "no app namespace 'nosuch'; registered: world, bridge, thor, doom"),
     ("world:", "app id must look like 'namespace:name' (got 'world:')"),
 ])
 def test_unknown_app_ids_are_clear(bad, message):

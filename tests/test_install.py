@@ -22,6 +22,9 @@ def test_the_wheel_installs_and_runs_the_demo_outside_the_repository(tmp_path):
     for needed in ("exploreai/data/detector/exploreai-yolo11n.pt", "exploreai/manifests/living-room.yaml",
                    "exploreai/ekb/ontology.ttl", "exploreai/world/scenes/living-room/living-room.yaml"):
         assert needed in names, needed
+    packages = sorted(str(p.parent.relative_to(ROOT)) for p in (ROOT / "exploreai").rglob("__init__.py"))
+    missing = [p for p in packages if f"{p}/__init__.py" not in names]
+    assert not missing, f"packages left out of the wheel (pyproject's [tool.setuptools] packages): {missing}"
 
     venv = tmp_path / "venv"
     subprocess.run([str(Path(sys.base_prefix) / "bin" / "python3"), "-m", "venv", "--without-pip", str(venv)],

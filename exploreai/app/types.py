@@ -136,3 +136,6 @@ class AppInfo:
     version: str = ""  # its version ("base" for the first)
     build: str = ""  # a checksum of the build, where the app reports one
     transport: str = ""  # where the app runs when not in this process (a bridge's tcp://HOST:PORT)
+    #: how high a step the app's walking climbs, in metres (a character controller's step offset;
+    #: Doom's 24 units): ground this much above the feet is not an obstacle. 0: nothing is climbed
+    step_m: float = 0.0

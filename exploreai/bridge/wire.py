@@ -118,7 +118,7 @@ def hello(**extra) -> dict:
 def info_message(info: AppInfo) -> dict:
     return {"app_id": info.app_id, "width": info.width, "height": info.height, "hfov_deg": info.hfov_deg,
             "has_depth": info.has_depth, "controls": [c.value for c in info.controls], "name": info.name,
-            "version": info.version, "build": info.build}
+            "version": info.version, "build": info.build, "step_m": info.step_m}
 
 
 def _field(d: dict, key: str, kind, where: str, default=None):
@@ -143,9 +143,12 @@ def info_from(d: object, where: str) -> AppInfo:
     names = _field(d, "controls", list, where, [c.value for c in Control])
     known = {c.value: c for c in Control}
     controls = tuple(known[n] for n in names if isinstance(n, str) and n in known)
+    step = float(_field(d, "step_m", (int, float), where, 0.0))
+    if not 0.0 <= step <= 2.0:
+        raise BridgeError("malformed", f"{where}: step_m must be within 0..2 metres (got {step})")
     return AppInfo(_field(d, "app_id", str, where), width, height, hfov, bool(_field(d, "has_depth", bool, where)),
                    controls, name=_field(d, "name", str, where, ""), version=_field(d, "version", str, where, ""),
-                   build=_field(d, "build", str, where, ""))
+                   build=_field(d, "build", str, where, ""), step_m=step)
 
 
 def action_message(action: Action) -> dict:

@@ -23,12 +23,16 @@ from ..errors import ManifestError
 from ..sides import SIDE_OFFSET_DEG
 from ..world.spec import SceneSpec, scene_sha256
 
-__all__ = ["MANIFEST_FORMAT", "ManifestTarget", "Manifest", "load_manifest", "save_manifest", "freeze",
+__all__ = ["MANIFEST_FORMAT", "UNSIDED", "ManifestTarget", "Manifest", "load_manifest", "save_manifest", "freeze",
            "draft_manifest", "DraftConfig", "manifest_path", "manifests_dir", "scene_sha256", "ORBIT_GAPS_M"]
 
 MANIFEST_FORMAT = "exploreai-manifest/1"
 #: where a draft looks at a target from: these gaps (metres) beyond its half size, indoors and outdoors
 ORBIT_GAPS_M = {"indoor": (0.6, 1.0, 1.5, 2.2), "outdoor": (1.5, 3.0, 5.0, 8.0)}
+
+#: the one view of a target without sides (a sprite that faces every viewer): any confirmed view
+UNSIDED = "any"
+
 
 @dataclass(frozen=True)
 class ManifestTarget:
@@ -161,10 +165,11 @@ def _target(src: str, path: str, t) -> ManifestTarget:
         return tuple(float(x) for x in v)
 
     views = t["views"]
-    if not isinstance(views, list) or not views or len(set(views)) != len(views) or \
-            not all(v in SIDE_OFFSET_DEG for v in views):
+    if views != [UNSIDED] and (not isinstance(views, list) or not views or len(set(views)) != len(views) or
+                               not all(v in SIDE_OFFSET_DEG for v in views)):
         raise ManifestError(src, f"{path}.views", f"must be a list of distinct angles from "
-                                                  f"{', '.join(SIDE_OFFSET_DEG)} (got {views!r})")
+                                                  f"{', '.join(SIDE_OFFSET_DEG)}, or [{UNSIDED!r}] for an object "
+                                                  f"without sides (got {views!r})")
     required = t["required"]
     if isinstance(required, bool) or not isinstance(required, int) or not 1 <= required <= len(views):
         raise ManifestError(src, f"{path}.required", f"must be an integer 1..{len(views)} (got {required!r})")

@@ -19,10 +19,10 @@ class OracleDetector:
     name = "oracle (upper bound)"
     classes = DETECTOR_CLASSES
 
-    def __init__(self, oracle: WorldOracle) -> None:
-        self.oracle = oracle
+    def __init__(self, oracle: WorldOracle, classes=DETECTOR_CLASSES) -> None:
+        self.oracle, self.classes = oracle, tuple(classes)
 
     def detect(self, obs: Observation) -> list[Detection]:
         ids = self.oracle.instance_ids(obs.pose)
         return [Detection(b.category, 1.0, (float(b.x0), float(b.y0), float(b.x1), float(b.y1)))
-                for b in frame_boxes(ids, self.oracle)]
+                for b in frame_boxes(ids, self.oracle, classes=self.classes)]

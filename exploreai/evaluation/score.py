@@ -20,7 +20,7 @@ import numpy as np
 
 from ..ekb.artifact import EKB
 from ..sides import side_seen
-from .manifest import Manifest
+from .manifest import UNSIDED, Manifest
 
 __all__ = ["Observation", "TargetScore", "Score", "observations", "match", "score", "totals", "check_manifest_fits"]
 
@@ -157,6 +157,8 @@ def sides_captured(o: Observation, t) -> frozenset[str]:
     object faces, so its own front/left/back/right labels are relative to its approach. Without
     a yaw, the labels are compared as they are.
     """
+    if t.views == (UNSIDED,):  # no sides: any confirmed view shows all there is to see
+        return frozenset({UNSIDED}) if (o.angles or o.yaws) else frozenset()
     if t.yaw_deg is None or not o.yaws:
         return frozenset(o.angles)
     return frozenset(side_seen(y, t.yaw_deg) for y in o.yaws)

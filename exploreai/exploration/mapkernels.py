@@ -8,7 +8,7 @@ import math
 
 import numpy as np
 
-__all__ = ["FREE", "UNKNOWN", "BLOCKED", "WALKED", "FREE_RUN", "integrate_kernel", "astar_kernel"]
+__all__ = ["FREE", "UNKNOWN", "BLOCKED", "WALKED", "FREE_RUN", "integrate_kernel", "terrain_kernel", "astar_kernel"]
 
 FREE, UNKNOWN, BLOCKED, WALKED = 0, 1, 2, 3  # FREE: seen free in depth; WALKED: the body has been there
 
@@ -65,6 +65,79 @@ def _integrate(grid, bumped, tall, depth, vs, us, fu, fv, c0, du, dv, origin, ts
                 if grid[r, c] != WALKED:
                     grid[r, c] = BLOCKED
                     if y > see_over:
+                        tall[r, c] = True
+                bumped[r, c] = False
+
+
+_TERRAIN = None
+
+
+def terrain_kernel():
+    """The depth integration loop for apps that climb steps, compiled on first use."""
+    global _TERRAIN
+    if _TERRAIN is None:
+        import numba
+
+        _TERRAIN = numba.njit(cache=True, nogil=True)(_integrate_terrain)
+    return _TERRAIN
+
+
+def _integrate_terrain(grid, bumped, tall, ground, depth, vs, us, fu, fv, c0, du, dv, origin, ts, x0, z0, res,
+                       max_m, step, body, see_over, near, feet):  # pragma: no cover - compiled
+    """As :func:`_integrate`, for ground of many heights (stairs, ledges, lifts): each cell keeps the
+    lowest point seen in it (``ground``, inf where none), and a hit is an obstacle when it stands
+    more than ``step`` and at most ``body`` above the lowest ground within ``near`` cells of it: a
+    riser is a step up from the tread before it, a wall is not. And only where it stands more than
+    ``step`` above the tester's own feet (``feet``; -inf while unknown): from the top of a ledge its
+    edge is a drop the body can walk off, from below a wall."""
+    n = grid.shape[0]
+    rows, cols = vs.shape[0], us.shape[0]
+    rays = np.empty((rows, cols, 3))
+    d = np.empty((rows, cols))
+    for i in range(rows):
+        for j in range(cols):
+            for k in range(3):
+                rays[i, j, k] = c0[k] + fu[j] * du[k] + fv[i] * dv[k]
+            d[i, j] = depth[vs[i], us[j]]
+    for i in range(rows):
+        for j in range(cols):
+            end = min(d[i, j], max_m) if math.isfinite(d[i, j]) else max_m
+            for k in range(ts.shape[0]):
+                s = end * ts[k]
+                r = int((origin[2] + rays[i, j, 2] * s - z0) / res)
+                c = int((origin[0] + rays[i, j, 0] * s - x0) / res)
+                if 0 <= r < n and 0 <= c < n and grid[r, c] == UNKNOWN:
+                    grid[r, c] = FREE
+    hr = np.full((rows, cols), -1, np.int64)
+    hc = np.full((rows, cols), -1, np.int64)
+    hy = np.zeros((rows, cols))
+    for i in range(rows):
+        for j in range(cols):
+            if not (math.isfinite(d[i, j]) and d[i, j] <= max_m):
+                continue
+            end = d[i, j]
+            r = int((origin[2] + rays[i, j, 2] * end - z0) / res)
+            c = int((origin[0] + rays[i, j, 0] * end - x0) / res)
+            if 0 <= r < n and 0 <= c < n:
+                y = origin[1] + rays[i, j, 1] * end
+                hr[i, j], hc[i, j], hy[i, j] = r, c, y
+                if y < ground[r, c]:
+                    ground[r, c] = y
+    for i in range(rows):
+        for j in range(cols):
+            r, c, y = hr[i, j], hc[i, j], hy[i, j]
+            if r < 0:
+                continue
+            g = ground[r, c]
+            for rr in range(max(r - near, 0), min(r + near + 1, n)):
+                for cc in range(max(c - near, 0), min(c + near + 1, n)):
+                    if ground[rr, cc] < g:
+                        g = ground[rr, cc]
+            rise = y - g
+            if step < rise <= body and y - feet > step:
+                if grid[r, c] != WALKED:
+                    grid[r, c] = BLOCKED
+                    if rise > see_over:
                         tall[r, c] = True
                 bumped[r, c] = False
 

@@ -14,7 +14,7 @@ import numpy as np
 
 from ..app.types import Observation, Pose
 from ..rays import pixel_ray
-from .mapkernels import BLOCKED, FREE, FREE_RUN, UNKNOWN, WALKED, astar_kernel, integrate_kernel
+from .mapkernels import BLOCKED, FREE, FREE_RUN, UNKNOWN, WALKED, astar_kernel, integrate_kernel, terrain_kernel
 
 __all__ = ["LocalMap", "FREE", "UNKNOWN", "BLOCKED", "WALKED"]
 
@@ -43,6 +43,9 @@ class LocalMap:
         self._samples: tuple | None = None  # integrate_depth's sampled pixels for the last frame size
         self.body_radius_m = body_radius_m
         self.body_band_m = body_band_m
+        self.step_m = 0.0  # how high a step the app's walking climbs (AppInfo.step_m; set by the driver)
+        self.ground: np.ndarray | None = None  # the lowest point seen per cell (apps that climb steps)
+        self.eye_above_ground_m: float | None = None  # learned from the ground seen at the start
 
     # coordinates ----------------------------------------------------------------------------
     def cell(self, x: float, z: float) -> tuple[int, int]:
@@ -216,10 +219,31 @@ class LocalMap:
         c0, c1, c2 = (pixel_ray(pose, u, v, w, h, obs.hfov_deg) for v, u in ((vs[0], us[0]), (vs[0], us[-1]),
                                                                              (vs[-1], us[0])))
         # rays are affine in (u, v): the kernel interpolates them from three corners
+        if self.step_m > 0:  # an app whose walking climbs steps: obstacles stand above the ground by them
+            if self.ground is None:
+                self.ground = np.full((self.n, self.n), np.inf, np.float32)
+            terrain_kernel()(self.grid, self.bumped, self.tall, self.ground, obs.depth_m, vs, us, fu, fv, c0, c1 - c0,
+                             c2 - c0, np.array([pose.x_m, pose.y_m, pose.z_m]), FREE_RUN, self.x0, self.z0,
+                             self.res_m, max_m, self.step_m + 0.05, self.body_band_m[1], self.see_over_m,
+                             max(1, int(round(0.25 / self.res_m))), self._feet(pose))
+            return
         lo, hi = self.body_band_m
         integrate_kernel()(self.grid, self.bumped, self.tall, obs.depth_m, vs, us, fu, fv, c0, c1 - c0, c2 - c0,
                             np.array([pose.x_m, pose.y_m, pose.z_m]), FREE_RUN, self.x0, self.z0, self.res_m,
                             max_m, lo, hi, self.see_over_m)
+
+    def _feet(self, pose: Pose) -> float:
+        """How high the tester's feet are: the eye's height less the eye's height above the ground,
+        learned once from the ground seen around where it stood (-inf until then)."""
+        if self.eye_above_ground_m is None:
+            r, c = self.cell(pose.x_m, pose.z_m)
+            k = int(round(1.5 / self.res_m))
+            near = self.ground[max(r - k, 0):r + k + 1, max(c - k, 0):c + k + 1]
+            seen = near[np.isfinite(near)]
+            if len(seen) < 20:
+                return -math.inf
+            self.eye_above_ground_m = float(pose.y_m - np.median(seen))
+        return pose.y_m - self.eye_above_ground_m
 
     # planning -------------------------------------------------------------------------------
     def clearance_cost(self) -> np.ndarray:

@@ -41,6 +41,7 @@ class Driver:
     def start(cls, app: App, seed: int | None = None, **kw) -> "Driver":
         obs = app.reset(seed=seed)
         driver = cls(app, obs, LocalMap(obs.pose.xz), **kw)
+        driver.map.step_m = float(getattr(getattr(app, "info", None), "step_m", 0.0) or 0.0)
         driver.map.integrate_depth(obs)
         return driver
 

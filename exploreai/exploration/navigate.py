@@ -9,6 +9,8 @@ from __future__ import annotations
 
 import math
 
+from ..app.types import Control
+
 from ..perception.tracking import HEIGHT_PRIOR_M
 from ..sides import angle_diff, heading_to
 from .centre import Target
@@ -30,7 +32,14 @@ def approach_radius(driver: Driver, target: Target, margin_m: float) -> float:
     w, h = obs.size
     vfov = 2 * math.atan(math.tan(math.radians(obs.hfov_deg) / 2) * h / w)
     fit = HEIGHT_PRIOR_M.get(target.label, 0.8) / 2 / math.tan(vfov / 2)
-    return max(target.width_m / 2 + margin_m, min(fit, MAX_FIT_RADIUS_M))
+    radius = max(target.width_m / 2 + margin_m, min(fit, MAX_FIT_RADIUS_M))
+    controls = getattr(getattr(driver.app, "info", None), "controls", None)
+    if controls is not None and Control.LOOK not in controls:
+        # a view that cannot tilt (Doom): stand far enough back for the aim point to stay in frame
+        # with a margin (a fifth of the half-height), whatever its height against the eye
+        drop = abs(driver.pose.y_m - target.height_m)
+        radius = max(radius, min(drop / math.tan(0.8 * vfov / 2), MAX_FIT_RADIUS_M))
+    return radius
 
 
 def approach(driver: Driver, target: Target, radius: float, towards=None, tries: int = 3,

@@ -51,8 +51,9 @@ class Box:
         return (self.x1 - self.x0) * (self.y1 - self.y0) / (width * height)
 
 
-def frame_boxes(instance_ids: np.ndarray, oracle: WorldOracle, min_area_ratio: float = MIN_AREA_RATIO) -> list[Box]:
-    """Boxes of the visible pixels of each detectable object in an instance-id image."""
+def frame_boxes(instance_ids: np.ndarray, oracle: WorldOracle, min_area_ratio: float = MIN_AREA_RATIO,
+                classes=DETECTOR_CLASSES) -> list[Box]:
+    """Boxes of the visible pixels of each detectable object (one of ``classes``) in an instance-id image."""
     from scipy import ndimage
 
     h, w = instance_ids.shape
@@ -61,7 +62,7 @@ def frame_boxes(instance_ids: np.ndarray, oracle: WorldOracle, min_area_ratio: f
     boxes = []
     for inst, sl in enumerate(ndimage.find_objects(instance_ids), start=1):
         obj = by_instance.get(inst)
-        if sl is None or obj is None or obj.category not in DETECTOR_CLASSES or counts[inst] < MIN_VISIBLE_PX:
+        if sl is None or obj is None or obj.category not in classes or counts[inst] < MIN_VISIBLE_PX:
             continue
         box = Box(obj.category, obj.id, sl[1].start, sl[0].start, sl[1].stop, sl[0].stop, int(counts[inst]))
         if box.area_ratio(w, h) >= min_area_ratio:

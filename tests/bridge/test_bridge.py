@@ -64,6 +64,18 @@ def test_an_observation_survives_the_wire_bit_for_bit():
     assert np.array_equal(back.rgb, rgb) and np.array_equal(back.depth_m, depth)
 
 
+def test_what_an_app_says_of_itself_crosses_the_wire_with_its_step_height_and_controls():
+    from exploreai.app import Control
+
+    info = AppInfo("doom:freedoom2/MAP01", 640, 360, 90.0, True, tuple(c for c in Control if c is not Control.LOOK),
+                   name="freedoom2/MAP01", version="base", build="ab" * 32, step_m=0.75)
+    back = wire.info_from(wire.info_message(info), "test")
+    assert back == info
+    assert wire.info_from({k: v for k, v in wire.info_message(info).items() if k != "step_m"}, "t").step_m == 0.0
+    with pytest.raises(BridgeError, match="step_m must be within 0..2"):
+        wire.info_from({**wire.info_message(info), "step_m": 5}, "test")
+
+
 @pytest.mark.parametrize("header, message", [
     ({"type": "observation", "step": 1, "hfov_deg": 90, "pose": {"x_m": 0, "y_m": 1, "z_m": 0, "yaw_deg": "north"}},
      "'yaw_deg' must be a number (got 'north')"),
