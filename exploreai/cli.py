@@ -411,6 +411,45 @@ def manifest_freeze(draft: Path = typer.Argument(..., help="a reviewed draft"),
     typer.echo(f"frozen {m.ref}: {len(m.targets)} targets, {m.checksum} -> {out or draft}")
 
 
+@app.command("doom-version")
+def doom_version(
+    ref: str = typer.Argument(..., help="a Doom map: freedoom2/MAP01 or PATH.wad/MAP03"),
+    version: str = typer.Argument(..., help="the new version's name: doom:REF@VERSION"),
+    remove: list[str] = typer.Option([], help="a thing to remove, by the oracle's id (stimpack_1)"),
+    move: list[str] = typer.Option([], help="ID:DX,DZ: a thing to move, by metres east and north"),
+    swap: list[str] = typer.Option([], help="ID:CLASS: a thing to replace by another class (Medikit)"),
+) -> None:
+    """Write a changed version of a Doom map (things removed, moved, swapped) for regression tests."""
+    from .doom.edit import write_version
+    from .oracle.doom import DoomOracle
+
+    def pair(text: str, what: str) -> tuple[str, str]:
+        tid, sep, rest = text.partition(":")
+        if not sep or not rest:
+            raise typer.BadParameter(f"--{what} {text!r}: write ID:{'DX,DZ' if what == 'move' else 'CLASS'}")
+        return tid, rest
+
+    moves = {}
+    for text in move:
+        tid, rest = pair(text, "move")
+        try:
+            dx, dz = (float(v) for v in rest.split(","))
+        except ValueError:
+            raise typer.BadParameter(f"--move {text!r}: DX,DZ must be two numbers (metres)") from None
+        moves[tid] = (dx, dz)
+    oracle = DoomOracle(ref, 160, 90)
+    try:
+        things = {o.id: (o.position[0], o.position[2]) for o in oracle.objects()}
+    finally:
+        oracle.close()
+    try:
+        path = write_version(ref, version, things=things, remove=remove, move=moves,
+                             swap=dict(pair(t, "swap") for t in swap))
+    except ExploreAIError as exc:
+        raise typer.BadParameter(str(exc)) from exc
+    typer.echo(f"doom:{ref}@{version}: {len(remove)} removed, {len(moves)} moved, {len(swap)} swapped -> {path}")
+
+
 @app.command("inject")
 def inject_changes(
     scene: str = typer.Argument(..., help="built-in scene (bar, bar@missing-stool) or a spec .yaml to derive from"),
@@ -464,7 +503,9 @@ def score(run_dir: Path = typer.Argument(..., help="a run folder"),
     checks = ()
     world = str(ekb.run.get("appId", "")).startswith("world:") or scene is not None
     if heading_only or (not world and not audit):  # other apps: nothing to re-render views with here
-        result, scorer = score_run(ekb, m), "heading-only"
+        result = score_run(ekb, m)
+        scorer = "heading-only" if heading_only else \
+            f"heading-only: {ekb.run.get('appId', '?')} has no ground truth to audit views against here"
     else:
         from .evaluation.audit import audit as audit_run, oracle_for_run
 

@@ -25,7 +25,7 @@ def serve(app_id: str = typer.Argument(..., metavar="APP", help="the app to serv
     if not 0 <= port <= 65535:
         raise typer.BadParameter(f"must be within 0..65535 (got {port})", param_hint="--port")
     the_id = _app_id(app_id)
-    extra = {"depth": depth} if the_id.startswith("world:") else {}
+    extra = {"depth": depth} if the_id.startswith(("world:", "thor:", "doom:")) else {}
     app = make(the_id, width=width, height=height, **extra)
     server = BridgeServer(app, host, port).open()
     typer.echo(f"serving {the_id} on {server.address} ({PROTOCOL}/{VERSION}); explore it with: "

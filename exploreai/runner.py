@@ -106,13 +106,15 @@ class Prepared:
     app: object
     sink: object  # exploreai.runfolder.FolderSink
     owns_app: bool
+    detector: object = None  # the detector the run made (an oracle detector may hold a game of its own)
 
     def close(self) -> Path | None:
         """Wait for the run folder's images, metrics and video; close the app if the run made it.
         Returns the video's path (None when no video was made)."""
         from .runfolder import close_all
 
-        video, _ = close_all(self.sink.close, self.app.close if self.owns_app else (lambda: None))
+        video, *_ = close_all(self.sink.close, self.app.close if self.owns_app else (lambda: None),
+                              getattr(self.detector, "close", None) or (lambda: None))
         return video
 
     def __enter__(self) -> "Prepared":
@@ -167,7 +169,7 @@ def prepare(app="living-room", *, out: str | Path, task: str = "complete", brain
         from .exploration.reproduce import Reproducer
 
         explorer = Reproducer(driven, det, the_brain, plan, config, sink=sink)
-    return Prepared(explorer, world, sink, owns)
+    return Prepared(explorer, world, sink, owns, det if isinstance(detector, str) else None)
 
 def drive(run: Prepared, on_event: Callable | None = None) -> tuple[int, Path | None]:
     """Step a prepared run to its end (``on_event(event, explorer)`` after each decision) and close
@@ -273,6 +275,8 @@ def explore_baseline(app="living-room", *, out: str | Path, explorer: str = "fro
             baseline.run()
         finally:
             sink.close()
+            if isinstance(detector, str) and hasattr(det, "close"):
+                det.close()
     finally:
         if owns:
             world.close()

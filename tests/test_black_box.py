@@ -32,7 +32,7 @@ def contract() -> dict:
 def test_contract_covers_every_exploration_package_and_the_oracle():
     c = contract()
     assert c["type"] == "forbidden"
-    assert {"exploreai.oracle", "exploreai.world", "exploreai.thor"} <= set(c["forbidden_modules"])
+    assert {"exploreai.oracle", "exploreai.world", "exploreai.thor", "exploreai.doom"} <= set(c["forbidden_modules"])
     for package in ("app", "bridge", "exploration", "ekb", "perception", "brain", "decisions", "diff"):
         if (ROOT / "exploreai" / package).is_dir():
             assert f"exploreai.{package}" in c["source_modules"], package

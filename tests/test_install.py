@@ -20,6 +20,7 @@ def test_the_wheel_installs_and_runs_the_demo_outside_the_repository(tmp_path):
     wheel = next(wheels.glob("exploreai-*.whl"))
     names = zipfile.ZipFile(wheel).namelist()
     for needed in ("exploreai/data/detector/exploreai-yolo11n.pt", "exploreai/manifests/living-room.yaml",
+                   "exploreai/manifests/freedoom2/MAP01.yaml",
                    "exploreai/ekb/ontology.ttl", "exploreai/world/scenes/living-room/living-room.yaml"):
         assert needed in names, needed
     packages = sorted(str(p.parent.relative_to(ROOT)) for p in (ROOT / "exploreai").rglob("__init__.py"))

@@ -30,6 +30,7 @@ import numpy as np
 from ..app.protocol import AppBase
 from ..app.types import Action, AppInfo, Control, Observation, Pose
 from ..errors import ActionError, AppError
+from .wad import iwad
 
 __all__ = ["DoomApp", "DoomRef", "parse_ref", "UNITS_PER_M", "DEPTH_UNITS_PER_LEVEL", "STEP_M", "MAX_MOVE_M", "hfov_for",
            "RESOLUTIONS", "PIXEL_ASPECT", "render_size", "square_rows", "CONTROLS", "doom_yaw", "yaw_to_doom"]
@@ -69,7 +70,8 @@ PIXEL_ASPECT = 1.2
 def render_size(width: int, height: int) -> tuple[int, int] | None:
     """The resolution to render a ``width``x``height`` frame of square pixels from: the same width,
     the least height at least ``PIXEL_ASPECT`` times taller (its rows are resampled, its middle kept)."""
-    taller = [h for w, h in RESOLUTIONS if w == width and h >= PIXEL_ASPECT * height - 1e-9]
+    taller = [h for w, h in RESOLUTIONS if w == width and h >= PIXEL_ASPECT * height - 1e-9
+              and 3 * w == 4 * h]  # 4:3 renders: where the field of view and the pixel aspect were measured
     return (width, min(taller)) if taller else None
 
 
@@ -112,12 +114,6 @@ class DoomRef:
         return f"doom:{self.name}" + ("" if self.version == "base" else f"@{self.version}")
 
 
-def _iwad(name: str) -> Path:
-    import vizdoom
-
-    return Path(os.path.dirname(vizdoom.__file__)) / f"{name}.wad"
-
-
 def parse_ref(ref: str) -> DoomRef:
     """Parse a ``doom:`` name; errors name the part that is wrong."""
     text = ref.strip()
@@ -127,14 +123,15 @@ def parse_ref(ref: str) -> DoomRef:
         raise AppError(f"doom:{ref}: name must be WAD/MAPxx (freedoom2/MAP01, PATH.wad/MAP03, freedoom1/E1M1)")
     if version and not re.fullmatch(r"[A-Za-z0-9_.-]+", version):
         raise AppError(f"doom:{ref}: version must be letters, digits, '-', '_' or '.' (got {version!r})")
-    if wad_part in _IWADS:
-        wad = _iwad(wad_part)
+    if wad_part.lower() in _IWADS:
+        wad_part = wad_part.lower()
+        wad = iwad(wad_part)
     else:
         wad = Path(wad_part).expanduser().resolve()
         if wad.suffix.lower() != ".wad" or not wad.is_file():
             raise AppError(f"doom:{ref}: {wad} is not a WAD file (or name freedoom1 / freedoom2)")
     if version:
-        from .versions import version_wad  # an edited copy of the map: data/doom/<wad>/<MAP>@<version>.wad
+        from .versions import version_wad  # an edited copy of the map: <versions>/<wad>/<MAP>@<version>.wad
 
         wad = version_wad(wad_part, map_name.upper(), version)
     return DoomRef(wad, map_name.upper(), version or "base", base)
@@ -227,6 +224,7 @@ class DoomApp(AppBase):
         return self._game
 
     def reset(self, *, seed: int | None = None) -> Observation:
+        self._step = -1  # until the new episode stands: no act on a half-reset game
         game = self._open()
         try:
             if seed is not None:
@@ -377,7 +375,7 @@ class DoomApp(AppBase):
 
     def close(self) -> None:
         game, self._game = self._game, None
-        self._step = -1
+        self._step, self.last_state = -1, None
         if game is not None:
             game.close()
 

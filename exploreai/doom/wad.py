@@ -6,7 +6,14 @@ import functools
 import hashlib
 from pathlib import Path
 
-__all__ = ["wad_sha256"]
+__all__ = ["wad_sha256", "iwad"]
+
+
+def iwad(name: str) -> Path:
+    """One of the IWADs ViZDoom ships (freedoom1, freedoom2)."""
+    import vizdoom
+
+    return Path(vizdoom.__file__).resolve().parent / f"{name}.wad"
 
 
 @functools.lru_cache(maxsize=32)

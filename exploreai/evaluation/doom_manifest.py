@@ -21,6 +21,7 @@ import numpy as np
 
 from ..app.types import Action, Pose
 from ..doom.app import UNITS_PER_M, DoomApp, parse_ref
+from ..errors import AppError
 from ..oracle.doom import TARGET_CATEGORIES, DoomOracle
 from .manifest import UNSIDED, Manifest, ManifestTarget
 
@@ -46,8 +47,12 @@ def reachable_cells(ref: str, max_cells: int = 20000) -> tuple[set[tuple[int, in
                 nxt = (cell[0] + di, cell[1] + dj)
                 if nxt in seen:
                     continue
-                app.place(Pose(cell[0] * CELL_M, 0.0, cell[1] * CELL_M, yaw))
-                o = app.act(Action.forward(CELL_M))
+                try:
+                    app.place(Pose(cell[0] * CELL_M, 0.0, cell[1] * CELL_M, yaw))
+                    o = app.act(Action.forward(CELL_M))
+                except AppError:  # the step crossed an exit (the episode ended): not a way on
+                    app.reset(seed=0)
+                    continue
                 if not o.blocked and math.hypot(o.pose.x_m - nxt[0] * CELL_M, o.pose.z_m - nxt[1] * CELL_M) < _ARRIVE_M:
                     seen.add(nxt)
                     queue.append(nxt)

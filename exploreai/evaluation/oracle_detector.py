@@ -22,6 +22,12 @@ class OracleDetector:
     def __init__(self, oracle: WorldOracle, classes=DETECTOR_CLASSES) -> None:
         self.oracle, self.classes = oracle, tuple(classes)
 
+    def close(self) -> None:
+        """Close the oracle's own resources (a Doom oracle's second game), where it has any."""
+        close = getattr(self.oracle, "close", None)
+        if close is not None:
+            close()
+
     def detect(self, obs: Observation) -> list[Detection]:
         ids = self.oracle.instance_ids(obs.pose)
         return [Detection(b.category, 1.0, (float(b.x0), float(b.y0), float(b.x1), float(b.y1)))

@@ -93,7 +93,7 @@ def centre_on(driver: Driver, detector: Detector, target: Target, phase: str = "
         if det is None:
             # not where the typical height says: look level, then up, then down (a street sign's
             # plate is above the eyes, a bottle on a low shelf below), as a tester would
-            for pitch in (0.0, 15.0, -25.0):
+            for pitch in ((0.0, 15.0, -25.0) if driver.can_look else ()):
                 if abs(pitch - driver.pose.pitch_deg) < 5.0:
                     continue
                 obs = driver.pitch_to(pitch, phase)
@@ -108,14 +108,15 @@ def centre_on(driver: Driver, detector: Detector, target: Target, phase: str = "
         w, h = obs.size
         err_u = det.centre[0] - w / 2
         err_v = det.centre[1] - h / 2
-        if abs(err_u) <= tolerance_px * w and abs(err_v) <= tolerance_px * w:
+        level = not driver.can_look  # a view that cannot tilt: centred across is all it can do
+        if abs(err_u) <= tolerance_px * w and (level or abs(err_v) <= tolerance_px * w):
             return det
         t = math.tan(math.radians(obs.hfov_deg) / 2)
         yaw = math.degrees(math.atan(err_u / (w / 2) * t))
         pitch = -math.degrees(math.atan(err_v / (w / 2) * t))
         if abs(yaw) > 0.5:
             driver.act(Action.turn(yaw), phase)
-        if abs(pitch) > 0.5:
+        if abs(pitch) > 0.5 and not level:
             driver.act(Action.look(pitch), phase)
     # out of steps, the last turn or tilt unchecked: the box as the frame now shows it
     obs = driver.obs

@@ -12,7 +12,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field
 
-from ..app import Action, App, Observation
+from ..app import Action, App, Control, Observation
 from ..ekb.records import Waypoint
 from ..sides import angle_diff, heading_to
 from .mapping import LocalMap
@@ -73,7 +73,15 @@ class Driver:
     def face_point(self, x: float, z: float, phase: str) -> Observation:
         return self.face(heading_to(self.pose.x_m, self.pose.z_m, x, z), phase)
 
+    @property
+    def can_look(self) -> bool:
+        """Whether the app lets the view tilt (Doom's does not: ``AppInfo.controls`` leaves ``look`` out)."""
+        controls = getattr(getattr(self.app, "info", None), "controls", None)
+        return controls is None or Control.LOOK in controls
+
     def pitch_to(self, pitch_deg: float, phase: str) -> Observation:
+        if not self.can_look:  # a level view: nothing to tilt, no input spent
+            return self.obs
         delta = pitch_deg - self.pose.pitch_deg
         return self.act(Action.look(delta), phase) if abs(delta) > 0.5 else self.obs
 

@@ -9,8 +9,6 @@ from __future__ import annotations
 
 import math
 
-from ..app.types import Control
-
 from ..perception.tracking import HEIGHT_PRIOR_M
 from ..sides import angle_diff, heading_to
 from .centre import Target
@@ -33,12 +31,12 @@ def approach_radius(driver: Driver, target: Target, margin_m: float) -> float:
     vfov = 2 * math.atan(math.tan(math.radians(obs.hfov_deg) / 2) * h / w)
     fit = HEIGHT_PRIOR_M.get(target.label, 0.8) / 2 / math.tan(vfov / 2)
     radius = max(target.width_m / 2 + margin_m, min(fit, MAX_FIT_RADIUS_M))
-    controls = getattr(getattr(driver.app, "info", None), "controls", None)
-    if controls is not None and Control.LOOK not in controls:
-        # a view that cannot tilt (Doom): stand far enough back for the aim point to stay in frame
-        # with a margin (a fifth of the half-height), whatever its height against the eye
-        drop = abs(driver.pose.y_m - target.height_m)
-        radius = max(radius, min(drop / math.tan(0.8 * vfov / 2), MAX_FIT_RADIUS_M))
+    if not driver.can_look:
+        # a view that cannot tilt (Doom): stand far enough back for the object's foot to stay in
+        # frame, with a margin (a fifth of the half-height); its foot lies half its typical height
+        # below the aim point
+        foot = target.height_m - HEIGHT_PRIOR_M.get(target.label, 0.8) / 2
+        radius = max(radius, min(abs(driver.pose.y_m - foot) / math.tan(0.8 * vfov / 2), MAX_FIT_RADIUS_M))
     return radius
 
 

@@ -158,8 +158,13 @@ class DoomOracle:
         """The map's things as a new episode spawns them (monsters off); ids ``<class>_<n>``, numbered
         per class in the order of their positions (stable across games and resolutions)."""
         if self._objects is None:
-            self._open()
-            things = sorted((o for o in self._spawn_state.objects if o.name not in _NOT_THINGS),
+            app = self.app
+            if app is not None and app.last_state is not None and app.last_state.objects is not None:
+                state = app.last_state  # the running app's own list: no second game for it
+            else:
+                self._open()
+                state = self._spawn_state
+            things = sorted((o for o in state.objects if o.name not in _NOT_THINGS),
                             key=lambda o: (o.name, o.position_x, o.position_y, o.position_z))
             out, per_class = [], {}
             for i, o in enumerate(things):
@@ -167,10 +172,18 @@ class DoomOracle:
                 out.append(GroundTruthObject(f"{o.name.lower()}_{per_class[o.name]}", i + 1, category_of(o.name),
                                              o.name, (o.position_x / UNITS_PER_M, o.position_z / UNITS_PER_M,
                                                       o.position_y / UNITS_PER_M), doom_yaw(o.angle),
-                                             sprite_size_m(self.ref.wad, o.name)))
+                                             sprite_size_m(self._sprite_wad(), o.name)))
             self._objects = out
             self._instances = {thing_key(o.name, o.position_x, o.position_y): i + 1 for i, o in enumerate(things)}
         return list(self._objects)
+
+    def _sprite_wad(self) -> Path:
+        """Where the sprites are: the map's WAD, or for an edited version (a PWAD) its IWAD."""
+        if self.ref.version == "base":
+            return self.ref.wad
+        from ..doom.versions import base_iwad
+
+        return base_iwad(self.ref.wad)
 
     def spawn(self) -> Pose:
         """Where a new episode puts the player (the manifest's reachability starts there)."""

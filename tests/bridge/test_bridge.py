@@ -72,6 +72,8 @@ def test_what_an_app_says_of_itself_crosses_the_wire_with_its_step_height_and_co
     back = wire.info_from(wire.info_message(info), "test")
     assert back == info
     assert wire.info_from({k: v for k, v in wire.info_message(info).items() if k != "step_m"}, "t").step_m == 0.0
+    with pytest.raises(BridgeError, match="'step_m' must be a number"):
+        wire.info_from({**wire.info_message(info), "step_m": True}, "test")
     with pytest.raises(BridgeError, match="step_m must be within 0..2"):
         wire.info_from({**wire.info_message(info), "step_m": 5}, "test")
 

@@ -224,19 +224,18 @@ def test_a_target_without_sides_is_one_confirmed_view(tmp_path):
 def test_the_frozen_doom_manifests_load_and_describe_the_maps_things():
     from exploreai.evaluation import load_manifest, manifest_path
 
-    oracle = DoomOracle("freedoom2/MAP02", 160, 90)
-    try:
-        things = {o.id: o for o in oracle.objects()}
-    finally:
-        oracle.close()
     for name, n in (("MAP01", 6), ("MAP02", 62), ("MAP03", 19)):
         m = load_manifest(manifest_path(f"freedoom2/{name}"))  # frozen: the checksum verifies
         assert m.status == "frozen" and len(m.targets) == n
         assert all(t.views == ("any",) and t.required == 1 and t.category in TARGET_CATEGORIES for t in m.targets)
         assert m.scene_sha256 == DoomApp(f"freedoom2/{name}").info.build
-    m2 = load_manifest(manifest_path("freedoom2/MAP02"))
-    for t in m2.targets:  # every target is one of the map's things, where the game puts it
-        assert t.id in things and things[t.id].position == pytest.approx(t.position, abs=1e-3)
+        oracle = DoomOracle(f"freedoom2/{name}", 160, 90)  # another resolution than the draft's: same ids
+        try:
+            things = {o.id: o for o in oracle.objects()}
+        finally:
+            oracle.close()
+        for t in m.targets:  # every target is one of the map's things, where the game puts it
+            assert t.id in things and things[t.id].position == pytest.approx(t.position, abs=1e-3), t.id
 
 
 def test_an_exploration_of_a_doom_map_is_recorded_and_scored(tmp_path):
@@ -250,3 +249,53 @@ def test_an_exploration_of_a_doom_map_is_recorded_and_scored(tmp_path):
     assert result.ekb.run["appId"] == "doom:freedoom2/MAP01" and result.ekb.run["scene"] == "freedoom2/MAP01"
     assert result.score is not None and result.score.targets == 6
     assert result.score.completed >= 3, result.score
+
+
+def test_a_changed_version_of_a_map_removes_moves_and_swaps_things(tmp_path, monkeypatch):
+    from exploreai.doom.edit import write_version
+
+    monkeypatch.setenv("EXPLOREAI_DOOM_VERSIONS", str(tmp_path))
+    base = DoomOracle(MAP01, 160, 90)
+    try:
+        things = {o.id: (o.position[0], o.position[2]) for o in base.objects()}
+        stims = sorted(t for t in things if t.startswith("stimpack_"))
+    finally:
+        base.close()
+    path = write_version(MAP01, "changed", things=things, remove=[stims[0]], move={stims[1]: (0.5, -0.25)},
+                         swap={stims[2]: "Medikit"})
+    assert path == tmp_path / "freedoom2" / "MAP01@changed.wad"
+    app = make("doom:freedoom2/MAP01@changed", width=160, height=90)
+    try:
+        assert app.info.version == "changed" and app.info.build != DoomApp(MAP01).info.build
+        assert app.reset(seed=0).pose.xz == pytest.approx((-6.0, -6.0))  # the rest of the map as it was
+    finally:
+        app.close()
+    changed = DoomOracle("freedoom2/MAP01@changed", 160, 90)
+    try:
+        now = [(o.variant, round(o.position[0], 2), round(o.position[2], 2)) for o in changed.objects()]
+    finally:
+        changed.close()
+    assert len(now) == len(things) - 1
+    x0, z0 = things[stims[0]]
+    x1, z1 = things[stims[1]]
+    x2, z2 = things[stims[2]]
+    assert ("Stimpack", round(x0, 2), round(z0, 2)) not in now
+    assert ("Stimpack", round(x1 + 0.5, 2), round(z1 - 0.25, 2)) in now
+    assert ("Medikit", round(x2, 2), round(z2, 2)) in now
+    with pytest.raises(AppError, match="no thing 'nosuch_1'"):
+        write_version(MAP01, "bad", things=things, remove=["nosuch_1"])
+    with pytest.raises(AppError, match="choose one of"):
+        write_version(MAP01, "bad", things=things, swap={stims[0]: "Cyberdemon"})
+
+
+def test_the_cli_writes_a_changed_version_and_names_a_bad_change(tmp_path, monkeypatch):
+    from typer.testing import CliRunner
+
+    from exploreai.cli import app as cli
+
+    monkeypatch.setenv("EXPLOREAI_DOOM_VERSIONS", str(tmp_path))
+    ok = CliRunner().invoke(cli, ["doom-version", MAP01, "v2", "--remove", "stimpack_1", "--move", "stimpack_2:0.5,0"])
+    assert ok.exit_code == 0 and "1 removed, 1 moved, 0 swapped" in ok.output
+    assert (tmp_path / "freedoom2" / "MAP01@v2.wad").is_file()
+    bad = CliRunner().invoke(cli, ["doom-version", MAP01, "v3", "--move", "stimpack_2:east"])
+    assert bad.exit_code != 0 and "DX,DZ must be two numbers" in bad.output
