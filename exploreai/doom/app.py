@@ -44,7 +44,6 @@ STEP_M = 24 / UNITS_PER_M  # Doom's players climb steps up to 24 units
 MAX_MOVE_M = 2.0  # as the embedded world: one input moves at most this far
 MAX_TICS_PER_MOVE = 60  # a move that has not settled by then ends where it is
 _SETTLE_TICS = 8  # measured: a new episode ignores movement for its first 7 tics
-_FRICTION = 0.90625  # Doom's ground friction per tic (FRICTION = 0xE800 / 0x10000)
 _BUTTON_PER_UNIT = 32.0  # a delta move button's value per map unit of thrust a tic (50: a run's 1.5625)
 _RUN_THRUST = 50 / _BUTTON_PER_UNIT
 _STRAFE_THRUST = 40 / _BUTTON_PER_UNIT
@@ -195,6 +194,7 @@ class DoomApp(AppBase):
         self.width, self.height, self.hfov_deg, self.depth, self.labels = width, height, natural, depth, labels
         self._factory = game or _game
         self._game = None
+        self._var_ids = None  # ViZDoom's GameVariable members for _GAME_VARS, looked up once
         self.last_state = None  # the evaluation side's (exploreai.oracle.doom); never in an Observation
         self._step = -1
 
@@ -325,10 +325,13 @@ class DoomApp(AppBase):
             raise AppError(f"{self.app_id}: the episode ended (the player left the map, or it timed out)")
 
     def _vars(self) -> dict[str, float]:
-        import vizdoom as vzd
+        """The player's position, heading and momentum now (read every tic of a move)."""
+        if self._var_ids is None:
+            import vizdoom as vzd
 
+            self._var_ids = tuple(getattr(vzd.GameVariable, name) for name in _GAME_VARS)
         try:
-            return {name: float(self._game.get_game_variable(getattr(vzd.GameVariable, name))) for name in _GAME_VARS}
+            return {name: float(self._game.get_game_variable(v)) for name, v in zip(_GAME_VARS, self._var_ids)}
         except Exception as exc:
             raise AppError(f"{self.app_id}: the game stopped ({type(exc).__name__}: {exc})") from exc
 

@@ -84,14 +84,11 @@ def sprite_size_m(wad: Path, class_name: str) -> tuple[float, float, float]:
     WAD has no such sprite)."""
     key = (str(wad), class_name)
     if key not in _SIZES:
-        import omg
-
         sprites = _sprites(str(wad))
         prefix = SPRITE.get(class_name)
         lump = next((sprites[n] for n in (f"{prefix}A0", f"{prefix}A1") if prefix and n in sprites), None)
         _SIZES[key] = (0.0, 0.0, 0.0) if lump is None else (
             lump.width / UNITS_PER_M, lump.height / UNITS_PER_M, lump.width / UNITS_PER_M)
-        del omg
     return _SIZES[key]
 
 
