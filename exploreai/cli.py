@@ -700,6 +700,10 @@ from .cli_serve import register as _register_serve  # noqa: E402 (serve)
 
 _register_serve(app)
 
+from .cli_paper import register as _register_paper  # noqa: E402 (paper-tables)
+
+_register_paper(app)
+
 
 def main() -> None:
     try:

@@ -16,7 +16,7 @@ from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass
 from pathlib import Path
 
-__all__ = ["JITTER_M", "JITTER_DEG", "SceneResult", "evaluate_diff", "format_table"]
+__all__ = ["JITTER_M", "JITTER_DEG", "SceneResult", "evaluate_diff", "format_table", "merged_score"]
 
 from .jitter import JITTER_DEG, JITTER_M, SPAWN_JITTER
 
@@ -45,6 +45,8 @@ def _explore(job: dict) -> dict:
                 seed=job["seed"], max_scan_cycles=job.get("cycles") or None, step_budget=job.get("budget", 6000))
     finally:
         world.close()
+    if job.get("code"):
+        (Path(job["out"]) / "code.txt").write_text(job["code"] + "\n")
     return {"out": job["out"], "wall_s": time.perf_counter() - t0}
 
 
@@ -56,19 +58,27 @@ def _finished(job: dict) -> bool:
     from ..world.spec import scene_sha256
 
     try:
+        if job.get("code") and not job.get("given"):
+            if (Path(job["out"]) / "code.txt").read_text().strip() != job["code"]:
+                return False
         run = load(job["out"]).run
         return "wallSeconds" in run and run.get("buildSha256") == scene_sha256(load_spec(job["scene"]))
     except Exception:
         return False
 
 
-def _jobs(scene: str, spec: str, out: Path, runs: int) -> list[dict]:
+def _jobs(scene: str, spec: str, out: Path, runs: int, cycles: int | None, budget: int,
+          base_run: str | None = None, code: str = "") -> list[dict]:
+    """The explorations of one scene; ``base_run``: a finished run folder to be the first baseline;
+    ``code``: what the runs are made by (a run left by other code is not reused; "" reuses any)."""
     jobs = []
     for role, app, first in (("base", scene, 0), ("cand", spec, 0), ("same", scene, runs)):
         for k in range(runs):
             seed = first + k
-            jobs.append({"scene": app, "role": role, "seed": seed, "jitter": seed > 0,
-                         "out": str(out / "runs" / f"{Path(scene).stem}-{role}-s{seed}")})
+            given = (role, k) == ("base", 0) and bool(base_run)
+            folder = base_run if given else str(out / "runs" / f"{Path(scene).stem}-{role}-s{seed}")
+            jobs.append({"scene": app, "role": role, "given": given, "seed": seed, "jitter": seed > 0,
+                         "out": folder, "cycles": cycles, "budget": budget, "code": code})
     return jobs
 
 
@@ -87,7 +97,13 @@ def _fit(scene: str, seed: int, count: int, kinds):
 
 
 def evaluate_diff(scenes: list[str], per_scene: int, seed: int, out: str | Path, runs: int = 2, jobs: int = 2,
-                  kinds: tuple[str, ...] | None = None, log=print) -> list[SceneResult]:
+                  kinds: tuple[str, ...] | None = None, log=print, cycles: int | None = None, budget: int = 6000,
+                  base_runs: dict[str, str] | None = None, code: str = "") -> list[SceneResult]:
+    """``cycles``: the explorations' cap on scan cycles (None: none); ``base_runs``: scene →
+    a finished run folder of the scene as written, explored from its own spawn with seed 0 and
+    the same ``cycles`` and ``budget`` (it is then the first baseline, not run again); ``code``:
+    what the runs are made by (an earlier evaluation's run is reused only when made by the same;
+    "": any)."""
     from ..diff import diff
     from ..diff.html import write_html
     from ..diff.traces import read_run
@@ -105,7 +121,8 @@ def evaluate_diff(scenes: list[str], per_scene: int, seed: int, out: str | Path,
         log(f"{scene}: {len(injection.changes)} changes injected (at most {per_scene} asked)")
         write_injection(injection, spec_path)
         truth = json.loads(spec_path.with_suffix(".truth.json").read_text())
-        plan[scene] = (str(spec_path), truth, _jobs(scene, str(spec_path), out, runs))
+        plan[scene] = (str(spec_path), truth, _jobs(scene, str(spec_path), out, runs, cycles, budget,
+                                                    (base_runs or {}).get(scene), code))
     todo = [j for _, _, js in plan.values() for j in js]
     todo.sort(key=lambda j: j["scene"] != "bar" and "bar" not in j["scene"])  # the longest runs first
     log(f"{len(todo)} explorations ({len(scenes)} scenes x {runs} runs x base / injected / unchanged), {jobs} at once")
@@ -134,14 +151,19 @@ def evaluate_diff(scenes: list[str], per_scene: int, seed: int, out: str | Path,
     return results
 
 
-def format_table(results: list[SceneResult]) -> str:
-    """The paper's Table (regression detection by category), summed over the scenes."""
+def merged_score(results: list[SceneResult]):
+    """One :class:`~.diffscore.DiffScore` summed over the scenes' results."""
     from .diffscore import DiffScore
 
-    merged = DiffScore(tuple(o for r in results for o in r.score.outcomes),
-                       tuple(f for r in results for f in r.score.false_positives),
-                       tuple(f for r in results for f in r.score.benign_flags),
-                       sum(r.score.barriers_seen for r in results))
+    return DiffScore(tuple(o for r in results for o in r.score.outcomes),
+                     tuple(f for r in results for f in r.score.false_positives),
+                     tuple(f for r in results for f in r.score.benign_flags),
+                     sum(r.score.barriers_seen for r in results))
+
+
+def format_table(results: list[SceneResult]) -> str:
+    """The paper's Table (regression detection by category), summed over the scenes."""
+    merged = merged_score(results)
     lines = ["| Regression category | Injected | TP | FP | FN | P / R | FN flagged as another category | unobservable |",
              "| --- | --- | --- | --- | --- | --- | --- | --- |"]
     for row in merged.table():
