@@ -30,7 +30,7 @@ import time
 from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 
-SCENES = ("bar", "cabin", "living-room", "road", "city", "parking")
+from exploreai.evaluation.paper import SCENES  # shared with `exploreai paper-tables`
 EXPLORERS = ("agent", "random", "sweep", "frontier")
 
 _PHASES = """PREFIX ekb: <urn:exploreai:ekb:>

@@ -21,7 +21,6 @@ from __future__ import annotations
 
 import argparse
 import json
-import platform
 import statistics
 import time
 from concurrent.futures import ProcessPoolExecutor
@@ -29,36 +28,12 @@ from pathlib import Path
 
 from exploreai.app import Timed, make
 from exploreai.evaluation.jitter import JITTER_DEG, JITTER_M, SPAWN_JITTER
+from exploreai.evaluation.paper import QUERIES, SCENES, machine  # shared with `exploreai paper-tables`
 from exploreai.perception import TimedDetector
 from exploreai.runner import explore, make_detector
 
-SCENES = ("bar", "cabin", "living-room", "road", "city", "parking")
-#: two target-exploration queries per scene (issue 5: every query-relevant target completed)
-QUERIES = {
-    "bar": ("check the shelf bottles", "look at the table sets"),
-    "cabin": ("inspect the chairs", "check the lamps and plants"),
-    "living-room": ("inspect the sofa and the armchairs", "look at the tv and the paintings"),
-    "road": ("inspect cars", "check the traffic cones and the hydrant"),
-    "city": ("inspect the trees", "look at the buildings"),
-    "parking": ("inspect cars", "check the trucks and buses"),
-}
 KEYS = ("object", "view", "path", "log")
 HEADING_KEYS = ("heading_object", "heading_view")
-
-
-def machine() -> str:
-    """The machine a figure ran on, as reports name it."""
-    import os
-
-    cpu = platform.processor() or platform.machine()
-    try:
-        for line in Path("/proc/cpuinfo").read_text().splitlines():
-            if line.startswith("model name"):
-                cpu = line.split(":", 1)[1].strip()
-                break
-    except OSError:
-        pass
-    return f"{cpu}, {os.cpu_count()} CPUs, {platform.system()} {platform.release()}, Python {platform.python_version()}"
 
 
 def main() -> None:

@@ -147,7 +147,7 @@ def summarise(rows: list[dict], args, wall_s: float) -> dict:
     spread = {k: [round(min(statistics.mean(r[k] for r in rs) for rs in by_run), 4),
                   round(max(statistics.mean(r[k] for r in rs) for rs in by_run), 4)] for k in ("object", "view")}
     report = {"seeds": sorted({r["seed"] for r in rows}), "runs_per_place": args.runs, "jitter": args.jitter,
-              "scorer": "audited", "machine": _machine(), "detector": args.detector, "all": stats(rows),
+              "scorer": "audited", "machine": _machine_name(), "detector": args.detector, "all": stats(rows),
               "min_max_over_runs": spread,
               "kinds": {k: stats([r for r in rows if r["kind"] == k]) for k in dict.fromkeys(r["kind"] for r in rows)},
               "missed_by_category": dict(missed.most_common()), "wall_s": round(wall_s, 1), "runs": rows}
@@ -160,17 +160,10 @@ def summarise(rows: list[dict], args, wall_s: float) -> dict:
     return report
 
 
-def _machine() -> str:
-    import os
-    import platform
+def _machine_name() -> str:
+    from exploreai.evaluation.paper import machine
 
-    cpu = platform.machine()
-    try:
-        cpu = next(line.split(":", 1)[1].strip() for line in Path("/proc/cpuinfo").read_text().splitlines()
-                   if line.startswith("model name"))
-    except (OSError, StopIteration):
-        pass
-    return f"{cpu}, {os.cpu_count()} CPUs, Python {platform.python_version()}"
+    return machine()
 
 
 def format_report(report: dict) -> str:

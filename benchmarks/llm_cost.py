@@ -24,7 +24,8 @@ import time
 from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 
-SCENES = ("bar", "cabin", "living-room", "road", "city", "parking")
+from exploreai.evaluation.paper import QUERIES, SCENES  # shared with `exploreai paper-tables`
+
 #: the paper's six models, its exact API strings
 MODELS = ("gpt-5.4", "gpt-5-mini-2025-08-07", "gemini-2.5-pro", "gemini-3.1-flash-lite", "claude-opus-4-8",
           "claude-haiku-4-5-20251001")
@@ -32,12 +33,7 @@ RUN_MODEL = "gpt-5-mini"
 
 
 def _query(scene: str) -> str:
-    import importlib.util
-
-    spec = importlib.util.spec_from_file_location("bench_explore", Path(__file__).with_name("explore.py"))
-    mod = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(mod)
-    return mod.QUERIES[scene][0]
+    return QUERIES[scene][0]
 
 
 def run_one(job: tuple) -> dict:

@@ -27,29 +27,7 @@ import time
 from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 
-SCENES = ("bar", "cabin", "living-room", "road", "city", "parking")
-INJECT_KINDS = ("remove", "add", "move", "swap", "lose-view", "block")
-
-
-def _last_credited_step(ekb, audit) -> int:
-    """The step of the last view the audit credited (0 when none was)."""
-    steps = {}
-    q = """PREFIX ekb: <urn:exploreai:ekb:> SELECT ?v ?s WHERE { ?v a ekb:View ; ekb:step ?s }"""
-    for r in ekb.graph.query(q):
-        steps[str(r.v)] = int(r.s.toPython())
-    credited = [steps.get(c.view, 0) for t in audit.score.detail for c in audit.credited(t.target)]
-    return max(credited, default=0)
-
-
-def _score(folder: Path, manifest: str | None) -> dict:
-    from exploreai import load
-    from exploreai.runner import audit_run
-
-    ekb = load(folder)
-    audit = audit_run(ekb, manifest)
-    s = audit.score.summary()
-    return {"object": round(s["object"], 4), "view": round(s["view"], 4), "targets": s["targets"],
-            "completed": s["completed"], "last_credited_step": _last_credited_step(ekb, audit)}
+from exploreai.evaluation.paper import SCENES, changed_versions, score_folder
 
 
 def run_job(job: dict) -> dict:
@@ -80,7 +58,7 @@ def run_job(job: dict) -> dict:
         extra = {"outcomes": rep.summary()["outcomes"], "added": len(rep.added)}
     wall = time.perf_counter() - t0
     return {"scene": job["scene"], "version": job["version"], "mode": job["mode"], "seed": seed, "budget": job["budget"],
-            "steps": steps, "wall_s": round(wall, 1), **_score(out, job.get("manifest")), **extra}
+            "steps": steps, "wall_s": round(wall, 1), **score_folder(out, job.get("manifest")), **extra}
 
 
 def _finished(folder: Path) -> bool:
@@ -100,43 +78,8 @@ def _reused(job: dict) -> dict:
     out = Path(job["out"])
     ekb = load(out)
     return {"scene": job["scene"], "version": "base", "mode": "cold", "seed": 0, "budget": job["budget"],
-            "steps": baseline_steps(ekb), "wall_s": round(float(ekb.run["wallSeconds"]), 1), **_score(out, None),
+            "steps": baseline_steps(ekb), "wall_s": round(float(ekb.run["wallSeconds"]), 1), **score_folder(out, None),
             "reused": True}
-
-
-def _versions(scene: str, out: Path, inject_count: int) -> list[tuple[str, str, str | None]]:
-    """(version name, app ref, manifest path or None for the frozen one) of the changed versions."""
-    from exploreai.evaluation.manifest import draft_manifest, freeze, save_manifest
-    from exploreai.world import builtin_versions
-
-    found = []
-    for v in builtin_versions(scene):
-        if v != "base":
-            found.append((v, f"{scene}@{v}"))
-    if not found and inject_count:
-        from exploreai.errors import InjectionError
-        from exploreai.evaluation.inject import inject, write_injection
-
-        spec_path = out / "versions" / f"{scene}@injected.yaml"
-        spec_path.parent.mkdir(parents=True, exist_ok=True)
-        kinds = list(INJECT_KINDS)
-        while True:  # a kind that fits nowhere in the scene (city has no side to lose) is left out
-            try:
-                injection = inject(scene, seed=0, count=inject_count, kinds=kinds, version="injected")
-                break
-            except InjectionError as exc:
-                if exc.value not in kinds or len(kinds) == 1:
-                    raise
-                kinds.remove(exc.value)
-        write_injection(injection, spec_path)
-        found.append(("injected", str(spec_path)))
-    rows = []
-    for name, ref in found:
-        m_path = out / "versions" / f"{scene}@{name}.manifest.yaml"
-        m_path.parent.mkdir(parents=True, exist_ok=True)
-        save_manifest(freeze(draft_manifest(ref), notes="drafted by benchmarks/reproduce.py, not reviewed"), m_path)
-        rows.append((name, ref, str(m_path)))
-    return rows
 
 
 def main() -> None:
@@ -169,7 +112,7 @@ def main() -> None:
     for b, bj in zip(baselines, base_jobs):
         scene = b["scene"]
         budget = max(1, math.ceil(args.fraction * b["steps"]))
-        for name, ref, manifest in [("base", scene, None)] + _versions(scene, args.out, args.inject):
+        for name, ref, manifest in [("base", scene, None)] + changed_versions(scene, args.out, args.inject):
             for seed in args.seeds:
                 for mode in ("cold", "reproduce"):
                     tail = f"-s{seed}j" if seed else ""

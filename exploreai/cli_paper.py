@@ -29,7 +29,7 @@ def paper_tables_cmd(out: Path = typer.Option(Path("out/paper-tables"), help="wh
                                                            "another is named in every table)"),
                      diff_changes: int = typer.Option(6, help="injected changes per scene for the DiffEKBs table "
                                                               "(the paper: 36 over six scenes)"),
-                     diff_runs: int = typer.Option(1, help="explorations of each version for the DiffEKBs table "
+                     diff_runs: int = typer.Option(2, help="explorations of each version for the DiffEKBs table "
                                                            "(a regression must hold in every pair)")) -> None:
     """Regenerate the paper's tables on the embedded world: RQ1 (complete and target, per scene),
     RQ2 (ablations), RQ3 (reproduction with and without the EKB) and DiffEKBs, as Markdown and

@@ -46,7 +46,7 @@ def _explore(job: dict) -> dict:
     finally:
         world.close()
     if job.get("code"):
-        (Path(job["out"]) / "code.txt").write_text(job["code"] + "\n")
+        (Path(job["out"]) / "made-by.json").write_text(json.dumps(_made_by(job)) + "\n")
     return {"out": job["out"], "wall_s": time.perf_counter() - t0}
 
 
@@ -59,12 +59,17 @@ def _finished(job: dict) -> bool:
 
     try:
         if job.get("code") and not job.get("given"):
-            if (Path(job["out"]) / "code.txt").read_text().strip() != job["code"]:
+            if json.loads((Path(job["out"]) / "made-by.json").read_text()) != _made_by(job):
                 return False
         run = load(job["out"]).run
         return "wallSeconds" in run and run.get("buildSha256") == scene_sha256(load_spec(job["scene"]))
     except Exception:
         return False
+
+
+def _made_by(job: dict) -> dict:
+    """What a run was made by and with: another code, budget, cap or seed is another run."""
+    return {k: job.get(k) for k in ("code", "scene", "seed", "jitter", "cycles", "budget")}
 
 
 def _jobs(scene: str, spec: str, out: Path, runs: int, cycles: int | None, budget: int,
@@ -130,6 +135,11 @@ def evaluate_diff(scenes: list[str], per_scene: int, seed: int, out: str | Path,
     for j in [j for j in todo if _finished(j)]:  # an earlier evaluation's runs are reused
         walls[j["out"]] = 0.0
         log(f"  {Path(j['out']).name}: reused")
+    unfinished = [j["out"] for j in todo if j.get("given") and j["out"] not in walls]
+    if unfinished:
+        from ..errors import ExploreAIError
+
+        raise ExploreAIError(f"base_runs: {unfinished[0]} is no finished run of its scene as written")
     todo = [j for j in todo if j["out"] not in walls]
     with ProcessPoolExecutor(max_workers=jobs) as pool:
         for done in pool.map(_explore, todo):

@@ -16,6 +16,7 @@ toolkit cannot measure here is listed under "missing", not filled in.
 
 from __future__ import annotations
 
+import hashlib
 import json
 import math
 import platform
@@ -31,6 +32,7 @@ __all__ = ["PARTS", "QUERIES", "SCENES", "Job", "PaperResult", "changed_versions
 
 SCENES = ("bar", "cabin", "living-room", "road", "city", "parking")
 PARTS = ("rq1", "rq2", "rq3", "diff")
+TABLES = ("rq1", "rq2_detail", "rq2_aggregate", "rq3", "diff")  # the files' stems
 #: two target-exploration queries per scene (issue 5: every query-relevant target completed)
 QUERIES = {
     "bar": ("check the shelf bottles", "look at the table sets"),
@@ -48,6 +50,9 @@ MISSING = (
      "they need six hosted LLMs; no provider is reachable here. Run `exploreai ablate SCENE --brain llm:MODEL "
      "--api-base URL` against a server you have, scene by scene."),
     ("RQ3 human rows", "a study with people; nothing here can stand in for it."),
+    ("Repetitions and their spread", "one run per cell: the embedded world and the rules brain are deterministic "
+     "on one machine, so repeats of a seed repeat the run; `benchmarks/explore.py --seeds 0 1 2 --jitter` gives "
+     "the spread over jittered spawns."),
     ("RQ3 target-mode reproduction", "reproduction replays a complete run's plan; reproducing a target run's "
      "evidence is not built yet (issue 20)."),
     ("RQ3 automated 'Time' as LLM decision latency", "the rules brain makes no model calls; the table gives each "
@@ -70,6 +75,7 @@ class Job:
     cycles: int = 30
     seed: int = 0
     baseline: str = ""  # a reproduction's baseline run folder
+    baseline_id: str = ""  # and what identifies that run (its row's hash): another baseline, another job
     manifest: str = ""  # "" for the scene's frozen manifest
 
 
@@ -98,33 +104,46 @@ def machine() -> str:
 
 def code_commit() -> str:
     """The commit of the checkout this package runs from (``+dirty`` with uncommitted changes to
-    the package or the detector's data), or the package version when it is no git checkout."""
+    the package, the detector's data or the manifests), or the package version when it is no git
+    checkout."""
     return _code()[0]
 
 
 def code_tree() -> str:
-    """What a run's result depends on: the git trees of ``exploreai/`` and ``data/`` (a commit of
-    docs or tests alone keeps them), with ``+dirty`` for uncommitted changes there; the package
-    version when it is no git checkout."""
+    """What a run's result depends on: the git trees of ``exploreai/``, ``data/`` and
+    ``manifests/`` (a commit of docs or tests alone keeps them), and for uncommitted changes there
+    a hash of their content (two different edits are two codes); the package version when it is
+    no git checkout."""
     return _code()[1]
 
 
+_WATCHED = ("exploreai", "data", "manifests")
+
+
 def _code() -> tuple[str, str]:
+    import hashlib
+
     here = Path(__file__).resolve().parents[2]
 
     def git(*args: str) -> str:
-        return subprocess.run(["git", "-C", str(here), *args], capture_output=True, text=True, timeout=10,
-                              check=True).stdout.strip()
+        return subprocess.run(["git", "-C", str(here), *args], capture_output=True, text=True, timeout=30,
+                              check=True).stdout
 
     try:
-        head = git("rev-parse", "--short=12", "HEAD")
-        trees = "-".join(git("rev-parse", "--short=12", f"HEAD:{p}") for p in ("exploreai", "data"))
-        dirty = "+dirty" if git("status", "--porcelain", "--", "exploreai", "data") else ""
-        return head + dirty, trees + dirty
+        head = git("rev-parse", "--short=12", "HEAD").strip()
+        trees = "-".join(git("rev-parse", "--short=12", f"HEAD:{p}").strip() for p in _WATCHED)
+        changed = git("diff", "HEAD", "--binary", "--", *_WATCHED)
+        untracked = git("ls-files", "--others", "--exclude-standard", "--", *_WATCHED).split()
     except (OSError, subprocess.SubprocessError):
         from .. import __version__
 
         return f"exploreai {__version__}", f"exploreai {__version__}"
+    if not changed and not untracked:
+        return head, trees
+    h = hashlib.sha256(changed.encode())
+    for name in sorted(untracked):
+        h.update(name.encode() + b"\0" + (here / name).read_bytes())
+    return head + "+dirty", f"{trees}+dirty-{h.hexdigest()[:12]}"
 
 
 def plan_explorations(scenes: list[str], parts: list[str], *, budget: int = 6000, seed: int = 0,
@@ -152,7 +171,8 @@ def plan_explorations(scenes: list[str], parts: list[str], *, budget: int = 6000
 
 def changed_versions(scene: str, out: Path, inject_count: int = 6) -> list[tuple[str, str, str]]:
     """(version name, app ref, drafted manifest path) of a scene's changed versions: its built-in
-    derived versions, or for a scene with none ``inject_count`` injected changes (seed 0)."""
+    derived versions, or for a scene with none ``inject_count`` injected changes (seed 0). The
+    injected spec and the drafted manifests are written under ``out/versions`` each time."""
     from ..world import builtin_versions
     from . import draft_manifest, freeze, save_manifest
 
@@ -172,16 +192,14 @@ def changed_versions(scene: str, out: Path, inject_count: int = 6) -> list[tuple
                 if exc.value not in kinds or len(kinds) == 1:
                     raise
                 kinds.remove(exc.value)
-        if not spec_path.exists():
-            write_injection(injection, spec_path)
+        write_injection(injection, spec_path)  # rewritten each time: what this code draws
         found.append(("injected", str(spec_path)))
     rows = []
     for name, ref in found:
         m_path = out / "versions" / f"{scene}@{name}.manifest.yaml"
         m_path.parent.mkdir(parents=True, exist_ok=True)
-        if not m_path.exists():
-            save_manifest(freeze(draft_manifest(ref), notes="drafted from ground truth for a benchmark, not reviewed"),
-                          m_path)
+        save_manifest(freeze(draft_manifest(ref), notes="drafted from ground truth for a benchmark, not reviewed"),
+                      m_path)
         rows.append((name, ref, str(m_path)))
     return rows
 
@@ -194,9 +212,10 @@ def plan_reproductions(complete_rows: dict[str, dict], out: Path, *, fraction: f
     for scene, row in complete_rows.items():
         budget = max(1, math.ceil(fraction * row["steps"]))
         for name, ref, manifest in [("base", scene, "")] + changed_versions(scene, out, inject_count):
-            for mode in ("cold", "reproduce"):
+            for mode in ("cold", "reproduce"):  # a reproduction works through its plan, no scan cycles to cap
                 jobs.append(Job(f"{scene}@{name}-{mode}", "rq3", scene, ref, mode=mode, version=name, budget=budget,
-                                seed=seed, baseline=row["folder"], manifest=manifest))
+                                cycles=30 if mode == "cold" else 0, seed=seed, baseline=row["folder"],
+                                baseline_id=row["row_id"], manifest=manifest))
     return jobs
 
 
@@ -216,8 +235,13 @@ def score_folder(folder: str | Path, manifest: str | None = None) -> dict:
     from ..ekb import load
     from ..runner import audit_run
 
+    from ..errors import ExploreAIError
+
     ekb = load(folder)
     audit = audit_run(ekb, manifest or None)
+    if audit is None:
+        raise ExploreAIError(f"{folder}: no audited score: manifest {manifest or '(the scene frozen one)'} is "
+                             f"missing or describes other content than the run's build")
     s = audit.score.summary()
     return {**{k: round(float(s[k]), 4) for k in ("object", "view", "path", "log")}, "targets": s["targets"],
             "completed": s["completed"], "last_credited_step": _last_credited_step(ekb, audit)}
@@ -226,15 +250,11 @@ def score_folder(folder: str | Path, manifest: str | None = None) -> dict:
 def run_job(job: Job, runs: Path, commit: str) -> dict:
     """Run ``job`` into ``runs/job.key`` and return its scored row; a row already there for the
     same job and code (``commit``: :func:`code_tree`) is returned as it is (its run kept)."""
+    kept = kept_row(job, runs, commit)
+    if kept is not None:
+        return kept
     folder = runs / job.key
     stored = folder / "paper-row.json"
-    if stored.exists():
-        try:
-            kept = json.loads(stored.read_text())
-            if kept.get("job") == asdict(job) and kept.get("commit") == commit:
-                return {**kept["row"], "reused": True}
-        except (OSError, ValueError):
-            pass
     t0 = time.perf_counter()
     if job.mode == "reproduce":
         from ..reproduction import reproduce
@@ -249,36 +269,59 @@ def run_job(job: Job, runs: Path, commit: str) -> dict:
                          manifest=job.manifest or None)
         steps, extra = result.steps, {"traces": len(result.ekb.traces())}
     wall = time.perf_counter() - t0
-    row = {**asdict(job), "condition": f"without {job.ablate}" if job.ablate else "full",
+    row = {**asdict(job), "condition": f"without {job.ablate}" if job.ablate else "full", "machine": machine(),
            "task": "complete" if job.task == "complete" else "target", "query": job.task.partition(":")[2],
            "folder": str(folder), "steps": steps, "wall_s": round(wall, 1),
            **score_folder(folder, job.manifest or None), **extra}
+    row["row_id"] = hashlib.sha256(json.dumps(row, sort_keys=True, default=str).encode()).hexdigest()[:16]
     stored.write_text(json.dumps({"job": asdict(job), "commit": commit, "row": row}, indent=1) + "\n")
     return row
 
 
-def _run_all(jobs: list[Job], runs: Path, commit: str, workers: int, log: Callable[[str], None]) -> list[dict]:
-    rows = []
-    if workers <= 1:
-        results = (run_job(j, runs, commit) for j in jobs)
-        pool = None
-    else:
-        pool = ProcessPoolExecutor(max_workers=workers)
-        results = pool.map(run_job, jobs, [runs] * len(jobs), [commit] * len(jobs))
+def kept_row(job: Job, runs: Path, commit: str) -> dict | None:
+    """The row an earlier invocation left for ``job`` made by the same code, or None."""
+    stored = runs / job.key / "paper-row.json"
     try:
-        for job, row in zip(jobs, results):
-            rows.append(row)
-            how = "kept" if row.get("reused") else f"{row['wall_s']:.0f} s"
-            log(f"  {job.key}: object {row['object']:.3f} view {row['view']:.3f}, {row['steps']} steps, {how}")
+        kept = json.loads(stored.read_text())
+        if kept.get("job") == asdict(job) and kept.get("commit") == commit:
+            return {**kept["row"], "reused": True}
+    except (OSError, ValueError, AttributeError):
+        pass
+    return None
+
+
+def _run_all(jobs: list[Job], runs: Path, commit: str, workers: int, log: Callable[[str], None]) -> list[dict]:
+    """Each job's row in order: kept ones read here, the others run ``workers`` at once; a failed
+    run cancels the runs not started."""
+    rows: dict[str, dict] = {}
+    for job in jobs:
+        kept = kept_row(job, runs, commit)
+        if kept is not None:
+            rows[job.key] = kept
+            log(f"  {job.key}: object {kept['object']:.3f} view {kept['view']:.3f}, {kept['steps']} steps, kept")
+    todo = [j for j in jobs if j.key not in rows]
+    pool = ProcessPoolExecutor(max_workers=workers) if workers > 1 and len(todo) > 1 else None
+    results = (run_job(j, runs, commit) for j in todo) if pool is None else \
+        pool.map(run_job, todo, [runs] * len(todo), [commit] * len(todo))
+    try:
+        for job, row in zip(todo, results):
+            rows[job.key] = row
+            log(f"  {job.key}: object {row['object']:.3f} view {row['view']:.3f}, {row['steps']} steps, "
+                f"{row['wall_s']:.0f} s")
+    except BaseException:
+        if pool is not None:
+            pool.shutdown(wait=False, cancel_futures=True)
+            pool = None
+        raise
     finally:
         if pool is not None:
             pool.shutdown()
-    return rows
+    return [rows[j.key] for j in jobs]
 
 
 def paper_tables(out: str | Path, *, scenes: list[str] | None = None, parts: list[str] | None = None,
                  jobs: int = 2, seed: int = 0, budget: int = 6000, hooks: tuple[str, ...] | None = None,
-                 diff_changes: int = 6, diff_runs: int = 1, reproduction_fraction: float = 1 / 3,
+                 diff_changes: int = 6, diff_runs: int = 2, reproduction_fraction: float = 1 / 3,
                  log: Callable[[str], None] = print) -> PaperResult:
     """Regenerate the paper's tables into ``out`` (see the module's doc). ``scenes``: built-in
     scenes (default the six); ``parts``: of :data:`PARTS` (default all); ``budget``: the step
@@ -292,16 +335,24 @@ def paper_tables(out: str | Path, *, scenes: list[str] | None = None, parts: lis
     parts = list(PARTS if parts is None else parts)
     hooks = HOOKS if hooks is None else tuple(hooks)
     for field, given, known in (("scenes", scenes, builtin_scenes()), ("parts", parts, PARTS), ("hooks", hooks, HOOKS)):
+        if not given:
+            raise ExploreAIError(f"paper-tables --{field}: none given; give one or more of {', '.join(known)}")
         bad = [g for g in given if g not in known]
-        if bad or not given:
-            raise ExploreAIError(f"paper-tables --{field}: {bad[0] if bad else 'none given'!r} is not one of "
-                                 f"{', '.join(known)}")
-    if budget < 1 or jobs < 1 or diff_changes < 1 or diff_runs < 1:
-        raise ExploreAIError(f"paper-tables: --budget, --jobs, --diff-changes and --diff-runs must be at least 1 "
-                             f"(got {budget}, {jobs}, {diff_changes}, {diff_runs})")
+        if bad:
+            raise ExploreAIError(f"paper-tables --{field}: {bad[0]!r} is not one of {', '.join(known)}")
+        twice = [g for i, g in enumerate(given) if g in given[:i]]
+        if twice:
+            raise ExploreAIError(f"paper-tables --{field}: {twice[0]!r} is given twice")
+    for field, value in (("budget", budget), ("jobs", jobs), ("diff-changes", diff_changes), ("diff-runs", diff_runs)):
+        if isinstance(value, bool) or not isinstance(value, int) or value < 1:
+            raise ExploreAIError(f"paper-tables --{field}: must be a whole number, at least 1 (got {value!r})")
+    if not 0 < reproduction_fraction <= 1:
+        raise ExploreAIError(f"paper-tables reproduction_fraction: must be in (0, 1] (got {reproduction_fraction!r})")
     out = Path(out)
     runs = out / "runs"
     runs.mkdir(parents=True, exist_ok=True)
+    for stale in ("tables.md", "meta.json", "rows.json", *(f"{n}.csv" for n in TABLES)):  # an earlier invocation's
+        (out / stale).unlink(missing_ok=True)
     commit, tree = code_commit(), code_tree()
     started = time.strftime("%Y-%m-%dT%H:%M:%S%z")
     t0 = time.perf_counter()
@@ -326,23 +377,30 @@ def paper_tables(out: str | Path, *, scenes: list[str] | None = None, parts: lis
         second = plan_reproductions(complete, out, fraction=reproduction_fraction, seed=seed)
         log(f"{len(second)} reproduction runs (cold and with the EKB), {jobs} at once")
         rows += _run_all(second, runs, tree, jobs, log)
-        found.append(tables.rq3_table(rows))
+        found.append(tables.rq3_table(rows, reproduction_fraction))
         timing["reproduction_s"] = round(time.perf_counter() - t1, 1)
     diff_meta = {}
     if "diff" in parts:
         from .diffeval import evaluate_diff, merged_score
 
         t1 = time.perf_counter()
+        given = {s: r["folder"] for s, r in complete.items()} if seed == 0 else {}  # its baselines are seed 0's
         results = evaluate_diff(scenes, diff_changes, seed, out / "diff", runs=diff_runs, jobs=jobs, cycles=30,
-                                budget=budget, base_runs={s: r["folder"] for s, r in complete.items()}, code=tree,
-                                log=lambda m: log(f"  {m}"))
+                                budget=budget, base_runs=given, code=tree, log=lambda m: log(f"  {m}"))
         merged = merged_score(results)
         found.append(tables.diff_table(merged.table(), sum(len(r.unchanged_flags) for r in results),
                                        len(merged.benign_flags)))
         diff_meta = {"changes_asked_per_scene": diff_changes, "runs_per_version": diff_runs,
+                     "injection_seeds": {s: seed + i for i, s in enumerate(scenes)},
+                     "run_seeds": {"baseline": list(range(diff_runs)), "candidate": list(range(diff_runs)),
+                                   "unchanged re-run": list(range(diff_runs, 2 * diff_runs)),
+                                   "jittered": "every seed above 0 (0.5 m, 30 degrees)"},
+                     "explorations": 3 * diff_runs * len(scenes) - (len(given) if given else 0),
                      "changes": {r.scene: len(r.truth.get("changes", ())) for r in results},
                      "reports": {r.scene: r.report_path for r in results}}
         timing["diff_s"] = round(time.perf_counter() - t1, 1)
+    found = [replace(t, notes=t.notes + (f"The rules brain, the shipped YOLO detector, one run per cell, seed "
+                                          f"{seed} (the paper: GPT-5.4, five repetitions).",)) for t in found]
     if budget != 6000:
         found = [replace(t, notes=t.notes + (f"Step budget {budget}, not the paper's 6,000: not the paper's "
                                               f"protocol.",)) for t in found]
@@ -354,6 +412,10 @@ def paper_tables(out: str | Path, *, scenes: list[str] | None = None, parts: lis
                        "reproduction_budget_fraction": reproduction_fraction, "workers": jobs},
             "diff": diff_meta, "timing": timing, "runs": len({r["key"] for r in rows}),
             "runs_kept_from_earlier": len({r["key"] for r in rows if r.get("reused")}),
+            "runs_note": "runs: this invocation's own (complete, target, ablation, reproduction); the DiffEKBs "
+                         "explorations are counted under diff. rows.json lists each complete run and first-query "
+                         "target run twice, as rq1 and as rq2's full row.",
+            "seeds": {"runs": seed, "reproduction_injection": 0},
             "missing": [{"table": t, "why": w} for t, w in MISSING]}
     _write(out, found, meta, rows)
     return PaperResult(out, tuple(found), MISSING, meta)
@@ -367,8 +429,6 @@ def _write(out: Path, found: list, meta: dict, rows: list[dict]) -> None:
              f"{meta['machine']}; {meta['config']['workers']} runs at once; "
              f"wall time {meta['timing']['wall_s'] / 60:.1f} min ({meta['runs']} runs, "
              f"{meta['runs_kept_from_earlier']} kept from an earlier invocation).", ""]
-    for stale in ("rq1", "rq2_detail", "rq2_aggregate", "rq3", "diff"):  # an earlier invocation's other parts
-        (out / f"{stale}.csv").unlink(missing_ok=True)
     for t in found:
         lines.append(tables.markdown(t))
         (out / f"{t.name}.csv").write_text(tables.csv_text(t))

@@ -61,19 +61,20 @@ def rq1_table(rows: list[dict], scenes: list[str]) -> Table:
         t = _pick(rows, part="rq1", scene=scene, task="target")
         complete_all += c
         target_all += t
-        done = sum(1 for r in t if r["completed"] == r["targets"])
+        done = sum(1 for r in t if r["targets"] and r["completed"] == r["targets"])
         out.append((scene, *(_mean(c, k) for k in COMPONENTS), *(_mean(t, k) for k in COMPONENTS),
                     f"{done}/{len(t)}" if t else None))
-    done = sum(1 for r in target_all if r["completed"] == r["targets"])
+    done = sum(1 for r in target_all if r["targets"] and r["completed"] == r["targets"])
     out.append(("**macro**", *(_mean_of_means(complete_all, scenes, k) for k in COMPONENTS),
                 *(_mean_of_means(target_all, scenes, k) for k in COMPONENTS),
                 f"{done}/{len(target_all)}" if target_all else None))
     cols = ("scene", *(f"complete {k}" for k in COMPONENTS), *(f"target {k}" for k in COMPONENTS),
             "queries all completed")
     return Table("rq1", "RQ1: EKB completeness, complete and target exploration", cols, tuple(out),
-                 ("Complete: against the scene's frozen manifest; target: against the query-relevant subset "
-                  "of it (the mean over the scene's queries). Object and view by the audited scorer; the "
-                  "macro is the mean over the scenes.",))
+                 ("Complete: against the scene's frozen manifest; target: against the subset of it in the "
+                  "categories the brain read from the query (the mean over the scene's queries; a query counts "
+                  "as all completed when it had targets and every one was completed). Object and view by the "
+                  "audited scorer; the macro is the mean over the scenes.",))
 
 
 def _mean_of_means(rows: list[dict], scenes: list[str], key: str) -> float | None:
@@ -116,9 +117,11 @@ def rq2_aggregate_table(rows: list[dict], scenes: list[str]) -> Table:
                   "first query.",))
 
 
-def rq3_table(rows: list[dict]) -> Table:
+def rq3_table(rows: list[dict], fraction: float = 1 / 3) -> Table:
     """Reproduction: per version kind (unchanged / changed) and context (without / with the EKB),
-    the mean object / view completeness, steps and wall seconds, at the same step budget."""
+    object / view completeness, steps and wall seconds at the same step budget: each scene's mean
+    over its versions, then the mean over the scenes (a scene with two changed versions weighs as
+    one with one)."""
     mine = _pick(rows, part="rq3")
     out = []
     for kind, changed in (("no element change", False), ("element change", True)):
@@ -126,14 +129,18 @@ def rq3_table(rows: list[dict]) -> Table:
             picked = [r for r in mine if r["mode"] == mode and (r["version"] != "base") == changed]
             if not picked:
                 continue
-            out.append(("automated (rules brain)", kind, context, len(picked), _mean(picked, "object"),
-                        _mean(picked, "view"), round(_mean(picked, "steps")), round(_mean(picked, "wall_s"), 1)))
+            scenes = list(dict.fromkeys(r["scene"] for r in picked))
+            cells = [_mean_of_means(picked, scenes, k) for k in ("object", "view", "steps", "wall_s")]
+            out.append(("automated (rules brain)", kind, context, len(picked), cells[0], cells[1], round(cells[2]),
+                        round(cells[3])))
     return Table("rq3", "RQ3: reproduction with and without the EKB, complete exploration",
                  ("actor", "version", "context", "runs", "object", "view", "steps", "wall s"), tuple(out),
-                 ("Both contexts under the same budget per scene: a third of the steps of the scene's complete "
-                  "run (rounded up). Changed versions: each scene's built-in versions, or injected changes "
-                  "where it has none, scored against manifests drafted from their ground truth. Time is the "
-                  "run's wall time (rendering and detection included; the rules brain calls no model).",))
+                 (f"Both contexts under the same step budget per scene: {fraction:.3g} of the steps of the scene's "
+                  "complete run (rounded up); the cold start also keeps the 30-scan-cycle cap, the reproduction "
+                  "works through its plan. Changed versions: each scene's built-in versions, or injected changes "
+                  "where it has none, scored against manifests drafted from their ground truth. Each cell: the "
+                  "mean over the scenes of each scene's mean. Time is the run's wall time (rendering and "
+                  "detection included; the rules brain calls no model).",))
 
 
 def diff_table(table_rows: list[dict], unchanged_flags: int, benign_flags: int) -> Table:
@@ -142,7 +149,7 @@ def diff_table(table_rows: list[dict], unchanged_flags: int, benign_flags: int) 
     def ratio(num, den):
         return f"{num / den:.3f}" if den else "—"
 
-    out = tuple((r["category"].strip(), r["injected"], r["tp"], r["fp"], r["fn"],
+    out = tuple((("↳ " if r["category"].startswith(" ") else "") + r["category"].strip(), r["injected"], r["tp"], r["fp"], r["fn"],
                  f"{ratio(r['tp'], r['tp'] + r['fp'])} / {ratio(r['tp'], r['injected'])}", r["unobservable"])
                 for r in table_rows)
     return Table("diff", "RQ3: cross-version regression detection (DiffEKBs) over injected changes",
