@@ -9,9 +9,10 @@ paper's run configuration (30 scan cycles, 640x360 with depth, the shipped YOLO 
 rules brain) and is scored by the audited scorer against a frozen manifest, or for a changed
 version against one drafted from its ground truth. Runs go under ``OUT/runs`` with their scored
 row beside them, so an interrupted invocation resumes (a run is kept when its job and the
-code's commit are the same). Tables go to ``OUT/tables.md`` and ``OUT/<table>.csv``, the machine,
-commit, seeds, configuration and timings to ``OUT/meta.json``; what the paper reports and this
-toolkit cannot measure here is listed under "missing", not filled in.
+code that made it are the same: :func:`code_tree`). Tables go to ``OUT/tables.md`` and
+``OUT/<table>.csv``, the machine, commit, seeds, configuration and timings to ``OUT/meta.json``;
+what the paper reports and this toolkit cannot measure here is listed under "missing", not
+filled in.
 """
 
 from __future__ import annotations
@@ -247,10 +248,10 @@ def score_folder(folder: str | Path, manifest: str | None = None) -> dict:
             "completed": s["completed"], "last_credited_step": _last_credited_step(ekb, audit)}
 
 
-def run_job(job: Job, runs: Path, commit: str) -> dict:
+def run_job(job: Job, runs: Path, code: str) -> dict:
     """Run ``job`` into ``runs/job.key`` and return its scored row; a row already there for the
-    same job and code (``commit``: :func:`code_tree`) is returned as it is (its run kept)."""
-    kept = kept_row(job, runs, commit)
+    same job and code (``code``: :func:`code_tree`) is returned as it is (its run kept)."""
+    kept = kept_row(job, runs, code)
     if kept is not None:
         return kept
     folder = runs / job.key
@@ -274,35 +275,35 @@ def run_job(job: Job, runs: Path, commit: str) -> dict:
            "folder": str(folder), "steps": steps, "wall_s": round(wall, 1),
            **score_folder(folder, job.manifest or None), **extra}
     row["row_id"] = hashlib.sha256(json.dumps(row, sort_keys=True, default=str).encode()).hexdigest()[:16]
-    stored.write_text(json.dumps({"job": asdict(job), "commit": commit, "row": row}, indent=1) + "\n")
+    stored.write_text(json.dumps({"job": asdict(job), "code": code, "row": row}, indent=1) + "\n")
     return row
 
 
-def kept_row(job: Job, runs: Path, commit: str) -> dict | None:
+def kept_row(job: Job, runs: Path, code: str) -> dict | None:
     """The row an earlier invocation left for ``job`` made by the same code, or None."""
     stored = runs / job.key / "paper-row.json"
     try:
         kept = json.loads(stored.read_text())
-        if kept.get("job") == asdict(job) and kept.get("commit") == commit:
+        if kept.get("job") == asdict(job) and kept.get("code") == code:
             return {**kept["row"], "reused": True}
     except (OSError, ValueError, AttributeError):
         pass
     return None
 
 
-def _run_all(jobs: list[Job], runs: Path, commit: str, workers: int, log: Callable[[str], None]) -> list[dict]:
+def _run_all(jobs: list[Job], runs: Path, code: str, workers: int, log: Callable[[str], None]) -> list[dict]:
     """Each job's row in order: kept ones read here, the others run ``workers`` at once; a failed
     run cancels the runs not started."""
     rows: dict[str, dict] = {}
     for job in jobs:
-        kept = kept_row(job, runs, commit)
+        kept = kept_row(job, runs, code)
         if kept is not None:
             rows[job.key] = kept
             log(f"  {job.key}: object {kept['object']:.3f} view {kept['view']:.3f}, {kept['steps']} steps, kept")
     todo = [j for j in jobs if j.key not in rows]
     pool = ProcessPoolExecutor(max_workers=workers) if workers > 1 and len(todo) > 1 else None
-    results = (run_job(j, runs, commit) for j in todo) if pool is None else \
-        pool.map(run_job, todo, [runs] * len(todo), [commit] * len(todo))
+    results = (run_job(j, runs, code) for j in todo) if pool is None else \
+        pool.map(run_job, todo, [runs] * len(todo), [code] * len(todo))
     try:
         for job, row in zip(todo, results):
             rows[job.key] = row
