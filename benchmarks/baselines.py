@@ -3,6 +3,7 @@
     python benchmarks/baselines.py [--budget-frames 1000 3000 6000] [--scenes bar cabin ...]
                                    [--explorers agent random sweep frontier] [--detector yolo]
                                    [--jobs 2] [--out runs/baselines] [--plot docs/frames/baselines.png] [--json]
+                                   [--orbit-stride DEG] [--no-return]
 
 Per scene, the ExploreAI engine (rules brain) runs once per budget, with that step budget. Each
 baseline (``exploreai.exploration.baselines``: random, sweep, frontier) runs once with the
@@ -61,12 +62,12 @@ def _row(scene: str, explorer: str, budget: int, folder: Path, steps: int, wall_
     return row
 
 
-def run_agent(scene: str, budget: int, out: Path, detector: str) -> list[dict]:
+def run_agent(scene: str, budget: int, out: Path, detector: str, engine: dict | None = None) -> list[dict]:
     from exploreai.runner import explore
 
     t0 = time.perf_counter()
     folder = out / scene / f"agent-{budget}"
-    r = explore(scene, out=folder, detector=detector, step_budget=budget, video=False, replace=True)
+    r = explore(scene, out=folder, detector=detector, step_budget=budget, video=False, replace=True, **(engine or {}))
     return [_row(scene, "agent", budget, folder, r.steps, time.perf_counter() - t0)]
 
 
@@ -90,9 +91,9 @@ def run_baseline(scene: str, explorer: str, budgets: list[int], out: Path, detec
 
 
 def _job(args):
-    kind, scene, explorer, budgets, out, detector = args
+    kind, scene, explorer, budgets, out, detector, engine = args
     if kind == "agent":
-        return run_agent(scene, budgets[0], Path(out), detector)
+        return run_agent(scene, budgets[0], Path(out), detector, engine)
     return run_baseline(scene, explorer, budgets, Path(out), detector)
 
 
@@ -145,6 +146,10 @@ def main() -> None:
     ap.add_argument("--out", type=Path, default=Path("runs/baselines"))
     ap.add_argument("--plot", type=Path, default=None)
     ap.add_argument("--json", action="store_true")
+    ap.add_argument("--orbit-stride", type=float, default=None, help="the engine's orbit stride in degrees "
+                    "(default: derived; 10: the paper's step-by-step orbit)")
+    ap.add_argument("--no-return", action="store_true", help="the engine goes on from each orbit instead of "
+                    "returning to the scan state (ExploreConfig.return_to_scan off)")
     ap.add_argument("--report", type=Path, default=None, help="print the table of an earlier results.json (runs nothing)")
     args = ap.parse_args()
     if args.report:
@@ -154,13 +159,14 @@ def main() -> None:
         report(result)
         return
     budgets = sorted(set(args.budget_frames))
+    engine = {"orbit_stride_deg": args.orbit_stride, "return_to_scan": not args.no_return}
     jobs = []
     for scene in args.scenes:
         for e in args.explorers:
             if e == "agent":
-                jobs += [("agent", scene, e, [b], str(args.out), args.detector) for b in budgets]
+                jobs += [("agent", scene, e, [b], str(args.out), args.detector, engine) for b in budgets]
             else:
-                jobs.append(("baseline", scene, e, budgets, str(args.out), args.detector))
+                jobs.append(("baseline", scene, e, budgets, str(args.out), args.detector, None))
     jobs.sort(key=lambda j: -max(j[3]) * (3 if j[2] == "random" else 1))  # the longest first
     t0 = time.perf_counter()
     rows: list[dict] = []
@@ -169,7 +175,7 @@ def main() -> None:
             rows += got
     wall = time.perf_counter() - t0
     table = summarise(rows, budgets, args.explorers)
-    result = {"budgets": budgets, "scenes": args.scenes, "detector": args.detector, "jobs": args.jobs,
+    result = {"budgets": budgets, "scenes": args.scenes, "detector": args.detector, "jobs": args.jobs, "engine": engine,
               "wall_s": round(wall, 1), "table": table, "rows": rows}
     args.out.mkdir(parents=True, exist_ok=True)
     (args.out / "results.json").write_text(json.dumps(result, indent=2) + "\n")

@@ -4,6 +4,7 @@
                                  [--ablate none planning multiview recording verification]
                                  [--seeds 0 1 2] [--jitter] [--jobs 2]
                                  [--width 640 --height 360] [--out runs/bench] [--json]
+                                 [--orbit-stride DEG] [--no-return]
 
 One run per (scene, ablation, seed): object / view / path / log completeness, traces, steps and
 wall time, then per scene and macro the mean and the min-max over seeds. Scores are the audited
@@ -55,6 +56,10 @@ def main() -> None:
     ap.add_argument("--jitter", action="store_true",
                     help=f"jitter each seed's spawn (up to {JITTER_M} m along x and z, {JITTER_DEG:.0f} degrees)")
     ap.add_argument("--jobs", type=int, default=1, help="runs at once (processes; timing shares then differ)")
+    ap.add_argument("--orbit-stride", type=float, default=None, help="the engine's orbit stride in degrees "
+                    "(default: derived from the orbit's radius; 10: the paper's step-by-step orbit)")
+    ap.add_argument("--no-return", action="store_true", help="go on from each orbit instead of returning to the "
+                    "scan state (ExploreConfig.return_to_scan off)")
     ap.add_argument("--json", action="store_true")
     args = ap.parse_args()
     if args.targets:
@@ -84,7 +89,8 @@ def main() -> None:
                             "frames_per_view": round(sum(r["frames"] for r in mine) / views, 1) if views else None}
     report = {"detector": args.detector, "resolution": [args.width, args.height], "grouped": not args.ungrouped,
               "depth": not args.rgb_only, "video": args.video, "seeds": args.seeds, "jitter": args.jitter,
-              "jobs": args.jobs, "machine": machine(), "scorer": "audited", "runs": rows, "per_scene": per_scene,
+              "jobs": args.jobs, "orbit_stride_deg": args.orbit_stride, "return_to_scan": not args.no_return,
+              "machine": machine(), "scorer": "audited", "runs": rows, "per_scene": per_scene,
               "macro": macro, "macro_min_max_over_seeds": spread, "timing": timing}
     if args.json:
         print(json.dumps(report, indent=2))
@@ -125,7 +131,8 @@ def run_one(job: dict) -> dict:
     try:
         result = explore(app, out=folder, detector=detector, grouped=not args.ungrouped,
                          ablate=None if ablation == "none" else ablation, max_scan_cycles=args.cycles or None,
-                         step_budget=args.budget, video=args.video, replace=True, seed=seed)
+                         step_budget=args.budget, video=args.video, replace=True, seed=seed,
+                         orbit_stride_deg=args.orbit_stride, return_to_scan=not args.no_return)
     finally:
         world.close()
     wall = time.perf_counter() - t0

@@ -23,6 +23,7 @@ __all__ = [
     "DetectorError",
     "InjectionError",
     "ModelCallError",
+    "ConfigError",
 ]
 
 
@@ -135,3 +136,7 @@ class ModelCallError(ExploreAIError):
     def __init__(self, kind: str, detail: str = "") -> None:
         self.kind, self.detail = kind, detail
         super().__init__(f"{kind}: {detail}" if detail else kind)
+
+
+class ConfigError(ExploreAIError, ValueError):
+    """A run's configuration holds a value it cannot run with (the message names the field and value)."""

@@ -128,7 +128,8 @@ def prepare(app="living-room", *, out: str | Path, task: str = "complete", brain
             grouped: bool = True, max_scan_cycles: int | None = 30, step_budget: int = 6000, seed: int = 0,
             ablate: str | None = None, width: int = 640, height: int = 360, video: bool = True,
             run_id: str | None = None, depth: bool = True, max_wall_s: float | None = None,
-            replace: bool = False, plan=None) -> Prepared:
+            replace: bool = False, plan=None, orbit_stride_deg: float | None = None,
+            return_to_scan: bool = True) -> Prepared:
     """Build the Explorer for a run without starting it (the step API: ``prepare(...).explorer.steps()``).
 
     ``out`` must be new or empty; with ``replace``, an earlier run folder there is deleted first
@@ -144,6 +145,9 @@ def prepare(app="living-room", *, out: str | Path, task: str = "complete", brain
     ablated(the_brain, ablate)
     if isinstance(detector, str) and detector not in DETECTORS:
         make_detector(detector, None)  # raises, naming the choices
+    config = ExploreConfig(query=query, grouped=grouped, max_scan_cycles=max_scan_cycles, step_budget=step_budget,
+                           seed=seed, ablate=ablate, run_id=run_id or Path(out).name, max_wall_s=max_wall_s,
+                           orbit_stride_deg=orbit_stride_deg, return_to_scan=return_to_scan)
     out = claim_folder(out, replace=replace)
     owns = isinstance(app, str)
     if owns:
@@ -161,8 +165,6 @@ def prepare(app="living-room", *, out: str | Path, task: str = "complete", brain
             world.close()
         raise
     driven = StreamFrames(world, sink.frame) if video else world
-    config = ExploreConfig(query=query, grouped=grouped, max_scan_cycles=max_scan_cycles, step_budget=step_budget,
-                           seed=seed, ablate=ablate, run_id=run_id or out.name, max_wall_s=max_wall_s)
     if plan is None:
         explorer = Explorer(driven, det, the_brain, config, sink=sink)
     else:
@@ -200,7 +202,7 @@ def explore(app="living-room", *, out: str | Path, task: str = "complete", brain
             ablate: str | None = None, width: int = 640, height: int = 360, video: bool = True,
             manifest: str | Path | None = None, on_event: Callable | None = None,
             run_id: str | None = None, depth: bool = True, max_wall_s: float | None = None,
-            replace: bool = False) -> RunResult:
+            replace: bool = False, orbit_stride_deg: float | None = None, return_to_scan: bool = True) -> RunResult:
     """Run a whole exploration and return its folder, EKB and score.
 
     ``app`` is a built-in scene (``"bar"``, ``"cabin@blocked-door"``), an app id, a scene spec path
@@ -216,7 +218,7 @@ def explore(app="living-room", *, out: str | Path, task: str = "complete", brain
     run = prepare(app, out=out, task=task, brain=brain, detector=detector, grouped=grouped,
                   max_scan_cycles=max_scan_cycles, step_budget=step_budget, seed=seed, ablate=ablate,
                   width=width, height=height, video=video, run_id=run_id, depth=depth, max_wall_s=max_wall_s,
-                  replace=replace)
+                  replace=replace, orbit_stride_deg=orbit_stride_deg, return_to_scan=return_to_scan)
     steps, video_path = drive(run, on_event)
     from .ekb import load
 

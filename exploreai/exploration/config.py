@@ -9,6 +9,7 @@ from dataclasses import dataclass, field
 from ..app import AppInfo
 from ..brain import Brain, ScoreWeights
 from ..ekb import RunInfo
+from ..errors import ConfigError
 
 __all__ = ["ExploreConfig", "run_info"]
 
@@ -24,7 +25,12 @@ class ExploreConfig:
     step_budget: int = 6000
     max_wall_s: float | None = None  # optional wall-clock budget (a run using it is not reproducible)
     sweep_steps: int = 12
-    orbit_steps: int = 36
+    orbit_steps: int = 36  # the orbit circle's positions (every 10°: the paper's 36 steps)
+    # the longest arc the orbit walks between two frames: None derives it per orbit from the
+    # circle's radius (30° where one sidestep covers it, exploration.orbit.orbit_stride); a number
+    # caps it (rounded down to a multiple of the circle's 10° that divides the 90° between sides:
+    # 20 or 25 walk every 10°, 45 strides 30°); 10 walks every position, as the paper's orbit does
+    orbit_stride_deg: float | None = None
     approach_margin_m: float = 0.9  # approach radius beyond the target's half width
     seed: int = 0
     weights: ScoreWeights = field(default_factory=ScoreWeights)
@@ -34,7 +40,31 @@ class ExploreConfig:
     # a hall), as a tester walks through every room before documenting: far rooms are not left
     # for cycles that never come
     explore_sweeps: int = 6
+    # Algorithm 1 walks the orbit's path back to the scan state after each trace and sweeps there
+    # again; off, the run goes on from where the orbit began (its path walked back: an orbit may
+    # squeeze into a corner the planner sees no way out of) and sweeps only where no sweep was
+    # made within state.SWEEP_SPACING_M, as a reproduction does (each trace still counts as a scan
+    # cycle, so max_scan_cycles then caps traces)
+    return_to_scan: bool = True
     run_id: str = "run"
+
+    def __post_init__(self) -> None:
+        if self.orbit_stride_deg is not None and not self.orbit_stride_deg > 0:
+            raise ConfigError(f"orbit_stride_deg must be a positive number of degrees, not {self.orbit_stride_deg!r}")
+        if self.orbit_steps < 4 or self.orbit_steps % 4:
+            raise ConfigError(f"orbit_steps must be a positive multiple of 4 (each side's bearing is one of the "
+                              f"circle's positions), not {self.orbit_steps!r}")
+
+
+def _config_json(cfg: ExploreConfig, settings) -> str:
+    """What the run's behaviour depends on beyond the record's own fields: the brain's settings,
+    the orbit's stride (``"derived"``: :func:`~exploreai.exploration.orbit.orbit_stride`'s; runs
+    recorded before it was a setting have none, and walked every 10°) and whether the run returned
+    to the scan state after each trace."""
+    config = ({"brain": settings} if settings else {}) | {
+        "orbit_stride_deg": "derived" if cfg.orbit_stride_deg is None else cfg.orbit_stride_deg,
+        "return_to_scan": cfg.return_to_scan}
+    return json.dumps(config, sort_keys=True)
 
 
 def run_info(cfg: ExploreConfig, info: AppInfo, task, brain: Brain, detector, reproduced_from: str = "") -> RunInfo:
@@ -46,7 +76,7 @@ def run_info(cfg: ExploreConfig, info: AppInfo, task, brain: Brain, detector, re
     settings = getattr(brain, "settings", None)
     return RunInfo(cfg.run_id, app_id, scene, version, task.mode, task.query, task.categories,
                    cfg.grouped and task.grouped, brain.name, model=getattr(brain, "model", ""),
-                   config_json=json.dumps({"brain": settings}, sort_keys=True) if settings else "{}",
+                   config_json=_config_json(cfg, settings),
                    detector=detector.name,
                    score_weights=cfg.weights.as_tuple(), max_scan_cycles=cfg.max_scan_cycles or 0,
                    step_budget=cfg.step_budget, seed=cfg.seed, started_at=time.strftime("%Y-%m-%dT%H:%M:%S"),

@@ -153,7 +153,7 @@ def document(kit: Kit, driver: Driver, cand: Candidate, trace_id: str, selected:
         if det is None:
             failures.append(Failure("target_lost", "no detection of the target after the approach", driver.steps))
         else:
-            result = orbit_capture(driver, kit.detector, target, steps=kit.orbit_steps,
+            result = orbit_capture(driver, kit.detector, target, steps=kit.orbit_steps, stride_deg=kit.orbit_stride_deg,
                                    when_blocked=partial(kit.brain.when_blocked, cand.label))
             notes = list(result.decisions)
             reached, open_sides = unwalled(driver, result.reached, result.centre_xz, width / 2, result.axis_deg)

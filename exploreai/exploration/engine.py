@@ -3,7 +3,8 @@
 ``Explorer(app, detector, brain, config, sink).steps()`` yields an :class:`Event` after every
 decision so a notebook can pause and look; ``run()`` drives it to the end. The loop: a seed sweep,
 then rank → select or skip → document (approach, centre, orbit, reverse) → group → return to the
-scan state → rescan, until nothing is left (or a budget is spent: the step budget, a cap on scan
+scan state → rescan (or, with ``return_to_scan`` off, on from where the orbit began, sweeping only
+where no sweep was made near), until nothing is left (or a budget is spent: the step budget, a cap on scan
 cycles where one is set); then the
 RecoverMissingTrace pass. Each skill (:mod:`.scan`, :mod:`.document`, :mod:`.group`,
 :mod:`.recover`) returns records and images; the loop folds them into one :class:`RunState`, the
@@ -148,7 +149,7 @@ class Explorer:
     def _begin(self, reproduced_from: str = "") -> RunState:
         """The run's state at its start: the task interpreted, the app reset, the EKB opened."""
         cfg = self.config
-        kit = Kit(self.detector, self.brain, cfg.orbit_steps, cfg.approach_margin_m)
+        kit = Kit(self.detector, self.brain, cfg.orbit_steps, cfg.approach_margin_m, cfg.orbit_stride_deg)
         task = self.brain.interpret(cfg.query, tuple(self.detector.classes))
         grouped = cfg.grouped and task.grouped
         anchors = frozenset(cats[0] for _, cats in task.groups if cats) if grouped else frozenset()
@@ -271,23 +272,35 @@ class Explorer:
             # any trace does, so the loop still ends
             self.sink.checkpoint(kb)
             return
-        # back to the scan state nearest the target (after scouting, not always the last one)
-        driver.go_to(*state.nearest_scan_state(), within_m=0.3, phase="return")
-        yield _event("return", {"pose": driver.pose})
-        state.cycle += 1
-        self._sweep(state)
+        swept = True
+        if self.config.return_to_scan:
+            # back to the scan state nearest the target (after scouting, not always the last one)
+            driver.go_to(*state.nearest_scan_state(), within_m=0.3, phase="return")
+            yield _event("return", {"pose": driver.pose})
+            state.cycle += 1
+            self._sweep(state)
+        else:
+            # on from where the orbit's path, walked back, began: a sweep here only where none was
+            # made near (a new part of the place); the next target is ranked from here
+            state.cycle += 1
+            swept = not state.swept_near()
+            if swept:
+                state.scan_states.append(driver.pose.xz)
+                self._sweep(state)
         traces = kb.traces.values()
         kb.add_coverage(CoveragePoint(driver.steps, state.kit.clock(), len(kb.traces),
                                       sum(t.status == "completed" for t in traces), sum(len(t.views) for t in traces),
                                       driver.steps))
         self.sink.checkpoint(kb)
-        yield _event("sweep", {"cycle": state.cycle, "candidates": len(state.tracker.candidates)})
+        if swept:
+            yield _event("sweep", {"cycle": state.cycle, "candidates": len(state.tracker.candidates)})
 
     def _document(self, state: RunState, cand, selected: SelectedTarget, reverse: bool = True,
                   reproduces: str = "", skill=None) -> ObjectTrace:
         """Document ``cand`` (approach, centre, orbit; its group's members) and fold the trace into
         the EKB and the run's state; a budget spent on the way still records the trace in hand.
-        ``reverse``: walk the orbit's path back (to return to the scan state); ``reproduces``: the
+        ``reverse``: walk the orbit's path back (out of the corner an orbit may squeeze into, along
+        a way known to be walkable; towards the scan state); ``reproduces``: the
         baseline trace this one re-obtains (reproduction); ``skill``: what takes the views instead
         of :func:`~exploreai.exploration.document.document` (same arguments, less ``reverse``)."""
         kb, driver = state.kb, state.driver
@@ -346,8 +359,11 @@ class Explorer:
         calls = self._calls(state)
         for tid in reviews:
             state.kb.link_calls(tid, calls)
+        # back to the nearest scan state after each attempt, as after every capture; with
+        # return_to_scan off, on from where the attempt ended
+        home = state.nearest_scan_state if self.config.return_to_scan else (lambda: state.driver.pose.xz)
         for tid, _ in todo:
-            yield from self._recover_one(state, tid, state.kb.traces[tid], state.nearest_scan_state, decided.get(tid))
+            yield from self._recover_one(state, tid, state.kb.traces[tid], home, decided.get(tid))
 
     @staticmethod
     def _review(state: RunState, tid: str, trace: ObjectTrace) -> TraceReview:

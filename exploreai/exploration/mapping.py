@@ -136,6 +136,30 @@ class LocalMap:
                 return True
         return False
 
+    def seen_blocked(self, xz: tuple[float, float]) -> bool:
+        """Whether the body plainly cannot stand at ``xz``: a cell seen blocked in depth (a bump's
+        strip does not count: it is wider than what stopped the body) lies wholly within the
+        body's radius of it (its centre nearer than the radius less half the cell's diagonal,
+        so wherever in the cell the surface is, the body would touch it), and the body never
+        walked there. A tester does not walk into a wall it can see to find out."""
+        r, c = self.cell(*xz)
+        if not self.inside(r, c):
+            return True
+        if self.grid[r, c] == WALKED:
+            return False
+        reach = self.body_radius_m - self.res_m / math.sqrt(2)
+        if reach <= 0:
+            return False
+        k = int(math.ceil(reach / self.res_m))
+        r0, c0 = max(r - k, 0), max(c - k, 0)
+        grid, bumped = self.grid[r0:r + k + 1, c0:c + k + 1], self.bumped[r0:r + k + 1, c0:c + k + 1]
+        rows, cols = np.nonzero((grid == BLOCKED) & ~bumped)
+        if not len(rows):
+            return False
+        cx = self.x0 + (cols + c0 + 0.5) * self.res_m
+        cz = self.z0 + (rows + r0 + 0.5) * self.res_m
+        return bool((np.hypot(cx - xz[0], cz - xz[1]) < reach).any())
+
     def known_clear(self, a: tuple[float, float], b: tuple[float, float]) -> bool:
         """The straight way from ``a`` to ``b`` runs over cells the body has walked, or seen free in
         depth with the body's clearance from every known obstacle."""

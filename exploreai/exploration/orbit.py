@@ -1,8 +1,12 @@
-"""Multi-view capture: orbit the centred target in 36 steps and take its four sides.
+"""Multi-view capture: orbit the centred target on the paper's 36-step circle and take its four sides.
 
 ``front`` is the side the tester started on, squared up to the face it showed
 (:mod:`~exploreai.exploration.face`); the other sides follow clockwise (:mod:`exploreai.sides`).
-The orbit's 10° positions fall on the sides' bearings; where a step is blocked it tries a tighter
+The circle's positions lie every 10° (``360 / steps``) and fall on the sides' bearings; the
+orbit strides over several of them at once where one sidestep can cover the arc with the target
+still in view (:func:`orbit_stride`: 30° on a circle of up to 3.86 m), and goes on position by
+position over the arc of a stride that was refused, and over the stride past a side whose own
+bearing did not make the target out (the frames within ``FILL_DEG`` of it can show it instead). Where a step is blocked it tries a tighter
 and a wider circle, and where the way stays blocked the capture policy (the brain's
 ``when_blocked``) decides which missing sides to take from there at an angle and whether to go
 back and try the other way round. Every position's frame is looked at: the rays through the
@@ -19,6 +23,7 @@ from typing import Callable
 
 from ..app import Action, Observation
 from ..brain.types import OrbitDecision
+from ..errors import ConfigError
 from ..perception import Detection, Detector
 from ..rays import cross_rays, view_ray
 from ..sides import CLOCKWISE, angle_diff, heading_to, side_bearing
@@ -27,7 +32,8 @@ from .face import ANGLED, face_bearing
 from .motion import Driver
 from .views import CaptureResult, Shot, fill_from_frames, label_by_heading, refit_axis
 
-__all__ = ["Shot", "CaptureResult", "WhenBlocked", "orbit_capture", "capture_at_angle_and_turn_back", "step_to"]
+__all__ = ["Shot", "CaptureResult", "WhenBlocked", "orbit_capture", "orbit_stride", "capture_at_angle_and_turn_back",
+           "step_to", "MAX_STRAFE_M"]
 
 #: the capture policy where the way round is blocked: (captured, missing, within reach, first way
 #: round) -> which sides to capture here at an angle, whether to try the other way round, why
@@ -77,9 +83,10 @@ class _Orbit:
     """One orbit's working state; :meth:`run` returns the :class:`CaptureResult`."""
 
     def __init__(self, driver: Driver, detector: Detector, target: Target, wanted: tuple[str, ...],
-                 when_blocked: WhenBlocked) -> None:
+                 when_blocked: WhenBlocked, grid_deg: float = 10.0, stride_deg: float | None = None) -> None:
         self.driver, self.detector, self.target, self.wanted = driver, detector, target, wanted
         self.when_blocked = when_blocked
+        self.grid, self.stride_cap = grid_deg, stride_deg
         self.centre = _Centre(target)
         self.shots: list[Shot] = []
         self.taken: list[Shot] = []
@@ -143,32 +150,48 @@ class _Orbit:
 
     def go_round(self, direction: float, axis: float, rel0: float, bearing0: float, base_r: float,
                  steps: int) -> bool:
-        """One way round (clockwise for +1), the 10° positions beyond where we stood, once round
-        at most; True unless the capture policy said not to try the other way round."""
-        r, last = base_r, bearing0
-        first = math.floor(rel0 / 10.0) + 1 if direction > 0 else math.ceil(rel0 / 10.0) - 1
-        for k in range(steps):
-            rel = 10.0 * (first + direction * k)
+        """One way round (clockwise for +1), the circle's positions beyond where we stood, once round
+        at most, in strides of :func:`orbit_stride` (one position at a time over the arc of a stride
+        that was refused); True unless the capture policy said not to try the other way round."""
+        r, last, at = base_r, bearing0, rel0
+        stride, resume = self.stride(base_r), None
+        # each pass walks to a position or, once per refused stride, drops to the grid: twice the
+        # circle's positions bound it (the once-round break ends it first)
+        for _ in range(2 * steps):
+            rel = _next_position(at, stride, direction)
             if abs(rel - rel0) >= 360.0 - 1e-6:
                 break
             theta = (axis + rel) % 360
             side = next((s for s in CLOCKWISE if abs(angle_diff(side_bearing(axis, s), theta)) < 1.0), None)
             tgt = self.centre.target
             if not self.step(tgt, theta, r):
+                if stride > self.grid:  # a long stride refused: one position at a time up to where it would have ended
+                    resume, stride = rel, self.grid
+                    continue
                 # adaptive radius: a tighter circle, then a wider one (1.7: round a car's end)
                 factor = next((f for f in (0.8, 1.3, 1.7) if self.step(tgt, theta, r * f)), None)
                 if factor is None:
                     return self.blocked_here(last, axis, direction > 0)
                 r *= factor
-            last = theta
+            at, last = rel, theta
+            if resume is not None and abs(rel - resume) < 1e-6:  # past what refused the stride: long strides again
+                stride, resume = self.stride(r), None
             self.look()
             if side is not None and (side not in self.done or side in self.oblique):
                 self.reached[side] = True
                 if side in self.wanted:
                     self.capture(side)
+                    if stride > self.grid and not any(sh.side == side and sh.confirmed for sh in self.shots):
+                        # not made out at the side's own bearing: on one position at a time, so the
+                        # frames just past it can show the side instead (views.fill_from_frames)
+                        resume, stride = _next_position(rel, stride, direction), self.grid
             if not self.open_sides():
                 break
         return True
+
+    def stride(self, r: float) -> float:
+        """The arc between this orbit's positions: :func:`orbit_stride`, at most the cap it was given."""
+        return orbit_stride(self.grid, r, self.stride_cap)
 
     def square_up(self, bearing0: float, dist: float) -> tuple[float, float, tuple[float, float]]:
         """The front's bearing, squared up to the face the target shows (the Manhattan prior where
@@ -184,14 +207,21 @@ class _Orbit:
         return axis, bearing0, self.start
 
     def walk_arc(self, frm: float, to: float, r: float) -> bool:
-        """Walk around the target from bearing ``frm`` to ``to`` in 10° steps (tighter or wider where blocked)."""
+        """Walk around the target from bearing ``frm`` to ``to`` in strides (tighter or wider where blocked;
+        the rest of the way one grid position at a time where a stride is refused)."""
         turn = angle_diff(frm, to)
-        n = max(1, int(math.ceil(abs(turn) / 10.0)))
-        for k in range(1, n + 1):
-            theta = (frm + turn * k / n) % 360
-            if not any(self.step(self.target, theta, r * f) for f in (1.0, 0.8, 1.3)):
-                return False
-        return True
+        for stride in dict.fromkeys((self.stride(r), self.grid)):  # long steps; where one is refused, the grid's
+            n = max(1, int(math.ceil(abs(turn) / stride - 1e-9)))
+            for k in range(1, n + 1):
+                theta = (frm + turn * k / n) % 360
+                if not any(self.step(self.target, theta, r * f) for f in (1.0, 0.8, 1.3)):
+                    break
+            else:
+                return True
+            # refused: the rest of the way in grid steps from where the walk stopped
+            frm = heading_to(self.target.x_m, self.target.z_m, *self.driver.pose.xz)
+            turn = angle_diff(frm, to)
+        return False
 
     def run(self, steps: int, radius_m: float | None, align: bool) -> CaptureResult:
         driver, target = self.driver, self.target
@@ -229,44 +259,92 @@ class _Orbit:
 
 def orbit_capture(driver: Driver, detector: Detector, target: Target, wanted: tuple[str, ...] = CLOCKWISE,
                   steps: int = 36, radius_m: float | None = None, align: bool = True,
-                  when_blocked: WhenBlocked = capture_at_angle_and_turn_back) -> CaptureResult:
+                  when_blocked: WhenBlocked = capture_at_angle_and_turn_back,
+                  stride_deg: float | None = None) -> CaptureResult:
     """Orbit the centred target and capture the ``wanted`` sides; see the module docstring.
+
+    ``steps``: the circle's positions (36: every 10°); ``stride_deg``: the longest arc walked
+    between two frames (None: :func:`orbit_stride`'s; ``360 / steps``: every position, the
+    paper's step-by-step orbit).
 
     Where the way round stays blocked, ``when_blocked`` (the brain's capture policy) decides
     which missing sides within 40° of where the orbit stopped are captured from there at an
     angle, and whether to go back and try the other way round; each decision's reason is kept in
-    ``result.decisions``. The sides lie at the squared-up bearings, and the orbit's 10° positions
-    fall on them even where the walk to square up was blocked.
+    ``result.decisions``. The sides lie at the squared-up bearings, and the orbit's positions
+    (multiples of its stride from the front) fall on them even where the walk to square up was
+    blocked.
     """
-    return _Orbit(driver, detector, target, wanted, when_blocked).run(steps, radius_m, align)
+    if steps < 4 or steps % 4:
+        raise ConfigError(f"orbit steps must be a positive multiple of 4 (the sides lie on its positions), not {steps}")
+    return _Orbit(driver, detector, target, wanted, when_blocked, 360.0 / steps, stride_deg).run(steps, radius_m, align)
 
 
 #: a sidestep keeps the target within this many degrees of the view centre, or the walker turns and walks
 STRAFE_OFF_AXIS_DEG = 25.0
+#: the longest sidestep the orbit takes (a longer chord is walked: turn, walk, turn back)
+MAX_STRAFE_M = 2.0
+
+
+def orbit_stride(grid_deg: float, r: float, cap_deg: float | None = None) -> float:
+    """The longest arc an orbit on a circle of radius ``r`` covers in one sidestep: a multiple of the
+    circle's ``grid_deg`` that divides the 90° between sides (each side's bearing is a position
+    walked to), whose chord turns at most ``STRAFE_OFF_AXIS_DEG`` from square to the target at
+    either end (half the arc) and is at most ``MAX_STRAFE_M`` long. On the 10° circle: 30° up to a
+    radius of 3.86 m (1 / sin 15°), 10° beyond. Each position costs two inputs where its chord is
+    sidestepped (turn, sidestep; three where it is walked) and one frame looked at, whatever the
+    arc, so a longer stride is fewer inputs round the same circle.
+    ``cap_deg``: no longer than that (the grid itself at least)."""
+    best, k = grid_deg, 1
+    top = 2 * STRAFE_OFF_AXIS_DEG if cap_deg is None else min(2 * STRAFE_OFF_AXIS_DEG, cap_deg)
+    while grid_deg * k <= top + 1e-9:
+        arc = grid_deg * k
+        if abs(90.0 / arc - round(90.0 / arc)) < 1e-9 and 2 * r * math.sin(math.radians(arc / 2)) <= MAX_STRAFE_M:
+            best = arc
+        k += 1
+    return best
+
+
+def _seen_in_the_way(grid, here: tuple[float, float], there: tuple[float, float]) -> bool:
+    """Whether the map has seen the way from ``here`` to ``there`` blocked: a point on it, every
+    body radius along and the end, where the body plainly cannot stand (:meth:`LocalMap.seen_blocked`)."""
+    n = max(1, math.ceil(math.dist(here, there) / grid.body_radius_m))
+    return any(grid.seen_blocked((here[0] + k / n * (there[0] - here[0]), here[1] + k / n * (there[1] - here[1])))
+               for k in range(1, n + 1))
+
+
+def _next_position(at: float, stride: float, direction: float) -> float:
+    """The first multiple of ``stride`` beyond ``at`` (degrees from the front) in ``direction``."""
+    q = at / stride
+    return stride * (math.floor(q + 1e-6) + 1) if direction > 0 else stride * (math.ceil(q - 1e-6) - 1)
 
 
 def step_to(driver: Driver, target: Target, theta: float, r: float) -> bool:
     """Move to the orbit point at bearing ``theta`` and radius ``r`` from the target, looking at
     it; False where the move was refused.
 
-    A tester circles an object sideways: turn so the chord to the next point lies square to the
+    A point the map has seen blocked (an obstacle within the body's radius of it, or of the way's
+    midpoint, seen in depth) is refused without an input: a wall the orbit backs onto is not
+    walked into to find out. A tester circles an object sideways: turn so the chord to the next point lies square to the
     left or right, then sidestep along it (2 inputs; the target stays within a few degrees of the
     view centre, and the next capture centres it). Where a sidestep would look too far past the
     target (a change of radius, a long chord), turn, walk and turn back to face it (3 inputs).
     """
     a = math.radians(theta)
     px, pz = target.x_m + r * math.sin(a), target.z_m + r * math.cos(a)
-    chord = math.dist(driver.pose.xz, (px, pz))
+    here = driver.pose.xz
+    chord = math.dist(here, (px, pz))
     if chord <= 1e-3:
         driver.face_point(target.x_m, target.z_m, "orbit")
         return True
+    if _seen_in_the_way(driver.map, here, (px, pz)):
+        return False  # no input spent on it
     along = heading_to(*driver.pose.xz, px, pz)
     look_there = heading_to(px, pz, target.x_m, target.z_m)
     look_here = heading_to(*driver.pose.xz, target.x_m, target.z_m)
     # strafing right moves along heading + 90, strafing left along heading - 90
     options = [((along - 90.0) % 360, Action.strafe_right), ((along + 90.0) % 360, Action.strafe_left)]
     heading, move = min(options, key=lambda o: abs(angle_diff(o[0], look_there)))
-    sideways = chord <= 2.0 and max(abs(angle_diff(heading, look_there)), abs(angle_diff(heading, look_here))) \
+    sideways = chord <= MAX_STRAFE_M and max(abs(angle_diff(heading, look_there)), abs(angle_diff(heading, look_here))) \
         <= STRAFE_OFF_AXIS_DEG
     if sideways:
         driver.face(heading, "orbit")

@@ -162,7 +162,7 @@ def _recover_orbit(kit: Kit, driver: Driver, target: Target, r: float, trace: Ob
     outcome, _ = approach(driver, target, r, towards=towards)
     if outcome != "reached" or centre_on(driver, kit.detector, target, phase="near") is None:
         return [], False
-    result = orbit_capture(driver, kit.detector, target, steps=kit.orbit_steps,
+    result = orbit_capture(driver, kit.detector, target, steps=kit.orbit_steps, stride_deg=kit.orbit_stride_deg,
                            when_blocked=partial(kit.brain.when_blocked, trace.category))
     driver.retrace([(w.x_m, w.z_m) for w in reversed(result.waypoints)][1:], phase="return")
     shots = [s for s in result.shots if s.confirmed]

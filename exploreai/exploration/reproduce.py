@@ -33,7 +33,7 @@ from .navigate import approach, approach_radius
 from .revisit import revisit
 from .scan import look
 from .sink import Sink
-from .state import RunState, Spot
+from .state import SWEEP_SPACING_M, RunState, Spot
 
 __all__ = ["Known", "Plan", "Reproducer", "gap", "tour_order", "visit_order", "REVISIT_M", "SWEEP_SPACING_M"]
 
@@ -41,10 +41,6 @@ __all__ = ["Known", "Plan", "Reproducer", "gap", "tour_order", "visit_order", "R
 #: baseline's stands (:mod:`~exploreai.exploration.revisit`); further off it is orbited afresh (the
 #: tracker's estimates of an unmoved object spread by up to ~0.45 m in the six scenes' runs)
 REVISIT_M = 0.5
-
-#: a reproduction sweeps all round wherever it documents an object and no sweep was made within
-#: this distance: what the baseline never had (an added object) is seen from the places it visits
-SWEEP_SPACING_M = 3.0
 
 
 @dataclass(frozen=True)
@@ -214,7 +210,7 @@ class Reproducer(Explorer):
                 yield _event("reproduce", {"baseline": k.trace_id, "outcome": "unreachable", "trace": trace.id})
                 return
             cand = self._match(state, k, k.near_m, pending) or self._match(state, k, k.search_m, pending)
-            if cand is None and not self._swept_near(state):
+            if cand is None and not state.swept_near():
                 self._sweep_here(state)
                 cand = self._match(state, k, k.search_m, pending)
             if cand is None:
@@ -239,6 +235,14 @@ class Reproducer(Explorer):
         if skill is not None and k.trace_id in self._member_stands:
             self._seen_groups.add(k.trace_id)
         trace = self._document(state, cand, selected, reverse=False, reproduces=k.trace_id, skill=skill)
+        if skill is None and not trace.views and k.views and shift <= k.near_m:
+            # orbited afresh for an estimate beyond REVISIT_M but within the same-place tolerance,
+            # and the way there failed (a thin lamp's estimate from one glance can be 0.7 m out,
+            # its approach goal behind the sofa): the baseline's stands, where the body stood
+            # before, are tried next
+            trace = self._document(state, cand, selected, reverse=False, reproduces=k.trace_id,
+                                   skill=partial(revisit, views=k.views, known_xz=k.xz,
+                                                 extra=self._member_stands.get(k.trace_id, ())))
         found = math.dist((trace.position[0], trace.position[2]), k.xz)
         outcome = "lost" if not trace.views else ("moved" if found > k.near_m else "confirmed")
         self.outcomes[k.trace_id] = outcome
@@ -247,7 +251,7 @@ class Reproducer(Explorer):
                                   "views": [v.angle for v in trace.views if v.confirmed]})
         if trace.status == "partial":  # short of a side: self-verification now, while standing beside it
             yield from self._recover_one(state, trace.id, state.kb.traces[trace.id], lambda: state.driver.pose.xz)
-        if trace.views and not self._swept_near(state):
+        if trace.views and not state.swept_near():
             self._sweep_here(state)
         self.sink.checkpoint(state.kb)
 
@@ -297,9 +301,6 @@ class Reproducer(Explorer):
                       aim_y_m=k.position[1] if k.category in ELEVATED else HEIGHT_PRIOR_M.get(k.category, 0.8) / 2)
         self._fold_scan(state, looked)
         return outcome
-
-    def _swept_near(self, state: RunState) -> bool:
-        return any(math.dist(p, state.driver.pose.xz) < SWEEP_SPACING_M for p in state.scan_states)
 
     def _sweep_here(self, state: RunState) -> None:
         state.scan_states.append(state.driver.pose.xz)

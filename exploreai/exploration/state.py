@@ -19,7 +19,13 @@ from ..perception import Detector, Tracker
 from ..perception.tracking import SURFACE_TO_CENTRE_M, Candidate
 from .motion import Driver
 
-__all__ = ["Kit", "Spot", "RunState", "same_object_m"]
+__all__ = ["Kit", "Spot", "RunState", "same_object_m", "SWEEP_SPACING_M"]
+
+#: where the tester does not walk back to a scan state after each trace (a reproduction; a run
+#: with ``ExploreConfig.return_to_scan`` off), it sweeps all round wherever it documents an object
+#: and no sweep was made within this distance: what the sweeps so far never saw (an added object,
+#: the far side of a room) is seen from the places it visits
+SWEEP_SPACING_M = 3.0
 
 
 @dataclass(frozen=True)
@@ -30,6 +36,7 @@ class Kit:
     brain: Brain
     orbit_steps: int = 36
     approach_margin_m: float = 0.9  # approach radius beyond the target's half width
+    orbit_stride_deg: float | None = None  # the longest arc between orbit frames (None: derived per orbit)
     t0: float = field(default_factory=time.perf_counter)
 
     def clock(self) -> float:
@@ -104,6 +111,10 @@ class RunState:
         known = {**self.det_ids, **extra} if extra else self.det_ids
         ids = [known[k] for k in ((s.frame, s.detection.label, s.detection.box) for s in c.sightings) if k in known]
         return tuple(dict.fromkeys(i[0] for i in ids)), tuple(dict.fromkeys(i[1] for i in ids))
+
+    def swept_near(self) -> bool:
+        """Whether a sweep was made within :data:`SWEEP_SPACING_M` of where the tester stands."""
+        return any(math.dist(p, self.driver.pose.xz) < SWEEP_SPACING_M for p in self.scan_states)
 
     def nearest_scan_state(self) -> tuple[float, float]:
         return min(self.scan_states, key=lambda p: math.dist(p, self.driver.pose.xz))

@@ -2,16 +2,19 @@
 
 import math
 
+import pytest
+
 from exploreai.app import make
+from exploreai.errors import ConfigError
 from exploreai.evaluation.oracle_detector import OracleDetector
 from exploreai.exploration.centre import Target, centre_on
 from exploreai.exploration.motion import Driver
-from exploreai.exploration.orbit import orbit_capture
+from exploreai.exploration.orbit import _next_position, orbit_capture, orbit_stride
 from exploreai.exploration.views import to_view
 from exploreai.oracle import oracle_for
 
 
-def test_four_views_of_a_free_standing_table():
+def orbit_the_table(stride_deg):
     with make("world:living-room", width=320, height=180) as app:
         detector = OracleDetector(oracle_for(app))
         driver = Driver.start(app)
@@ -19,15 +22,42 @@ def test_four_views_of_a_free_standing_table():
         table = Target("table", 3.5, 3.8, width_m=1.0, height_m=0.75)
         det = centre_on(driver, detector, table)
         assert det is not None and det.label == "table"
-        result = orbit_capture(driver, detector, table)
-    confirmed = {s.side for s in result.shots if s.confirmed}
-    assert confirmed == {"front", "right", "back", "left"}
-    assert all(len(to_view(s).signature) == 56 for s in result.shots)
-    assert {w.phase for w in result.waypoints} == {"orbit"}  # in the open: no near-view walk to square up
-    # in the open the walker circles sideways (a turn and a sidestep per 10° position), not by
-    # turning away, walking and turning back; the four captures add a few centring inputs each
-    positions = 35
-    assert len(result.waypoints) <= 2 * positions + 4 * 4, len(result.waypoints)
+        return orbit_capture(driver, detector, table, stride_deg=stride_deg)
+
+
+def test_four_views_of_a_free_standing_table():
+    paper, strided = orbit_the_table(10.0), orbit_the_table(None)
+    for result in (paper, strided):
+        confirmed = {s.side for s in result.shots if s.confirmed}
+        assert confirmed == {"front", "right", "back", "left"}
+        assert all(len(to_view(s).signature) == 56 for s in result.shots)
+        assert {w.phase for w in result.waypoints} == {"orbit"}  # in the open: no near-view walk to square up
+    # in the open the walker circles sideways (a turn and a sidestep per position), not by
+    # turning away, walking and turning back; the four captures add a few centring inputs each.
+    # The paper's orbit walks 27 positions beyond where it stood, to the left side at 270°
+    assert len(paper.frames) == 28
+    assert len(paper.waypoints) <= 2 * 27 + 4 * 4 + 8, len(paper.waypoints)  # 8: refused steps round chairs
+    # striding 30° on this 1.25 m circle it walks 9, and 10° at a time over the three arcs where
+    # the table's chairs refused a stride (6 more positions); each refused sidestep costs 2 inputs
+    assert len(strided.frames) == 16
+    assert len(strided.waypoints) <= 60 < len(paper.waypoints), (len(strided.waypoints), len(paper.waypoints))
+
+
+def test_the_orbit_strides_as_far_as_one_sidestep_keeps_the_target_in_view():
+    # 30° divides the 90° between sides and turns the sidestep 15° off square at either end;
+    # 40° does not divide 90°, 90° would turn it 45°. A chord over 2 m is walked instead: the stride shrinks
+    assert orbit_stride(10.0, 1.4) == 30.0
+    assert orbit_stride(10.0, 3.8) == 30.0
+    assert orbit_stride(10.0, 4.0) == 10.0  # 2 * 4.0 * sin 15° = 2.07 m
+    assert orbit_stride(15.0, 1.0) == 45.0  # a 24-position circle: 45° is 22.5° off square
+    assert orbit_stride(90.0, 1.0) == 90.0  # nothing finer to take
+    assert [_next_position(a, 30.0, 1) for a in (0.0, 3.2, 29.9, 29.9999999, 30.0)] == [30.0, 30.0, 30.0, 60.0, 60.0]
+    assert [_next_position(a, 30.0, -1) for a in (0.0, -3.2, 30.0)] == [-30.0, -30.0, 0.0]
+
+
+def test_orbit_steps_must_put_the_sides_on_the_circle():
+    with pytest.raises(ConfigError, match="multiple of 4"):
+        orbit_capture(None, None, Target("table", 0, 0), steps=30)
 
 
 def test_retracing_an_orbit_cuts_corners_over_known_ground():
@@ -38,7 +68,7 @@ def test_retracing_an_orbit_cuts_corners_over_known_ground():
         table = Target("table", 3.5, 3.8, width_m=1.0, height_m=0.75)
         centre_on(driver, detector, table)
         start = driver.pose.xz
-        result = orbit_capture(driver, detector, table)
+        result = orbit_capture(driver, detector, table, stride_deg=10.0)  # every 10°: the paper's orbit
         before = driver.steps
         driver.retrace([(w.x_m, w.z_m) for w in reversed(result.waypoints)][1:], phase="return")
         back = [w for w in driver.waypoints if w.step > before]
@@ -305,3 +335,58 @@ def test_centring_out_of_steps_returns_the_box_the_frame_now_shows():
         det = centre_on(driver, detector, table, tolerance_px=0.0, max_steps=1)  # one turn, then out of steps
         now = match_target(detector.detect(driver.obs), "table", driver.obs, table)
     assert det is not None and det.box == now.box  # not the box from before the last turn
+
+
+def test_a_step_the_map_has_seen_blocked_is_refused_without_an_input():
+    from exploreai.exploration.mapping import BLOCKED
+    from exploreai.exploration.orbit import step_to
+
+    with make("world:living-room", width=96, height=54) as app:
+        driver = Driver.start(app)
+        table = Target("table", driver.pose.x_m, driver.pose.z_m + 1.5, width_m=1.0)
+        theta = 200.0  # a point 1.5 m from the table, 0.5 m or so from where the walker stands
+        a = math.radians(theta)
+        there = (table.x_m + 1.5 * math.sin(a), table.z_m + 1.5 * math.cos(a))
+        driver.map.grid[driver.map.cell(*there)] = BLOCKED  # seen in depth there
+        before = driver.steps
+        assert step_to(driver, table, theta, 1.5) is False
+        assert driver.steps == before  # no input spent finding out
+        driver.map.bumped[driver.map.cell(*there)] = True  # only a bump's strip marked it: not proof
+        assert step_to(driver, table, theta, 1.5) is True and driver.steps > before
+
+
+class _Refusing:
+    """An orbit's stand-in that refuses every stride longer than the grid, as a row of chairs would."""
+
+    def __init__(self):
+        from exploreai.exploration.orbit import _Orbit
+
+        self.orbit = _Orbit.__new__(_Orbit)
+        self.orbit.grid, self.orbit.stride_cap, self.orbit.wanted = 10.0, None, ("front", "right", "back", "left")
+        self.orbit.done, self.orbit.oblique, self.orbit.reached, self.orbit.shots = {"front"}, set(), {}, []
+        self.orbit.centre = type("C", (), {"target": Target("table", 0.0, 0.0)})()
+        self.visited: list[float] = []
+        self.at = 0.0
+        self.orbit.step = self.step
+        self.orbit.look = lambda: None
+        self.orbit.capture = lambda side: self.orbit.done.add(side)
+
+    def step(self, target, theta, r):
+        from exploreai.sides import angle_diff
+
+        if abs(angle_diff(self.at, theta)) > 10.0 + 1e-6:
+            return False
+        self.at = theta
+        self.visited.append(theta)
+        return True
+
+
+@pytest.mark.parametrize("rel0, direction", [(0.0, 1.0), (20.0, -1.0), (3.0, 1.0)])
+def test_where_every_stride_is_refused_the_orbit_still_goes_round_one_position_at_a_time(rel0, direction):
+    # each refused stride costs a pass of the loop but no position: the orbit still reaches every
+    # side, where a loop bounded by the circle's 36 positions stopped short of the last one
+    stub = _Refusing()
+    stub.at = rel0
+    assert stub.orbit.go_round(direction, 0.0, rel0, rel0, 1.2, 36) is True
+    assert stub.orbit.done == {"front", "right", "back", "left"}
+    assert all(round(t) % 10 == 0 for t in stub.visited)  # on the grid all the way round

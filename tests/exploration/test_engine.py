@@ -224,3 +224,28 @@ def test_with_no_cycle_cap_a_run_ends_when_nothing_is_left_and_a_cap_still_stops
     capped_cycles = max(e.detail["cycle"] for e in capped.steps() if e.kind == "sweep")
     assert capped_cycles == 2 and capped.driver.steps < explorer.driver.steps
     app.close()
+
+
+def test_without_the_return_a_run_goes_on_from_the_orbit_and_sweeps_only_where_none_was_made_near():
+    import json
+    import math as m
+
+    from exploreai.exploration.state import SWEEP_SPACING_M
+
+    def run(back: bool):
+        app = make("world:living-room", width=192, height=108)
+        explorer = Explorer(app, OracleDetector(oracle_for(app)), RulesBrain(),
+                            ExploreConfig(run_id="short", max_scan_cycles=3, return_to_scan=back))
+        events = list(explorer.steps())
+        return events, explorer
+
+    paper, paper_run = run(True)
+    onward, onward_run = run(False)
+    assert [e.kind for e in onward].count("select") == 3
+    assert "return" in [e.kind for e in paper] and "return" not in [e.kind for e in onward]
+    # each sweep after the first stood at least SWEEP_SPACING_M from every sweep before it
+    states = onward_run.state.scan_states
+    assert all(min(m.dist(p, q) for q in states[:i]) >= SWEEP_SPACING_M for i, p in enumerate(states) if i)
+    assert len(onward_run.state.scans) < len(paper_run.state.scans)
+    assert json.loads(onward_run.kb.run.config_json) == {"orbit_stride_deg": "derived", "return_to_scan": False}
+    assert json.loads(paper_run.kb.run.config_json) == {"orbit_stride_deg": "derived", "return_to_scan": True}

@@ -209,3 +209,16 @@ def test_a_chair_between_its_table_and_a_wall_can_still_be_stood_at_from_its_ope
     reachable, open_sides = _unwalled(SimpleNamespace(map=grid), {"front": True, "back": True},
                                       (5.0, 1.15), 0.25, 0.0)
     assert open_sides == ["left"] and not reachable["right"]
+
+
+def test_a_point_is_seen_blocked_only_for_an_obstacle_depth_showed_within_the_bodys_reach():
+    m = LocalMap((0.0, 0.0), size_m=10)
+    m.grid[m.cell(1.0, 0.0)] = BLOCKED  # an obstacle seen in depth at (1.0, 0.0)
+    assert m.seen_blocked((1.0, 0.0)) and m.seen_blocked((1.15, 0.0))  # within the body's 0.25 m less half a cell
+    assert not m.seen_blocked((1.35, 0.0))  # the body fits beside it
+    assert not m.seen_blocked((0.0, 0.0))  # nothing seen there
+    m.mark_blocked(Pose(2.5, 1.6, 2.0, 90.0), (1.0, 0.0), 1.0)  # a refused 1 m move marks a strip ahead of it
+    assert not m.seen_blocked((3.0, 2.0))  # a bump's strip is wider than what stopped the body: not proof
+    m.mark_free((1.0, -1.0), (1.0, 1.0))  # the body walked through where depth saw the obstacle
+    assert not m.seen_blocked((1.0, 0.0))
+    assert m.seen_blocked((100.0, 0.0))  # off the map

@@ -160,6 +160,8 @@ def test_bad_arguments_are_refused_before_an_earlier_run_folder_is_replaced(tmp_
         exploreai.explore("living-room", out=tmp_path / "r", detector="oracle", ablate="perception", replace=True)
     with pytest.raises(ExploreAIError, match="detector 'magic'"):
         exploreai.explore("living-room", out=tmp_path / "r", detector="magic", replace=True)
+    with pytest.raises(ExploreAIError, match="orbit_stride_deg must be a positive number of degrees, not -30"):
+        exploreai.explore("living-room", out=tmp_path / "r", detector="oracle", orbit_stride_deg=-30, replace=True)
     assert (tmp_path / "r" / "run.json").exists()  # the earlier run is still there
 
 
