@@ -3,7 +3,7 @@
     python benchmarks/baselines.py [--budget-frames 1000 3000 6000] [--scenes bar cabin ...]
                                    [--explorers agent random sweep frontier] [--detector yolo]
                                    [--jobs 2] [--out runs/baselines] [--plot docs/frames/baselines.png] [--json]
-                                   [--orbit-stride DEG] [--no-return]
+                                   [--orbit-stride auto|DEG] [--no-return]
 
 Per scene, the ExploreAI engine (rules brain) runs once per budget, with that step budget. Each
 baseline (``exploreai.exploration.baselines``: random, sweep, frontier) runs once with the
@@ -146,8 +146,8 @@ def main() -> None:
     ap.add_argument("--out", type=Path, default=Path("runs/baselines"))
     ap.add_argument("--plot", type=Path, default=None)
     ap.add_argument("--json", action="store_true")
-    ap.add_argument("--orbit-stride", type=float, default=None, help="the engine's orbit stride in degrees "
-                    "(default: derived; 10: the paper's step-by-step orbit)")
+    ap.add_argument("--orbit-stride", default="10", help="the engine's orbit stride in degrees, or auto "
+                    "(derived per orbit; default 10: the paper's step-by-step orbit)")
     ap.add_argument("--no-return", action="store_true", help="the engine goes on from each orbit instead of "
                     "returning to the scan state (ExploreConfig.return_to_scan off)")
     ap.add_argument("--report", type=Path, default=None, help="print the table of an earlier results.json (runs nothing)")
@@ -159,7 +159,8 @@ def main() -> None:
         report(result)
         return
     budgets = sorted(set(args.budget_frames))
-    engine = {"orbit_stride_deg": args.orbit_stride, "return_to_scan": not args.no_return}
+    engine = {"orbit_stride_deg": None if args.orbit_stride == "auto" else float(args.orbit_stride),
+              "return_to_scan": not args.no_return}
     jobs = []
     for scene in args.scenes:
         for e in args.explorers:

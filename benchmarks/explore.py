@@ -4,7 +4,7 @@
                                  [--ablate none planning multiview recording verification]
                                  [--seeds 0 1 2] [--jitter] [--jobs 2]
                                  [--width 640 --height 360] [--out runs/bench] [--json]
-                                 [--orbit-stride DEG] [--no-return]
+                                 [--orbit-stride auto|DEG] [--no-return]
 
 One run per (scene, ablation, seed): object / view / path / log completeness, traces, steps and
 wall time, then per scene and macro the mean and the min-max over seeds. Scores are the audited
@@ -56,8 +56,8 @@ def main() -> None:
     ap.add_argument("--jitter", action="store_true",
                     help=f"jitter each seed's spawn (up to {JITTER_M} m along x and z, {JITTER_DEG:.0f} degrees)")
     ap.add_argument("--jobs", type=int, default=1, help="runs at once (processes; timing shares then differ)")
-    ap.add_argument("--orbit-stride", type=float, default=None, help="the engine's orbit stride in degrees "
-                    "(default: derived from the orbit's radius; 10: the paper's step-by-step orbit)")
+    ap.add_argument("--orbit-stride", default="10", help="the engine's orbit stride in degrees, or auto "
+                    "(derived per orbit; default 10: the paper's step-by-step orbit)")
     ap.add_argument("--no-return", action="store_true", help="go on from each orbit instead of returning to the "
                     "scan state (ExploreConfig.return_to_scan off)")
     ap.add_argument("--json", action="store_true")
@@ -132,7 +132,8 @@ def run_one(job: dict) -> dict:
         result = explore(app, out=folder, detector=detector, grouped=not args.ungrouped,
                          ablate=None if ablation == "none" else ablation, max_scan_cycles=args.cycles or None,
                          step_budget=args.budget, video=args.video, replace=True, seed=seed,
-                         orbit_stride_deg=args.orbit_stride, return_to_scan=not args.no_return)
+                         orbit_stride_deg=None if args.orbit_stride == "auto" else float(args.orbit_stride),
+                         return_to_scan=not args.no_return)
     finally:
         world.close()
     wall = time.perf_counter() - t0

@@ -174,10 +174,10 @@ def explore(
                                                "budget: random (a monkey), sweep (a lawn-mower over the learned "
                                                "map), frontier (nearest-frontier exploration); a baseline saves "
                                                "every frame it confirms an object in"),
-    orbit_stride: Optional[float] = typer.Option(None, "--orbit-stride", help="the longest arc in degrees the orbit "
-                                                 "walks between two frames (default: derived from its radius, "
-                                                 "30° where one sidestep covers it; 10: every position, as the "
-                                                 "paper's 36-step orbit)"),
+    orbit_stride: str = typer.Option("10", "--orbit-stride", help="the longest arc in degrees the orbit walks "
+                                     "between two frames: 10 (every position, the paper's 36-step orbit), or "
+                                     "auto (derived from its radius: 30° where one sidestep covers it; it also "
+                                     "refuses points seen blocked without an input)"),
     return_to_scan: bool = typer.Option(True, "--return-to-scan/--no-return", help="after each trace walk the orbit "
                                         "back to the scan state and sweep there again (Algorithm 1), or go on "
                                         "from where the orbit began, sweeping only where no sweep was made near"),
@@ -201,11 +201,21 @@ def explore(
     summary = _explore_with_progress(run_explore, scene, dict(
         out=out, task=task, brain=the_brain, detector=detector.value, grouped=grouped, step_budget=budget,
         max_scan_cycles=cycles or None, seed=seed, ablate=ablate.value if ablate else None, width=width, height=height,
-        video=video, depth=depth, max_wall_s=wall_s, manifest=manifest, orbit_stride_deg=orbit_stride,
+        video=video, depth=depth, max_wall_s=wall_s, manifest=manifest, orbit_stride_deg=_orbit_stride(orbit_stride),
         return_to_scan=return_to_scan),
         quiet=as_json)
     if as_json:
         typer.echo(json.dumps(summary, indent=2))
+
+
+def _orbit_stride(text: str) -> float | None:
+    """``--orbit-stride``: ``auto`` (None: derived per orbit) or degrees."""
+    if text.strip().lower() == "auto":
+        return None
+    try:
+        return float(text)
+    except ValueError:
+        _fail(f"--orbit-stride must be auto or a number of degrees (got {text!r})")
 
 
 def _explore_with_progress(run_explore, scene: str, kwargs: dict, quiet: bool = False) -> dict:

@@ -128,7 +128,7 @@ def prepare(app="living-room", *, out: str | Path, task: str = "complete", brain
             grouped: bool = True, max_scan_cycles: int | None = 30, step_budget: int = 6000, seed: int = 0,
             ablate: str | None = None, width: int = 640, height: int = 360, video: bool = True,
             run_id: str | None = None, depth: bool = True, max_wall_s: float | None = None,
-            replace: bool = False, plan=None, orbit_stride_deg: float | None = None,
+            replace: bool = False, plan=None, orbit_stride_deg: float | None = 10.0,
             return_to_scan: bool = True) -> Prepared:
     """Build the Explorer for a run without starting it (the step API: ``prepare(...).explorer.steps()``).
 
@@ -202,7 +202,7 @@ def explore(app="living-room", *, out: str | Path, task: str = "complete", brain
             ablate: str | None = None, width: int = 640, height: int = 360, video: bool = True,
             manifest: str | Path | None = None, on_event: Callable | None = None,
             run_id: str | None = None, depth: bool = True, max_wall_s: float | None = None,
-            replace: bool = False, orbit_stride_deg: float | None = None, return_to_scan: bool = True) -> RunResult:
+            replace: bool = False, orbit_stride_deg: float | None = 10.0, return_to_scan: bool = True) -> RunResult:
     """Run a whole exploration and return its folder, EKB and score.
 
     ``app`` is a built-in scene (``"bar"``, ``"cabin@blocked-door"``), an app id, a scene spec path

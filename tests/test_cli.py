@@ -39,6 +39,8 @@ def test_render_accepts_a_spec_path(tmp_path):
 @pytest.mark.parametrize("args, words", [
     (("render", "bar", "--pose", "1,2"), "--pose must be X,Z,YAW"),
     (("render", "atlantis", "--pose", "1,2,3"), "no built-in scene 'atlantis'"),
+    (("explore", "bar", "--orbit-stride", "fast"), "--orbit-stride must be auto or a number of degrees (got 'fast')"),
+    (("explore", "bar", "--orbit-stride", "0"), "orbit_stride_deg must be a positive number of degrees, not 0.0"),
 ])
 def test_errors_are_one_line(args, words, tmp_path):
     out = run(*args, "--out", str(tmp_path / "x.png"))

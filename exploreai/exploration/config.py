@@ -26,11 +26,14 @@ class ExploreConfig:
     max_wall_s: float | None = None  # optional wall-clock budget (a run using it is not reproducible)
     sweep_steps: int = 12
     orbit_steps: int = 36  # the orbit circle's positions (every 10°: the paper's 36 steps)
-    # the longest arc the orbit walks between two frames: None derives it per orbit from the
-    # circle's radius (30° where one sidestep covers it, exploration.orbit.orbit_stride); a number
-    # caps it (rounded down to a multiple of the circle's 10° that divides the 90° between sides:
-    # 20 or 25 walk every 10°, 45 strides 30°); 10 walks every position, as the paper's orbit does
-    orbit_stride_deg: float | None = None
+    # the longest arc the orbit walks between two frames: 10 (the default) walks every position,
+    # as the paper's orbit does; None derives it per orbit from the circle's radius (30° where one
+    # sidestep covers it, exploration.orbit.orbit_stride) and refuses points the map has seen
+    # blocked without an input; a number caps the derived one (rounded down to a multiple of the
+    # circle's 10° that divides the 90° between sides: 20 or 25 walk every 10°, 45 strides 30°).
+    # Striding is not the default: over the six scenes it cut 12.5 % of the frames with
+    # completeness within the seeds' spread, but lower on the scenes' own spawn (docs/baselines.md)
+    orbit_stride_deg: float | None = 10.0
     approach_margin_m: float = 0.9  # approach radius beyond the target's half width
     seed: int = 0
     weights: ScoreWeights = field(default_factory=ScoreWeights)

@@ -2,8 +2,9 @@
 
 ``front`` is the side the tester started on, squared up to the face it showed
 (:mod:`~exploreai.exploration.face`); the other sides follow clockwise (:mod:`exploreai.sides`).
-The circle's positions lie every 10° (``360 / steps``) and fall on the sides' bearings; the
-orbit strides over several of them at once where one sidestep can cover the arc with the target
+The circle's positions lie every 10° (``360 / steps``) and fall on the sides' bearings. By
+default the orbit walks every one, as the paper's does; a striding orbit (``stride_deg=None``)
+strides over several of them at once where one sidestep can cover the arc with the target
 still in view (:func:`orbit_stride`: 30° on a circle of up to 3.86 m), and goes on position by
 position over the arc of a stride that was refused, and over the stride past a side whose own
 bearing did not make the target out (the frames within ``FILL_DEG`` of it can show it instead). Where a step is blocked it tries a tighter
@@ -87,6 +88,9 @@ class _Orbit:
         self.driver, self.detector, self.target, self.wanted = driver, detector, target, wanted
         self.when_blocked = when_blocked
         self.grid, self.stride_cap = grid_deg, stride_deg
+        # a striding orbit looks before it steps (no input on a point seen blocked); the paper's,
+        # every position, walks as it always did, bumps and all
+        self.look_first = stride_deg is None or stride_deg >= 2 * grid_deg
         self.centre = _Centre(target)
         self.shots: list[Shot] = []
         self.taken: list[Shot] = []
@@ -98,7 +102,7 @@ class _Orbit:
         self.blocked_steps = 0
 
     def step(self, target: Target, theta: float, r: float) -> bool:
-        ok = step_to(self.driver, target, theta, r)
+        ok = step_to(self.driver, target, theta, r, look_first=self.look_first)
         self.blocked_steps += not ok
         return ok
 
@@ -260,12 +264,13 @@ class _Orbit:
 def orbit_capture(driver: Driver, detector: Detector, target: Target, wanted: tuple[str, ...] = CLOCKWISE,
                   steps: int = 36, radius_m: float | None = None, align: bool = True,
                   when_blocked: WhenBlocked = capture_at_angle_and_turn_back,
-                  stride_deg: float | None = None) -> CaptureResult:
+                  stride_deg: float | None = 10.0) -> CaptureResult:
     """Orbit the centred target and capture the ``wanted`` sides; see the module docstring.
 
     ``steps``: the circle's positions (36: every 10°); ``stride_deg``: the longest arc walked
-    between two frames (None: :func:`orbit_stride`'s; ``360 / steps``: every position, the
-    paper's step-by-step orbit).
+    between two frames (``360 / steps``, the default on the 36-step circle: every position, the
+    paper's step-by-step orbit; None: :func:`orbit_stride`'s, and points seen blocked are refused
+    without an input).
 
     Where the way round stays blocked, ``when_blocked`` (the brain's capture policy) decides
     which missing sides within 40° of where the orbit stopped are captured from there at an
@@ -318,13 +323,13 @@ def _next_position(at: float, stride: float, direction: float) -> float:
     return stride * (math.floor(q + 1e-6) + 1) if direction > 0 else stride * (math.ceil(q - 1e-6) - 1)
 
 
-def step_to(driver: Driver, target: Target, theta: float, r: float) -> bool:
+def step_to(driver: Driver, target: Target, theta: float, r: float, look_first: bool = True) -> bool:
     """Move to the orbit point at bearing ``theta`` and radius ``r`` from the target, looking at
     it; False where the move was refused.
 
-    A point the map has seen blocked (an obstacle within the body's radius of it, or of the way's
-    midpoint, seen in depth) is refused without an input: a wall the orbit backs onto is not
-    walked into to find out. A tester circles an object sideways: turn so the chord to the next point lies square to the
+    With ``look_first``, a point the map has seen blocked (an obstacle wholly within the body's
+    radius of it, or of a point every body radius along the way, seen in depth) is refused without
+    an input: a wall the orbit backs onto is not walked into to find out. A tester circles an object sideways: turn so the chord to the next point lies square to the
     left or right, then sidestep along it (2 inputs; the target stays within a few degrees of the
     view centre, and the next capture centres it). Where a sidestep would look too far past the
     target (a change of radius, a long chord), turn, walk and turn back to face it (3 inputs).
@@ -336,7 +341,7 @@ def step_to(driver: Driver, target: Target, theta: float, r: float) -> bool:
     if chord <= 1e-3:
         driver.face_point(target.x_m, target.z_m, "orbit")
         return True
-    if _seen_in_the_way(driver.map, here, (px, pz)):
+    if look_first and _seen_in_the_way(driver.map, here, (px, pz)):
         return False  # no input spent on it
     along = heading_to(*driver.pose.xz, px, pz)
     look_there = heading_to(px, pz, target.x_m, target.z_m)

@@ -36,7 +36,7 @@ class Kit:
     brain: Brain
     orbit_steps: int = 36
     approach_margin_m: float = 0.9  # approach radius beyond the target's half width
-    orbit_stride_deg: float | None = None  # the longest arc between orbit frames (None: derived per orbit)
+    orbit_stride_deg: float | None = 10.0  # the longest arc between orbit frames (None: derived per orbit)
     t0: float = field(default_factory=time.perf_counter)
 
     def clock(self) -> float:

@@ -247,5 +247,5 @@ def test_without_the_return_a_run_goes_on_from_the_orbit_and_sweeps_only_where_n
     states = onward_run.state.scan_states
     assert all(min(m.dist(p, q) for q in states[:i]) >= SWEEP_SPACING_M for i, p in enumerate(states) if i)
     assert len(onward_run.state.scans) < len(paper_run.state.scans)
-    assert json.loads(onward_run.kb.run.config_json) == {"orbit_stride_deg": "derived", "return_to_scan": False}
-    assert json.loads(paper_run.kb.run.config_json) == {"orbit_stride_deg": "derived", "return_to_scan": True}
+    assert json.loads(onward_run.kb.run.config_json) == {"orbit_stride_deg": 10.0, "return_to_scan": False}
+    assert json.loads(paper_run.kb.run.config_json) == {"orbit_stride_deg": 10.0, "return_to_scan": True}
