@@ -47,7 +47,8 @@ class ExploreConfig:
     # again; off, the run goes on from where the orbit began (its path walked back: an orbit may
     # squeeze into a corner the planner sees no way out of) and sweeps only where no sweep was
     # made within state.SWEEP_SPACING_M, as a reproduction does (each trace still counts as a scan
-    # cycle, so max_scan_cycles then caps traces)
+    # cycle, so max_scan_cycles then caps traces). Measured once on the six scenes (seed 0): 12 %
+    # fewer frames, 0.856 / 0.932 against 0.912 / 0.950 (docs/baselines.md): not the default
     return_to_scan: bool = True
     run_id: str = "run"
 
