@@ -39,10 +39,11 @@ def average_precision(recall: np.ndarray, precision: np.ndarray) -> float:
     return float(np.trapezoid(np.interp(x, mrec, mpre), x))
 
 
-def evaluate(frames, predictions, conf_op: float = 0.25) -> dict:
+def evaluate(frames, predictions, conf_op: float = 0.25, classes=DETECTOR_CLASSES, per_class: dict | None = None) -> dict:
+    """COCO-style mAP over ``classes`` present in ``frames``; ``per_class`` (a dict) gets each class's AP50."""
     thresholds = np.linspace(0.5, 0.95, 10)
     aps = {t: [] for t in thresholds}
-    for cls in DETECTOR_CLASSES:
+    for cls in classes:
         gts = [[b for b in boxes if b.category == cls] for _, boxes in frames]
         n_gt = sum(len(g) for g in gts)
         if n_gt == 0:
@@ -67,8 +68,11 @@ def evaluate(frames, predictions, conf_op: float = 0.25) -> dict:
             recall = ctp / n_gt
             precision = ctp / np.maximum(np.arange(1, len(preds) + 1), 1)
             aps[t].append(average_precision(recall, precision) if len(preds) else 0.0)
-    map50 = float(np.mean(aps[thresholds[0]]))
-    map5095 = float(np.mean([np.mean(v) for v in aps.values()]))
+        if per_class is not None:
+            per_class[cls] = {"AP50": round(aps[thresholds[0]][-1], 4), "boxes": n_gt}
+    # no class with a box among the frames: nothing to average (0, not NaN, which JSON cannot carry)
+    map50 = float(np.mean(aps[thresholds[0]])) if aps[thresholds[0]] else 0.0
+    map5095 = float(np.mean([np.mean(v) for v in aps.values()])) if aps[thresholds[0]] else 0.0
     found = {"large": [0, 0], "small": [0, 0]}
     for (rgb, boxes), preds in zip(frames, predictions):
         h, w = rgb.shape[:2]

@@ -358,6 +358,26 @@ def detector_dataset(
                f"{info.boxes['train']} / {info.boxes['val']} boxes -> {Path(out) / 'data.yaml'}")
 
 
+@detector.command("doom-dataset")
+def detector_doom_dataset(
+    out: Path = typer.Option(..., help="dataset folder (YOLO layout, data.yaml)"),
+    train_per_map: int = typer.Option(80, help="frames from each training map (freedoom1 E1M1-E3M9)"),
+    val_per_map: int = typer.Option(30, help="frames from each validation map (freedoom1 E4M1-E4M9)"),
+    seed: int = typer.Option(0, help="the poses' seed"),
+) -> None:
+    """Render Doom frames labelled from ViZDoom's label buffer (freedoom2's maps are never rendered: held out)."""
+    from rich.progress import Progress
+
+    from .training.doom_dataset import build_doom_dataset
+
+    with Progress() as bar:
+        task = bar.add_task("rendering", total=None)
+        info = build_doom_dataset(out, train_per_map=train_per_map, val_per_map=val_per_map, seed=seed,
+                                  progress=lambda done, total: bar.update(task, completed=done, total=total))
+    typer.echo(f"{info.images['train']} train / {info.images['val']} val frames, "
+               f"{info.boxes['train']} / {info.boxes['val']} boxes -> {Path(out) / 'data.yaml'}")
+
+
 @detector.command("train")
 def detector_train(
     data: Path = typer.Option(..., help="dataset folder made by `detector dataset`"),
@@ -470,21 +490,41 @@ def doom_version(
 
 @app.command("inject")
 def inject_changes(
-    scene: str = typer.Argument(..., help="built-in scene (bar, bar@missing-stool) or a spec .yaml to derive from"),
+    scene: str = typer.Argument(..., help="built-in scene (bar, bar@missing-stool), a spec .yaml to derive from, or a "
+                                          "Doom map (doom:freedoom2/MAP01)"),
     out: Path = typer.Option(..., help="the derived spec to write (.yaml); its ground truth goes beside it "
-                                       "(same stem, .truth.json)"),
+                                       "(same stem, .truth.json). A Doom map: the ground truth (NAME.truth.json); "
+                                       "the version doom:MAP@NAME goes to the versions folder"),
     seed: int = typer.Option(0, help="the draw's seed: the same arguments write byte-identical files"),
-    count: int = typer.Option(7, help="changes to inject (kept 2 m apart)"),
+    count: Optional[int] = typer.Option(None, help="changes to inject (kept 2 m apart; default 7, a Doom map 3)"),
     kinds: Optional[str] = typer.Option(None, help="comma-separated kinds, drawn round-robin: block, lose-view, "
-                                                   "move, swap, add, remove, benign (default: all)"),
+                                                   "move, swap, add, remove, benign (default: all; a Doom map: "
+                                                   "move, swap, remove)"),
 ) -> None:
     """Inject changes whose regressions are known: a derived scene version and its ground truth
     (see docs/regressions.md)."""
+    if scene.startswith("doom:"):
+        from .evaluation.doom_inject import DOOM_KINDS, inject_doom, write_doom_injection
+
+        from .errors import InjectionError
+
+        name = out.name[:-len(".truth.json")]
+        if not out.name.endswith(".truth.json") or not name:
+            raise InjectionError("out", "a Doom map's injection writes its ground truth: name a NAME.truth.json "
+                                        "(the version is doom:MAP@NAME)", str(out))
+        chosen = tuple(k.strip() for k in kinds.split(",")) if kinds else DOOM_KINDS
+        injection = inject_doom(scene, seed=seed, count=3 if count is None else count, kinds=chosen, version=name)
+        app_id, truth = write_doom_injection(injection, out)
+        made = [c["kind"] for c in injection.changes]
+        summary = ", ".join(f"{k} {made.count(k)}" for k in injection.kinds if k in made)
+        typer.echo(f"{len(made)} changes to {injection.ref} ({summary}), {len(made)} expected regressions -> "
+                   f"{app_id}, {truth}")
+        return
     from .evaluation.inject import KINDS, check_out, inject, parse_kinds, write_injection
 
     check_out(out)
-    injection = inject(scene, seed=seed, count=count, kinds=parse_kinds(kinds if kinds is not None else KINDS),
-                       version=out.stem)
+    injection = inject(scene, seed=seed, count=7 if count is None else count,
+                       kinds=parse_kinds(kinds if kinds is not None else KINDS), version=out.stem)
     spec_path, truth = write_injection(injection, out)
     made = [c.kind for c in injection.changes]
     summary = ", ".join(f"{k} {made.count(k)}" for k in injection.kinds if k in made)

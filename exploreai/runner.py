@@ -75,8 +75,10 @@ def make_detector(kind, app):
         return kind  # a Detector instance
     if kind == "yolo":
         from .perception import YoloDetector
+        from .perception.detector import weights_for
 
-        return YoloDetector()
+        # a Doom map (in-process or served over the bridge) gets the Doom detector
+        return YoloDetector(weights_for(app.info.app_id) if app is not None else None)
     if kind == "oracle":
         from .evaluation.oracle_detector import OracleDetector
         from .oracle import oracle_for

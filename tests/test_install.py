@@ -19,7 +19,8 @@ def test_the_wheel_installs_and_runs_the_demo_outside_the_repository(tmp_path):
                     str(ROOT)], check=True, capture_output=True, cwd=tmp_path)
     wheel = next(wheels.glob("exploreai-*.whl"))
     names = zipfile.ZipFile(wheel).namelist()
-    for needed in ("exploreai/data/detector/exploreai-yolo11n.pt", "exploreai/manifests/living-room.yaml",
+    for needed in ("exploreai/data/detector/exploreai-yolo11n.pt", "exploreai/data/detector/doom-yolo11n.pt",
+                   "exploreai/data/detector/DOOM_MODEL_CARD.md", "exploreai/manifests/living-room.yaml",
                    "exploreai/manifests/freedoom2/MAP01.yaml",
                    "exploreai/ekb/ontology.ttl", "exploreai/world/scenes/living-room/living-room.yaml"):
         assert needed in names, needed

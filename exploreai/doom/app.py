@@ -136,8 +136,9 @@ def parse_ref(ref: str) -> DoomRef:
     return DoomRef(wad, map_name.upper(), version or "base", base)
 
 
-def _game(ref: DoomRef, width: int, height: int, depth: bool, labels: bool):
-    """A headless ViZDoom game on ``ref``'s map: no monsters, god mode, no HUD, no weapon sprite."""
+def _game(ref: DoomRef, width: int, height: int, depth: bool, labels: bool, sectors: bool = False):
+    """A headless ViZDoom game on ``ref``'s map: no monsters, god mode, no HUD, no weapon sprite.
+    ``sectors``: the map's sectors and lines on every state (dataset rendering samples poses in them)."""
     import vizdoom as vzd
 
     g = vzd.DoomGame()
@@ -156,6 +157,7 @@ def _game(ref: DoomRef, width: int, height: int, depth: bool, labels: bool):
     g.set_depth_buffer_enabled(depth)
     g.set_labels_buffer_enabled(labels)
     g.set_objects_info_enabled(labels)
+    g.set_sectors_info_enabled(sectors)
     g.set_window_visible(False)
     g.set_sound_enabled(False)
     for setter in ("set_render_hud", "set_render_crosshair", "set_render_weapon", "set_render_decals",

@@ -13,6 +13,7 @@ from dataclasses import dataclass
 from functools import partial
 from typing import NamedTuple
 
+from ..brain.types import CapturePolicy
 from ..ekb import ExpectedViews, Failure, NavigationPath, ObjectTrace, SelectedTarget
 from ..ekb.records import View
 from ..perception.signature import crop
@@ -99,12 +100,16 @@ class Judged(NamedTuple):
 
 
 def judge_views(kit: Kit, driver: Driver, cand: Candidate, shots, reached: dict[str, bool],
-                failures: list[Failure]) -> Judged:
+                failures: list[Failure], unsided: str = "") -> Judged:
     """The views of ``shots`` kept, the capture policy for the sides ``reached``, the status it gives
     (completed, partial, failed), ``failures`` with the missing views added, and the evidence record:
-    what every way of taking a target's views ends with (the orbit, the known stands)."""
+    what every way of taking a target's views ends with (the orbit, the known stands).
+    ``unsided``: why the orbit's frames showed the target has no sides (a picture facing every
+    viewer); then a confirmed view from any side completes it (every side stays expected, none is
+    held out of reach: a later run's view from another side is no lost view)."""
     views, images, kept_paths = keep_views(cand.id, shots, t_s=kit.clock())
-    policy = kit.brain.capture_policy(cand.label, reached)
+    seen = any(v.confirmed for v in views)
+    policy = CapturePolicy(CLOCKWISE, 1, unsided) if unsided and seen else kit.brain.capture_policy(cand.label, reached)
     confirmed = {v.angle for v in views if v.confirmed} & set(policy.angles)
     complete = completes(confirmed, policy.angles, policy.required)
     status = "completed" if complete else ("partial" if views else "failed")
@@ -157,7 +162,7 @@ def document(kit: Kit, driver: Driver, cand: Candidate, trace_id: str, selected:
                                    when_blocked=partial(kit.brain.when_blocked, cand.label))
             notes = list(result.decisions)
             reached, open_sides = unwalled(driver, result.reached, result.centre_xz, width / 2, result.axis_deg)
-            if open_sides:
+            if open_sides and not result.unsided:
                 notes.append(f"{', '.join(open_sides)} not reached on the orbit but not walled off on the map: "
                              f"expected")
             if reverse:  # reverse the orbit path before returning
@@ -166,8 +171,8 @@ def document(kit: Kit, driver: Driver, cand: Candidate, trace_id: str, selected:
         failures.append(Failure("path_failure" if outcome == "failed" else "blocked",
                                 f"could not reach {goal[0]:.1f},{goal[1]:.1f}", driver.steps))
     shots: tuple[Shot, ...] = result.shots if result is not None else ()
-    views, images, kept_paths, policy, status, failures, rationale = judge_views(kit, driver, cand, shots, reached,
-                                                                                 failures)
+    views, images, kept_paths, policy, status, failures, rationale = judge_views(
+        kit, driver, cand, shots, reached, failures, result.unsided if result is not None else "")
     found = crossing([r for r in (view_ray(s.obs, s.det) for s in result.taken) if r is not None]) \
         if result is not None else None
     position = trace_position(cand.position, found.xz if found else None, result.centre_xz if result else None,

@@ -31,7 +31,7 @@ from ..sides import CLOCKWISE, angle_diff, heading_to, side_bearing
 from .centre import Target, centre_on, match_target
 from .face import ANGLED, face_bearing
 from .motion import Driver
-from .views import CaptureResult, Shot, fill_from_frames, label_by_heading, refit_axis
+from .views import BILLBOARD_SPREAD_DEG, FLAT, CaptureResult, Shot, fill_from_frames, flatness, label_by_heading, refit_axis
 
 __all__ = ["Shot", "CaptureResult", "WhenBlocked", "orbit_capture", "orbit_stride", "capture_at_angle_and_turn_back",
            "step_to", "MAX_STRAFE_M"]
@@ -100,6 +100,29 @@ class _Orbit:
         self.done: set[str] = set()
         self.oblique: set[str] = set()  # sides captured up to 40° off their bearing, where the way was blocked
         self.blocked_steps = 0
+        self.flat_from: list[float] = []  # bearings (from the target) of the latest run of frames flat to the camera
+        self.unsided = ""  # why the target has no sides, once its frames show it
+        self.first_flat = False
+
+    def seen_flat(self, obs: Observation, det: Detection | None) -> None:
+        """Follow the run of frames, one after another round the orbit, whose target box is flat
+        towards the camera (:func:`views.flatness`). A solid object is flat only seen squarely on a
+        face, within some 15° of it; a run ``BILLBOARD_SPREAD_DEG`` long shows a picture that turns
+        to face every viewer (a sprite): no sides, and one confirmed view completes it. A frame
+        that does not make the target out breaks the run, as one that shows it receding does (two
+        flat faces of a box either side of a missed frame are no run)."""
+        if self.unsided:
+            return
+        flat = flatness(obs, det.box) if det is not None else None
+        if flat is None or flat < FLAT:
+            self.flat_from = []
+            return
+        here = heading_to(self.centre.target.x_m, self.centre.target.z_m, *obs.pose.xz)
+        self.flat_from.append(here)
+        apart = max(abs(angle_diff(self.flat_from[0], b)) for b in self.flat_from)
+        if apart >= BILLBOARD_SPREAD_DEG:
+            self.unsided = (f"flat towards the camera all along {apart:.0f}° of the orbit: a picture facing every "
+                            f"viewer, without sides; one confirmed view completes it")
 
     def step(self, target: Target, theta: float, r: float) -> bool:
         ok = step_to(self.driver, target, theta, r, look_first=self.look_first)
@@ -111,7 +134,9 @@ class _Orbit:
         obs = self.driver.obs
         found = self.detector.detect(obs)
         self.frames.append((obs, found))
-        self.centre.add(obs, match_target(found, self.target.label, obs, self.centre.target))
+        det = match_target(found, self.target.label, obs, self.centre.target)
+        self.seen_flat(obs, det)
+        self.centre.add(obs, det)
 
     def capture(self, side: str) -> None:
         driver, centre = self.driver, self.centre
@@ -129,11 +154,14 @@ class _Orbit:
                 return  # the view at an angle stays: it is confirmed, this one is not
             self.shots.remove(old)
         shot = Shot(side, driver.obs, det, driver.steps)
+        self.seen_flat(driver.obs, det)
         self.taken.append(shot)
         self.shots.append(shot)
         self.done.add(side)
 
     def open_sides(self) -> list[str]:
+        if self.unsided and any(s.confirmed for s in self.shots):
+            return []  # no sides to go round for: the confirmed view completes it
         return [s for s in self.wanted if s not in self.done or s in self.oblique]
 
     def blocked_here(self, last: float, axis: float, first_way: bool) -> bool:
@@ -159,6 +187,8 @@ class _Orbit:
         that was refused); True unless the capture policy said not to try the other way round."""
         r, last, at = base_r, bearing0, rel0
         stride, resume = self.stride(base_r), None
+        if direction < 0:  # the run of flat frames goes one way round, from where the orbit began
+            self.flat_from = [bearing0] if self.first_flat else []
         # each pass walks to a position or, once per refused stride, drops to the grid: twice the
         # circle's positions bound it (the once-round break ends it first)
         for _ in range(2 * steps):
@@ -238,6 +268,7 @@ class _Orbit:
         base_r = radius_m or min(max(dist, 0.75 + target.width_m / 2), 2.5 + target.width_m / 2)
         first_wp = len(driver.waypoints)
         self.look()
+        self.first_flat = bool(self.flat_from)  # the start's frame was flat: the other way round's run begins there
         rel0 = angle_diff(axis, bearing0)  # where we stand, relative to the front's bearing
         if abs(rel0) <= 5.0 and "front" in self.wanted:
             self.reached["front"] = True
@@ -252,7 +283,8 @@ class _Orbit:
             turn_back = self.go_round(direction, axis, rel0, bearing0, base_r, steps)
         centre = self.centre.target
         result = CaptureResult(tuple(self.shots), tuple(self.taken), self.reached, (), self.blocked_steps, axis,
-                               tuple(self.frames), tuple(self.decisions))
+                               tuple(self.frames), tuple(self.decisions),
+                               unsided=self.unsided if any(s.confirmed for s in self.shots) else "")
         if align and target.label in ANGLED:
             result = refit_axis(result, target.label, centre)
         result = label_by_heading(result)

@@ -166,5 +166,7 @@ def _recover_orbit(kit: Kit, driver: Driver, target: Target, r: float, trace: Ob
                            when_blocked=partial(kit.brain.when_blocked, trace.category))
     driver.retrace([(w.x_m, w.z_m) for w in reversed(result.waypoints)][1:], phase="return")
     shots = [s for s in result.shots if s.confirmed]
+    if result.unsided and shots:  # a picture facing every viewer: its one confirmed view completes it
+        return shots, True
     policy = kit.brain.capture_policy(trace.category, result.reached)
     return shots, completes({s.side for s in shots}, policy.angles, policy.required)

@@ -9,6 +9,7 @@ EKB's :class:`~exploreai.ekb.records.View`. All pure: nothing here writes a file
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field, replace
 
 import numpy as np
@@ -22,7 +23,7 @@ from .centre import Target, match_target
 from .face import square_axis, surface_points
 
 __all__ = ["Shot", "CaptureResult", "to_view", "camera_of", "label_by_heading", "fill_from_frames", "refit_axis", "FILL_DEG",
-           "REFIT_DEG", "SIDE_HEADING_DEG"]
+           "REFIT_DEG", "SIDE_HEADING_DEG", "flatness", "FLAT", "BILLBOARD_SPREAD_DEG"]
 
 
 @dataclass(frozen=True)
@@ -60,6 +61,38 @@ class CaptureResult:
     frames: tuple[tuple[Observation, list[Detection]], ...] = ()
     decisions: tuple[str, ...] = ()
     centre_xz: tuple[float, float] | None = None  # the orbit's centre at its end (re-centred on the box rays)
+    unsided: str = ""  # why the target was judged to have no sides (a picture facing every viewer), or ""
+
+
+#: a box is a flat face turned to the camera when this share of its pixels near the object's depth
+#: lie within a tenth of its width of the median depth (a sprite, a painting seen squarely)
+FLAT = 0.75
+#: a target flat towards the camera in every frame of a run of the orbit this long (one frame after
+#: another, none missing it) faces every viewer: a sprite
+BILLBOARD_SPREAD_DEG = 40.0
+
+
+def flatness(obs: Observation, box) -> float | None:
+    """How flat towards the camera the object in ``box`` is, from the depth image: of the box's
+    pixels within the object's width (in metres, from the box and its median depth) of the median
+    depth, the share within a tenth of that width of it. A picture turned to the viewer (a Doom
+    sprite, a painting seen squarely) scores near 1; a solid object's visible surface recedes
+    (measured with the oracle's boxes at 45° off a face: at most 0.52 over the six scenes' objects,
+    a median 0.95 over Freedoom's things). None without depth."""
+    depth = obs.depth_m
+    if depth is None:
+        return None
+    h, w = depth.shape
+    x0, y0, x1, y1 = (int(round(v)) for v in box)
+    x0, y0, x1, y1 = max(0, x0), max(0, y0), min(w, x1), min(h, y1)
+    d = depth[y0:y1, x0:x1]
+    d = d[np.isfinite(d)]
+    if x1 <= x0 or y1 <= y0 or d.size < 16:
+        return None
+    med = float(np.median(d))
+    width_m = 2.0 * med * math.tan(math.radians(obs.hfov_deg) / 2) * (x1 - x0) / w
+    near = d[np.abs(d - med) <= max(width_m, 0.3)]
+    return float((np.abs(near - med) <= max(0.1 * width_m, 0.005)).mean())
 
 
 def camera_of(obs: Observation) -> tuple[float, float, float, float, float]:

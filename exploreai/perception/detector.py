@@ -22,7 +22,7 @@ from ..app.types import Observation
 from ..errors import DetectorError
 from .types import MIN_AREA_RATIO, Detection, iou
 
-__all__ = ["Detector", "YoloDetector", "default_weights"]
+__all__ = ["Detector", "YoloDetector", "default_weights", "doom_weights", "weights_for"]
 
 
 @runtime_checkable
@@ -46,6 +46,16 @@ def data_dir() -> Path:
 def default_weights() -> Path:
     """The detector shipped with the package (trained on the embedded world)."""
     return data_dir() / "detector" / "exploreai-yolo11n.pt"
+
+
+def doom_weights() -> Path:
+    """The detector shipped for Doom maps (trained on Freedoom's first game, its own model card)."""
+    return data_dir() / "detector" / "doom-yolo11n.pt"
+
+
+def weights_for(app_id: str) -> Path:
+    """The shipped weights for an app: Doom's for a ``doom:`` map, else the embedded world's."""
+    return doom_weights() if app_id.startswith("doom:") else default_weights()
 
 
 class YoloDetector:

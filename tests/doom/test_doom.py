@@ -239,9 +239,10 @@ def test_the_frozen_doom_manifests_load_and_describe_the_maps_things():
 
 
 def test_an_exploration_of_a_doom_map_is_recorded_and_scored(tmp_path):
-    """The engine on MAP01 with the oracle detector (no Doom detector is trained yet): the EKB loads,
-    the run is scored against the frozen manifest, and it documents some of the spawn region's
-    health items (4 of 6 in 1,200 steps here; the assertion leaves room for one fewer)."""
+    """The engine on MAP01 with the oracle detector (an upper bound on perception; the Doom
+    detector's runs are in docs/doom.md): the EKB loads, the run is scored against the frozen
+    manifest, and it documents some of the spawn region's health items (4 of 6 here, the run ending
+    after 960 of its 1,200 steps; the assertion leaves room for one fewer)."""
     import exploreai
 
     result = exploreai.explore("doom:freedoom2/MAP01", out=tmp_path / "run", detector="oracle", step_budget=1200,
@@ -299,3 +300,82 @@ def test_the_cli_writes_a_changed_version_and_names_a_bad_change(tmp_path, monke
     assert (tmp_path / "freedoom2" / "MAP01@v2.wad").is_file()
     bad = CliRunner().invoke(cli, ["doom-version", MAP01, "v3", "--move", "stimpack_2:east"])
     assert bad.exit_code != 0 and "DX,DZ must be two numbers" in bad.output
+
+
+def test_the_orbit_sees_from_the_images_that_a_sprite_has_no_sides():
+    """A Doom thing is a picture that turns to face every viewer: its box stays flat towards the
+    camera all along the orbit (the depth image), so the orbit stops after 40° with the front's
+    confirmed view, which completes it; the app hands over no flag saying so."""
+    from exploreai.evaluation.oracle_detector import OracleDetector
+    from exploreai.exploration.centre import Target, centre_on
+    from exploreai.exploration.motion import Driver
+    from exploreai.exploration.orbit import orbit_capture
+
+    app = DoomApp(MAP01)
+    try:
+        app.reset(seed=0)
+        oracle = DoomOracle.for_app(app)
+        stim = next(o for o in oracle.objects() if o.id == "stimpack_3")  # in the spawn's room, (-3, 0)
+        driver = Driver.start(app)
+        assert driver.go_to(stim.position[0] - 2.5, stim.position[2], within_m=0.3, phase="far") == "reached"
+        detector = OracleDetector(oracle, classes=TARGET_CATEGORIES)
+        target = Target("health", stim.position[0], stim.position[2], width_m=0.6, height_m=0.3)
+        assert centre_on(driver, detector, target) is not None
+        result = orbit_capture(driver, detector, target)
+    finally:
+        app.close()
+    assert "without sides" in result.unsided, result.decisions
+    assert [s.side for s in result.shots if s.confirmed] == ["front"]
+    # here the wall 20° clockwise sends the orbit back the other way, where 50° of flat frames end
+    # it: 10 frames, where the paper's orbit takes 28 for four sides in the open
+    assert len(result.frames) <= 12, len(result.frames)
+
+
+def test_injected_changes_to_a_map_come_with_their_ground_truth(tmp_path, monkeypatch):
+    """``exploreai inject doom:...``: changes drawn among the manifest's targets, written as a version
+    and checked through its oracle, with ground truth in the world's format; bad asks are named."""
+    import json
+
+    from typer.testing import CliRunner
+
+    from exploreai.cli import app as cli
+    from exploreai.evaluation import load_manifest, manifest_path
+    from exploreai.evaluation.doom_inject import SEPARATION_M, inject_doom
+
+    monkeypatch.setenv("EXPLOREAI_DOOM_VERSIONS", str(tmp_path))
+    res = CliRunner().invoke(cli, ["inject", "doom:freedoom2/MAP03", "--out", str(tmp_path / "v.truth.json"),
+                                   "--count", "6"])
+    assert res.exit_code == 0, res.output
+    truth = json.loads((tmp_path / "v.truth.json").read_text())
+    assert truth["format"] == "exploreai-injection/1" and truth["base"] == "doom:freedoom2/MAP03"
+    assert [c["kind"] for c in truth["changes"]] == ["move", "swap", "remove"] * 2
+    targets = {t.id: t for t in load_manifest(manifest_path("freedoom2/MAP03")).targets}
+    places = []
+    for c in truth["changes"]:
+        (e,) = c["expected"]
+        t = targets[c["detail"]["object"]]  # every change is to a target the tester can reach
+        assert e["category"] == {"move": "moved", "swap": "wrong_object", "remove": "missing"}[c["kind"]]
+        assert e["target_category"] == t.category and e["position"] == list(t.position)
+        here = [(t.position[0], t.position[2])]
+        if c["kind"] == "move":
+            assert 1.5 <= math.dist(e["to"][::2], e["position"][::2]) <= 3.0 + 1e-6
+            here.append(tuple(e["to"][::2]))
+        places.append(here)
+    # changes kept apart, where the things stood and where they stand
+    assert all(math.dist(a, b) >= SEPARATION_M for i, one in enumerate(places) for other in places[i + 1:]
+               for a in one for b in other)
+    # the version is there to explore: one thing fewer than the base (a removal each two of six)
+    version = DoomOracle("freedoom2/MAP03@v", 160, 90)
+    base = DoomOracle("freedoom2/MAP03", 160, 90)
+    try:
+        assert len(version.objects()) == len(base.objects()) - 2
+    finally:
+        version.close()
+        base.close()
+    again = inject_doom("freedoom2/MAP03", seed=0, count=6, version="v")
+    assert again.truth() == truth  # same seed, same draw
+    for args, field in ((["--kinds", "add"], "kinds"), (["--count", "0"], "count")):
+        bad = CliRunner().invoke(cli, ["inject", "doom:freedoom2/MAP03", "--out", str(tmp_path / "w.truth.json"), *args])
+        assert bad.exit_code != 0 and f"inject: {field}:" in str(bad.exception or bad.output)
+    bad = CliRunner().invoke(cli, ["inject", "doom:freedoom2/MAP03", "--out", str(tmp_path / "w.yaml")])
+    assert bad.exit_code != 0 and ".truth.json" in str(bad.exception or bad.output)

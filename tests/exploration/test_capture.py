@@ -364,6 +364,7 @@ class _Refusing:
         self.orbit = _Orbit.__new__(_Orbit)
         self.orbit.grid, self.orbit.stride_cap, self.orbit.wanted = 10.0, None, ("front", "right", "back", "left")
         self.orbit.done, self.orbit.oblique, self.orbit.reached, self.orbit.shots = {"front"}, set(), {}, []
+        self.orbit.unsided, self.orbit.flat_from, self.orbit.first_flat = "", [], False
         self.orbit.centre = type("C", (), {"target": Target("table", 0.0, 0.0)})()
         self.visited: list[float] = []
         self.at = 0.0
@@ -390,3 +391,41 @@ def test_where_every_stride_is_refused_the_orbit_still_goes_round_one_position_a
     assert stub.orbit.go_round(direction, 0.0, rel0, rel0, 1.2, 36) is True
     assert stub.orbit.done == {"front", "right", "back", "left"}
     assert all(round(t) % 10 == 0 for t in stub.visited)  # on the grid all the way round
+
+
+def test_flatness_tells_a_picture_turned_to_the_camera_from_a_receding_surface():
+    import numpy as np
+
+    from exploreai.app import Observation
+    from exploreai.app.types import Pose
+    from exploreai.exploration.views import FLAT, flatness
+
+    rgb = np.zeros((100, 200, 3), np.uint8)
+    box = (80, 30, 120, 70)  # 40 px of a 90° view 3 m away: 1.2 m wide
+    flat = np.full((100, 200), np.inf, np.float32)
+    flat[30:70, 80:120] = 3.0
+    receding = flat.copy()
+    receding[30:70, 80:120] = np.linspace(2.5, 3.5, 40, dtype=np.float32)[None, :]  # a face seen at an angle
+    holed = flat.copy()
+    holed[30:70:2, 80:120:2] = np.inf  # a sprite's transparent pixels show the far background
+    pose = Pose(0.0, 1.6, 0.0, 0.0)
+    at = lambda depth: Observation(rgb, pose, 90.0, 0, False, depth)  # noqa: E731
+    assert flatness(at(flat), box) == 1.0
+    assert flatness(at(holed), box) == 1.0  # the background past it is not the object
+    assert flatness(at(receding), box) < FLAT
+    assert flatness(at(None), box) is None  # no depth, no judgement: the orbit takes every side
+
+
+def test_a_solid_object_is_never_taken_for_a_picture_facing_every_viewer():
+    # with depth, the table's box recedes from every bearing but its squared-up faces: the orbit
+    # still takes four sides (over the six scenes, the oracle's boxes are flat along at most 20° of
+    # an orbit; a picture needs 40°)
+    with make("world:living-room", width=320, height=180, depth=True) as app:
+        detector = OracleDetector(oracle_for(app))
+        driver = Driver.start(app)
+        assert driver.go_to(3.5, 4.9, within_m=0.25, phase="far") == "reached"
+        table = Target("table", 3.5, 3.8, width_m=1.0, height_m=0.75)
+        assert centre_on(driver, detector, table) is not None
+        result = orbit_capture(driver, detector, table)
+    assert result.unsided == ""
+    assert {s.side for s in result.shots if s.confirmed} == {"front", "right", "back", "left"}

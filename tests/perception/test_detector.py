@@ -9,6 +9,7 @@ from exploreai.oracle import WorldOracle
 from exploreai.perception import YoloDetector, default_weights, iou
 from exploreai.training.dataset import frame_boxes
 from exploreai.world.app import load_world
+from tests.fixtures.detection import recall_and_precision
 
 # (scene, pose, categories that must be found)
 FRAMES = [
@@ -55,35 +56,18 @@ def held_out_frames(kind: str, n: int = 320):
 
 @pytest.mark.parametrize("kind", sorted(HELD_OUT))
 def test_recall_and_precision_on_held_out_layouts(detector, kind):
-    frames = held_out_frames(kind)
-    found, gts, tp, given = [0, 0], [0, 0], 0, 0
-    for rgb, boxes in frames:
-        dets = detector.detect_frame(rgb)
-        h, w = rgb.shape[:2]
-        for g in boxes:
-            size = 0 if g.area_ratio(w, h) >= 0.002 else 1
-            gts[size] += 1
-            found[size] += any(d.label == g.category and iou(d.box, (g.x0, g.y0, g.x1, g.y1)) >= 0.5 for d in dets)
-        free = list(boxes)
-        for d in sorted(dets, key=lambda d: -d.confidence):
-            best = max((g for g in free if g.category == d.label), default=None,
-                       key=lambda g: iou(d.box, (g.x0, g.y0, g.x1, g.y1)))
-            if best is not None and iou(d.box, (best.x0, best.y0, best.x1, best.y1)) >= 0.5:
-                free.remove(best)
-                tp += 1
-        given += len(dets)
+    boxes, recall, precision = recall_and_precision(detector, held_out_frames(kind))
     want = MEASURED[kind]
     # the frames and their labels are rendered, so exactly the same everywhere
-    assert tuple(gts) == want["boxes"]
+    assert boxes == want["boxes"]
     # the detections are those measured to within the float noise of another CPU or onnxruntime
     # build (confidences within 0.02 even between backends, see below): a box that crosses conf
     # 0.25 or IoU 0.5 moves large-box recall and precision by about 0.0006, small-box recall by
     # about 0.003; 0.01 and 0.02 allow some 15 and 6 such flips, while the weights before the
     # shipped ones (model card: 0.767 / 0.312 on the layouts) fail
-    recall = (found[0] / gts[0], found[1] / gts[1])
     assert recall[0] == pytest.approx(want["recall"][0], abs=0.01), recall
     assert recall[1] == pytest.approx(want["recall"][1], abs=0.02), recall
-    assert tp / given == pytest.approx(want["precision"], abs=0.01), (tp, given)
+    assert precision == pytest.approx(want["precision"], abs=0.01), precision
 
 
 @pytest.mark.parametrize("scene, pose, wanted", FRAMES, ids=[f"{s}-{'-'.join(sorted(w))}" for s, _, w in FRAMES])
