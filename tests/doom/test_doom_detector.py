@@ -13,7 +13,7 @@ from tests.fixtures.detection import recall_and_precision  # noqa: E402
 #: measured here (onnxruntime, conf 0.25, the surer label kept where two cover one box) on 60 frames
 #: of MAP03 (rng seed 11): boxes (>= 0.002 of the frame, 0.0004-0.002), recall of each, and the
 #: precision of every box the detector gives (matched one to one, surest first, same label, IoU >= 0.5)
-MEASURED = {"boxes": (85, 65), "recall": (45 / 85, 16 / 65), "precision": 0.8133}
+MEASURED = {"boxes": (85, 65), "recall": (46 / 85, 25 / 65), "precision": 0.7172}
 
 
 def test_doom_weights_are_committed_with_a_model_card_and_doom_apps_get_them():
@@ -30,8 +30,8 @@ def test_recall_and_precision_on_a_map_never_trained_on():
                                                     doom_held_out_frames(60, maps=("freedoom2/MAP03",)))
     # the frames and their labels are rendered, so the same everywhere; the detections to within the
     # float noise of another CPU or onnxruntime build: two boxes either way (1 / 85 of large-box
-    # recall is 0.012, 1 / 65 of small-box 0.015); the weights after epoch 4 of 9 (0.39 on the
-    # large boxes, precision 0.65) fail
+    # recall is 0.012, 1 / 65 of small-box 0.015); the weights before the shipped ones (the first
+    # 9 epochs, the model card: 0.529 / 0.246, precision 0.813) fail
     assert boxes == MEASURED["boxes"]
     assert recall[0] == pytest.approx(MEASURED["recall"][0], abs=0.025), recall
     assert recall[1] == pytest.approx(MEASURED["recall"][1], abs=0.031), recall
