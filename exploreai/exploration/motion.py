@@ -97,6 +97,8 @@ class Driver:
             path = self.map.plan(self.pose.xz, (x, z), goal_radius_m=within_m)
             if path is None and self.map.forget_bumps():  # the way may be walled off by our own bumps
                 path = self.map.plan(self.pose.xz, (x, z), goal_radius_m=within_m)
+            if path is None:  # or by obstacles seen beside a narrow way the body has walked
+                path = self.map.plan(self.pose.xz, (x, z), goal_radius_m=within_m, through_walked=True)
             if path is None:
                 return "blocked"
             followed = self._follow(path, (x, z), within_m, phase, refused if self.wedge_guard else None)

@@ -31,7 +31,8 @@ from ..sides import CLOCKWISE, angle_diff, heading_to, side_bearing
 from .centre import Target, centre_on, match_target
 from .face import ANGLED, face_bearing
 from .motion import Driver
-from .views import BILLBOARD_SPREAD_DEG, FLAT, CaptureResult, Shot, fill_from_frames, flatness, label_by_heading, refit_axis
+from .views import (BILLBOARD_SPREAD_DEG, FLAT, CaptureResult, Shot, fill_from_frames, flatness, label_by_heading,
+                    refit_axis, seen_from)
 
 __all__ = ["Shot", "CaptureResult", "WhenBlocked", "orbit_capture", "orbit_stride", "capture_at_angle_and_turn_back",
            "step_to", "MAX_STRAFE_M"]
@@ -100,29 +101,29 @@ class _Orbit:
         self.done: set[str] = set()
         self.oblique: set[str] = set()  # sides captured up to 40° off their bearing, where the way was blocked
         self.blocked_steps = 0
-        self.flat_from: list[float] = []  # bearings (from the target) of the latest run of frames flat to the camera
+        self.flat_from: list[float] = []  # lines of sight (headings) of the latest run of frames flat to the camera
         self.unsided = ""  # why the target has no sides, once its frames show it
-        self.first_flat = False
+        self.start_flat: float | None = None  # the start frame's line of sight, where it was flat
 
     def seen_flat(self, obs: Observation, det: Detection | None) -> None:
         """Follow the run of frames, one after another round the orbit, whose target box is flat
-        towards the camera (:func:`views.flatness`). A solid object is flat only seen squarely on a
-        face, within some 15° of it; a run ``BILLBOARD_SPREAD_DEG`` long shows a picture that turns
-        to face every viewer (a sprite): no sides, and one confirmed view completes it. A frame
-        that does not make the target out breaks the run, as one that shows it receding does (two
-        flat faces of a box either side of a missed frame are no run)."""
+        towards the camera (:func:`views.flatness`). A solid's flat face lies flat in the planar
+        depth only while the camera looks square at it, whichever way it has walked; a run whose
+        lines of sight to the box (:func:`views.seen_from`) span ``BILLBOARD_SPREAD_DEG`` shows
+        a picture that turns to face every viewer (a sprite): no sides, and one confirmed view
+        completes it. A frame that does not make the target out breaks the run, as one that
+        shows it receding does (two flat faces of a box either side of a missed frame are no run)."""
         if self.unsided:
             return
         flat = flatness(obs, det.box) if det is not None else None
         if flat is None or flat < FLAT:
             self.flat_from = []
             return
-        here = heading_to(self.centre.target.x_m, self.centre.target.z_m, *obs.pose.xz)
-        self.flat_from.append(here)
-        apart = max(abs(angle_diff(self.flat_from[0], b)) for b in self.flat_from)
+        self.flat_from.append(seen_from(obs, det.box))
+        apart = max(abs(angle_diff(a, b)) for a in self.flat_from for b in self.flat_from)
         if apart >= BILLBOARD_SPREAD_DEG:
-            self.unsided = (f"flat towards the camera all along {apart:.0f}° of the orbit: a picture facing every "
-                            f"viewer, without sides; one confirmed view completes it")
+            self.unsided = (f"flat towards the camera, seen from directions {apart:.0f}° apart round the orbit: a "
+                            f"picture facing every viewer, without sides; one confirmed view completes it")
 
     def step(self, target: Target, theta: float, r: float) -> bool:
         ok = step_to(self.driver, target, theta, r, look_first=self.look_first)
@@ -188,7 +189,7 @@ class _Orbit:
         r, last, at = base_r, bearing0, rel0
         stride, resume = self.stride(base_r), None
         if direction < 0:  # the run of flat frames goes one way round, from where the orbit began
-            self.flat_from = [bearing0] if self.first_flat else []
+            self.flat_from = [self.start_flat] if self.start_flat is not None else []
         # each pass walks to a position or, once per refused stride, drops to the grid: twice the
         # circle's positions bound it (the once-round break ends it first)
         for _ in range(2 * steps):
@@ -268,7 +269,8 @@ class _Orbit:
         base_r = radius_m or min(max(dist, 0.75 + target.width_m / 2), 2.5 + target.width_m / 2)
         first_wp = len(driver.waypoints)
         self.look()
-        self.first_flat = bool(self.flat_from)  # the start's frame was flat: the other way round's run begins there
+        # the start's frame was flat: the other way round's run begins there
+        self.start_flat = self.flat_from[0] if self.flat_from else None
         rel0 = angle_diff(axis, bearing0)  # where we stand, relative to the front's bearing
         if abs(rel0) <= 5.0 and "front" in self.wanted:
             self.reached["front"] = True

@@ -23,7 +23,8 @@ from .centre import Target, match_target
 from .face import square_axis, surface_points
 
 __all__ = ["Shot", "CaptureResult", "to_view", "camera_of", "label_by_heading", "fill_from_frames", "refit_axis", "FILL_DEG",
-           "REFIT_DEG", "SIDE_HEADING_DEG", "flatness", "FLAT", "BILLBOARD_SPREAD_DEG"]
+           "REFIT_DEG", "SIDE_HEADING_DEG", "flatness", "seen_from", "FLAT", "FLAT_DEPTH_TOLERANCE",
+           "RELIEF_TOLERANCES", "BILLBOARD_SPREAD_DEG"]
 
 
 @dataclass(frozen=True)
@@ -65,20 +66,35 @@ class CaptureResult:
 
 
 #: a box is a flat face turned to the camera when this share of its pixels near the object's depth
-#: lie within a tenth of its width of the median depth (a sprite, a painting seen squarely)
+#: lie at the median depth, to the depth image's precision (a sprite, a painting seen squarely)
 FLAT = 0.75
-#: a target flat towards the camera in every frame of a run of the orbit this long (one frame after
-#: another, none missing it) faces every viewer: a sprite
+#: the depth image's precision, as a share of the depth: pixels this close to the median lie at it
+#: (a centimetre at 2 m; a world's float depth agrees to a millimetre on a plane, Doom's 8-bit
+#: buffer gives a sprite's pixels one level, 0.24 m apart from the next, so any tolerance finer than
+#: a level counts a sprite alike)
+FLAT_DEPTH_TOLERANCE = 0.005
+#: the narrowest object, in depth tolerances, whose relief the depth image can show: a round one
+#: (a bottle, a post) ``w`` wide recedes by ``w/2``, and FLAT of its pixels lie within one tolerance
+#: of their median while ``w`` is under 10 tolerances (0.79 at 8, 0.72 at 12): under 12 there is no
+#: judgement (at a 90° view, a box under 3 % of the frame's width, whatever the depth)
+RELIEF_TOLERANCES = 12.0
+#: a target flat towards the camera in every frame of a run of the orbit, seen from directions
+#: this far apart (one frame after another, none missing it), faces every viewer: a sprite
 BILLBOARD_SPREAD_DEG = 40.0
 
 
 def flatness(obs: Observation, box) -> float | None:
-    """How flat towards the camera the object in ``box`` is, from the depth image: of the box's
-    pixels within the object's width (in metres, from the box and its median depth) of the median
-    depth, the share within a tenth of that width of it. A picture turned to the viewer (a Doom
-    sprite, a painting seen squarely) scores near 1; a solid object's visible surface recedes
-    (measured with the oracle's boxes at 45° off a face: at most 0.52 over the six scenes' objects,
-    a median 0.95 over Freedoom's things). None without depth."""
+    """How flat towards the camera the object in ``box`` is, from the (planar) depth image: of the
+    box's pixels within the object's width (in metres, from the box and its median depth) of the
+    median depth, the share at the median, to half a percent of it (:data:`FLAT_DEPTH_TOLERANCE`).
+    A picture parallel to the image plane (a Doom sprite, a painting seen squarely with the camera
+    level) lies at one planar depth and scores near 1, less the background its box takes in; a
+    solid's visible surface recedes, by centimetres even on a curved face seen close (a trunk, a
+    canopy, a post), and scores low. ``benchmarks/flatness.py`` (the oracle's boxes, all round):
+    66 of 73 Freedoom things flat along 40° or more of orbit (the rest trees), none of the six
+    scenes' 125 objects nor of 140 in 14 random places along more than 10°. None without depth,
+    for a box too narrow for its relief to show (:data:`RELIEF_TOLERANCES`), or one whose pixels
+    split between the object and what lies far past it."""
     depth = obs.depth_m
     if depth is None:
         return None
@@ -91,8 +107,22 @@ def flatness(obs: Observation, box) -> float | None:
         return None
     med = float(np.median(d))
     width_m = 2.0 * med * math.tan(math.radians(obs.hfov_deg) / 2) * (x1 - x0) / w
+    tol = max(FLAT_DEPTH_TOLERANCE * med, 0.002)
+    if width_m < RELIEF_TOLERANCES * tol:  # too narrow for its relief to show at this depth
+        return None
     near = d[np.abs(d - med) <= max(width_m, 0.3)]
-    return float((np.abs(near - med) <= max(0.1 * width_m, 0.005)).mean())
+    if near.size == 0:  # the pixels split between the object and what lies far past it: no judgement
+        return None
+    return float((np.abs(near - med) <= tol).mean())
+
+
+def seen_from(obs: Observation, box) -> float:
+    """The heading of the line of sight through ``box``'s centre: the direction the object is seen
+    from (the camera's heading, turned by the box's offset from the image's centre)."""
+    w = obs.size[0]
+    t = math.tan(math.radians(obs.hfov_deg) / 2)
+    u = ((box[0] + box[2]) / 2 - w / 2) / (w / 2)
+    return (obs.pose.yaw_deg + math.degrees(math.atan(u * t))) % 360
 
 
 def camera_of(obs: Observation) -> tuple[float, float, float, float, float]:

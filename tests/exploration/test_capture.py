@@ -364,7 +364,7 @@ class _Refusing:
         self.orbit = _Orbit.__new__(_Orbit)
         self.orbit.grid, self.orbit.stride_cap, self.orbit.wanted = 10.0, None, ("front", "right", "back", "left")
         self.orbit.done, self.orbit.oblique, self.orbit.reached, self.orbit.shots = {"front"}, set(), {}, []
-        self.orbit.unsided, self.orbit.flat_from, self.orbit.first_flat = "", [], False
+        self.orbit.unsided, self.orbit.flat_from, self.orbit.start_flat = "", [], None
         self.orbit.centre = type("C", (), {"target": Target("table", 0.0, 0.0)})()
         self.visited: list[float] = []
         self.at = 0.0
@@ -413,6 +413,22 @@ def test_flatness_tells_a_picture_turned_to_the_camera_from_a_receding_surface()
     assert flatness(at(flat), box) == 1.0
     assert flatness(at(holed), box) == 1.0  # the background past it is not the object
     assert flatness(at(receding), box) < FLAT
+    # a post 0.2 m thick in a box its lamp widens to 1.2 m (a traffic light, a tree's trunk under
+    # its canopy): it recedes by 0.1 m from its middle to its edges, under a tenth of the box's
+    # width, and is not flat for it (it was, when a tenth of the width was the tolerance)
+    post = flat.copy()
+    post[30:70, 80:120] = np.inf
+    post[30:70, 94:106] = 3.0 - 0.1 * np.sqrt(1 - np.linspace(-1, 1, 12, dtype=np.float32) ** 2)[None, :]
+    assert flatness(at(post), box) < FLAT
+    # half the box a thing 3 m away, half a wall 40 m behind it: the median lies between them,
+    # near no pixel, and there is no judgement (not NaN, which no threshold refuses)
+    split = flat.copy()
+    split[30:70, 100:120] = 40.0
+    assert flatness(at(split), box) is None
+    # a box 0.15 m wide at 3 m: a bottle that thin recedes by less than the depth shows (it read
+    # flat all round in the oracle's orbit of one), so flat or not, there is no judgement
+    assert flatness(at(flat), (98, 30, 103, 70)) is None
+    assert flatness(at(flat), (96, 30, 104, 70)) == 1.0  # 0.24 m wide: judged
     assert flatness(at(None), box) is None  # no depth, no judgement: the orbit takes every side
 
 

@@ -80,6 +80,26 @@ def test_bumps_that_wall_the_body_in_are_forgotten_but_depth_walls_are_not():
     assert m.plan((0.0, 0.0), (3.0, 3.0)) is not None
 
 
+def test_a_narrow_way_walked_before_stays_a_way_out_when_obstacles_seen_since_close_it():
+    """Obstacles seen beside a way the body walked (a stair's side walls, from the ledge above)
+    can leave it narrower than the planner's clearance: no way at all, until the walked cells are
+    let through (the fallback ``Driver.go_to`` takes once forgetting bumps has not helped)."""
+    m = LocalMap((0.0, 0.0), size_m=10)
+    m.grid[m.cell(0.0, 1.0)[0], :] = BLOCKED  # a wall across z = 1 ...
+    m.mark_free((0.0, 0.0), (0.0, 2.0))  # ... through a gap the body walked, up onto the ledge
+    r, c = m.cell(0.0, 1.0)
+    m.grid[r, c] = WALKED
+    m.grid[r, c - 2:c] = BLOCKED  # the gap's jambs, seen in depth: 0.1 m either side of the trail
+    m.grid[r, c + 1:c + 3] = BLOCKED
+    assert m.plan((0.0, 2.0), (0.0, -2.0)) is None
+    assert not m.forget_bumps()  # depth saw them: nothing to forget
+    path = m.plan((0.0, 2.0), (0.0, -2.0), through_walked=True)
+    assert path is not None and math.dist(path[-1], (0.0, -2.0)) < 0.2
+    assert m.plan((0.0, 2.0), (0.0, -2.0)) is None  # the fallback leaves the cached cost as it was
+    m.grid[r, c] = BLOCKED  # where nothing was walked there is no way, fallback or not
+    assert m.plan((0.0, 2.0), (0.0, -2.0), through_walked=True) is None
+
+
 def test_the_cached_clearance_cost_equals_a_fresh_one():
     """Only the window around changed cells is recomputed; the result is the same as from scratch."""
     import numpy as np
