@@ -18,8 +18,7 @@ from .mapkernels import BLOCKED, FREE, FREE_RUN, UNKNOWN, WALKED, astar_kernel, 
 
 __all__ = ["LocalMap", "FREE", "UNKNOWN", "BLOCKED", "WALKED"]
 
-#: a walked cell's cost where an obstacle seen since lies within the body's radius of it (a free
-#: cell costs 1, one near an obstacle 3): passable, but dearer than any way round in the open
+#: a walked cell's cost within the body's radius of an obstacle seen since (free: 1, near one: 3)
 WALKED_SQUEEZE_COST = 6.0
 
 
@@ -300,16 +299,11 @@ class LocalMap:
     def plan(self, start: tuple[float, float], goal: tuple[float, float], goal_radius_m: float = 0.0,
              max_expansions: int = 200_000, through_walked: bool = False) -> list[tuple[float, float]] | None:
         """A* from ``start`` to within ``goal_radius_m`` of ``goal``; waypoints every few cells.
-
-        ``through_walked``: cells the body has walked are passable (at a price) however near an
-        obstacle seen since: the body fitted there. The fallback where no way is found otherwise:
-        obstacles marked beside a narrow way already walked (a stair's side walls and posts seen
-        from the ledge above it, a doorway's jambs) can close it off, and every goal beyond it
-        with it (a Doom run stranded on a ledge it had walked on and off twice)."""
+        ``through_walked``: walked cells pass (at a price) however near an obstacle seen since,
+        the fallback where depth closed a narrow way walked (a stair's side walls seen from above)."""
         cost = self.clearance_cost()
-        if through_walked:
-            cost = cost.copy()  # the cache stays as it is
-            cost[(self.grid == WALKED) & ~np.isfinite(cost)] = WALKED_SQUEEZE_COST
+        if through_walked:  # a new array: the cache stays as it is
+            cost = np.where((self.grid == WALKED) & ~np.isfinite(cost), np.float32(WALKED_SQUEEZE_COST), cost)
         sr, sc = self.cell(*start)
         gr, gc = self.cell(*goal)
         if not self.inside(sr, sc):

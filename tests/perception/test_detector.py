@@ -143,4 +143,5 @@ def test_timed_detector_counts_the_model_load_as_detector_time():
 
     timed = TimedDetector(YoloDetector())
     assert "bottle" in timed.classes
-    assert timed.seconds > 0.05 and timed.calls == 0
+    # counted (it is 0.0 until something is timed); how long a load takes is the machine's, not a test's
+    assert timed.seconds > 0.0 and timed.calls == 0
