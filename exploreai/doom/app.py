@@ -178,10 +178,13 @@ def _game(ref: DoomRef, width: int, height: int, depth: bool, labels: bool, sect
 class DoomApp(AppBase):
     """A Doom map. ``game``: a factory ``(ref, width, height, depth, labels) -> DoomGame``-like object
     (the default starts ViZDoom headless). ``labels``: keep the label buffer and the object list on
-    :attr:`last_state` for the evaluation side (the oracle detector, dataset rendering)."""
+    :attr:`last_state` for the evaluation side (the oracle detector, dataset rendering).
+    ``spawn_jitter_m`` with a ``seed`` varies the start as the world's does (up to that far along x
+    and z, turned up to ``spawn_turn_deg``): the player walks there in the game, so a wall stops it."""
 
     def __init__(self, ref: str, *, width: int = 640, height: int = 360, hfov_deg: float | None = None,
-                 depth: bool = True, labels: bool = True, game: Callable[..., Any] | None = None) -> None:
+                 depth: bool = True, labels: bool = True, game: Callable[..., Any] | None = None,
+                 spawn_jitter_m: float = 0.0, spawn_turn_deg: float = 0.0) -> None:
         self.ref = parse_ref(ref)
         rendered = render_size(width, height)
         if rendered is None:
@@ -195,6 +198,7 @@ class DoomApp(AppBase):
                            f"({natural:.1f}° at {width}x{height}; got hfov_deg={hfov_deg})")
         self.width, self.height, self.hfov_deg, self.depth, self.labels = width, height, natural, depth, labels
         self._factory = game or _game
+        self.spawn_jitter_m, self.spawn_turn_deg = spawn_jitter_m, spawn_turn_deg
         self._game = None
         self._var_ids = None  # ViZDoom's GameVariable members for _GAME_VARS, looked up once
         self.last_state = None  # the evaluation side's (exploreai.oracle.doom); never in an Observation
@@ -237,7 +241,26 @@ class DoomApp(AppBase):
         except Exception as exc:
             raise AppError(f"{self.app_id}: new episode failed ({type(exc).__name__}: {exc})") from exc
         self._step = 0
+        if self.spawn_jitter_m > 0 and seed is not None:
+            self._jitter(seed)
         return self._observe(False)
+
+    def _jitter(self, seed: int) -> None:
+        """Walk from the spawn to a point up to ``spawn_jitter_m`` along x and z (the game's own
+        collision stops the walk at a wall) and turn up to ``spawn_turn_deg`` from the spawn's
+        heading: set-up, not the tester's inputs (the step count starts after it)."""
+        import random
+
+        rng = random.Random(seed)
+        dx, dz = (rng.uniform(-self.spawn_jitter_m, self.spawn_jitter_m) for _ in range(2))
+        spawn_yaw = self._observe(False).pose.yaw_deg
+        if math.hypot(dx, dz) > 0.01:
+            heading = math.degrees(math.atan2(dx, dz)) % 360
+            self.act(Action.turn(((heading - spawn_yaw + 180) % 360) - 180))
+            self.act(Action.forward(min(math.hypot(dx, dz), MAX_MOVE_M)))
+        yaw = spawn_yaw + rng.uniform(-self.spawn_turn_deg, self.spawn_turn_deg)
+        self.act(Action.turn(((yaw - self._observe(False).pose.yaw_deg + 180) % 360) - 180))
+        self._step = 0
 
     def act(self, action: Action) -> Observation:
         if self._step < 0:

@@ -134,7 +134,13 @@ class Driver:
                 if refused is not None and any(_repeats(self.pose, dist, r) for r in refused):
                     heading = _motion_heading(self.pose.yaw_deg, Action.forward(dist))
                     return False if self.map.mark_contact(self.pose.xz, heading) else None
+                before, gap = self.pose, math.dist(self.pose.xz, (wx, wz))
                 obs = self.act(Action.forward(dist), phase)
+                if not obs.blocked and gap - math.dist(obs.pose.xz, (wx, wz)) < dist / 2:
+                    # it moved, but not half as near: the body slid along a wall it touched (Doom's
+                    # collision does), and would slide back and forth for ever; a bump, and replan
+                    self.map.mark_blocked(before, _motion_heading(before.yaw_deg, Action.forward(dist)), dist)
+                    return False
                 if obs.blocked:
                     if refused is not None:
                         refused.append((self.pose, dist))

@@ -379,3 +379,24 @@ def test_injected_changes_to_a_map_come_with_their_ground_truth(tmp_path, monkey
         assert bad.exit_code != 0 and f"inject: {field}:" in str(bad.exception or bad.output)
     bad = CliRunner().invoke(cli, ["inject", "doom:freedoom2/MAP03", "--out", str(tmp_path / "w.yaml")])
     assert bad.exit_code != 0 and ".truth.json" in str(bad.exception or bad.output)
+
+
+def test_a_jittered_spawn_is_walked_to_and_differs_by_seed():
+    """``spawn_jitter_m`` with a seed moves the start as the world's does (up to 0.5 m along x and
+    z, turned up to 30°), by walking in the game, and the step count starts after it."""
+    from exploreai.evaluation.jitter import SPAWN_JITTER
+
+    app = DoomApp(MAP01, **SPAWN_JITTER)
+    try:
+        spawn = app.reset(seed=None).pose  # no seed: the map's own start
+        starts = []
+        for seed in (0, 1, 2):
+            obs = app.reset(seed=seed)
+            starts.append(obs.pose)
+            assert math.hypot(obs.pose.x_m - spawn.x_m, obs.pose.z_m - spawn.z_m) <= 0.5 * math.sqrt(2) + 0.05
+            assert abs((obs.pose.yaw_deg - spawn.yaw_deg + 180) % 360 - 180) <= 30.5
+            assert app.act(Action.wait()).pose is not None and app._step == 1  # the walk was not the tester's
+        assert app.reset(seed=1).pose.xz == pytest.approx(starts[1].xz, abs=1e-6)  # a seed repeats its start
+        assert len({(round(p.x_m, 2), round(p.z_m, 2)) for p in starts}) == 3
+    finally:
+        app.close()

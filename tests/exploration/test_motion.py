@@ -39,3 +39,50 @@ def test_budget_is_enforced_by_the_apps_wrappers():
         with pytest.raises(BudgetExhausted, match="wall-clock"):
             driver.go_to(3.5, 3.05, within_m=0.3, phase="far")
         assert driver.steps == 0
+
+
+class _Sliding:
+    """A flat plane with a wall along x = 1 that the body (0.25 m) slides along, as Doom's
+    collision does: a move into it is not refused, it goes sideways along the wall instead."""
+
+    def __init__(self):
+        from exploreai.app import Pose
+
+        self.pose, self.step = Pose(0.0, 1.6, 0.0, 90.0), 0
+
+    def _obs(self, blocked=False):
+        import numpy as np
+
+        from exploreai.app import Observation
+
+        return Observation(np.zeros((18, 32, 3), np.uint8), self.pose, 90.0, self.step, blocked, None)
+
+    def reset(self, *, seed=None):
+        return self._obs()
+
+    def act(self, action):
+        from exploreai.app import Control, Pose
+
+        p, self.step = self.pose, self.step + 1
+        if action.control is Control.TURN:
+            self.pose = Pose(p.x_m, p.y_m, p.z_m, (p.yaw_deg + action.amount) % 360)
+        elif action.control is Control.MOVE_FORWARD:
+            fx, fz = p.forward
+            x, z = p.x_m + fx * action.amount, p.z_m + fz * action.amount
+            if x > 0.75:  # into the wall: along it instead, the way the move leans (+z if square)
+                x, z = 0.75, p.z_m + (1.0 if fz >= 0 else -1.0) * action.amount
+            self.pose = Pose(x, p.y_m, z, p.yaw_deg)
+        return self._obs()
+
+    def close(self):
+        pass
+
+
+def test_a_body_that_slides_along_a_wall_does_not_walk_back_and_forth_for_ever():
+    """Each move into the wall is allowed and slides the body along it, never nearer the point
+    beyond: the walker takes it as a bump and replans (it walked to and fro until the budget ran out
+    on a Doom map), so the walk ends, unreached, within a bounded number of inputs."""
+    app = StepLimit(_Sliding(), 400)
+    driver = Driver.start(app)
+    assert driver.go_to(2.0, 0.0, within_m=0.3, phase="far") in ("failed", "blocked")
+    assert driver.steps < 400 and driver.pose.x_m <= 0.75
