@@ -251,15 +251,17 @@ class DoomApp(AppBase):
         heading: set-up, not the tester's inputs (the step count starts after it)."""
         import random
 
+        from ..sides import angle_diff
+
         rng = random.Random(seed)
         dx, dz = (rng.uniform(-self.spawn_jitter_m, self.spawn_jitter_m) for _ in range(2))
-        spawn_yaw = self._observe(False).pose.yaw_deg
+        obs = self._observe(False)
+        spawn_yaw = obs.pose.yaw_deg
         if math.hypot(dx, dz) > 0.01:
-            heading = math.degrees(math.atan2(dx, dz)) % 360
-            self.act(Action.turn(((heading - spawn_yaw + 180) % 360) - 180))
-            self.act(Action.forward(min(math.hypot(dx, dz), MAX_MOVE_M)))
+            self.act(Action.turn(angle_diff(spawn_yaw, math.degrees(math.atan2(dx, dz)))))
+            obs = self.act(Action.forward(min(math.hypot(dx, dz), MAX_MOVE_M)))
         yaw = spawn_yaw + rng.uniform(-self.spawn_turn_deg, self.spawn_turn_deg)
-        self.act(Action.turn(((yaw - self._observe(False).pose.yaw_deg + 180) % 360) - 180))
+        self.act(Action.turn(angle_diff(obs.pose.yaw_deg, yaw)))
         self._step = 0
 
     def act(self, action: Action) -> Observation:
