@@ -14,6 +14,7 @@ import numpy as np
 
 from ..app import Action, Observation
 from ..perception import Detection, Detector
+from ..perception.tracking import box_depth
 from .motion import Driver
 
 __all__ = ["Target", "match_target", "centre_on", "aim_pitch", "AT_RANGE_M"]
@@ -51,7 +52,11 @@ def match_target(dets: list[Detection], label: str, obs: Observation, target: Ta
         # near edge nearer the image centre, is another table
         at_range = [d for d in same if gaps[id(d)] is None or abs(gaps[id(d)] + target.width_m / 2) <= AT_RANGE_M
                     + target.width_m / 2]
-        same = at_range or same
+        # and of those, the ones whose box's middle shows something at the target's range: a chair
+        # further off whose box's lower edge takes in the near target's own seat (the target seen
+        # close, its box cut by the frame's bottom) has its nearest depth there, not its middle
+        middle = [d for d in at_range if _middle_at_range(obs, d, target)]
+        same = middle or at_range or same
     if not same:
         return None
     return min(same, key=lambda d: math.hypot(d.centre[0] - w / 2, d.centre[1] - h / 2))
@@ -60,6 +65,21 @@ def match_target(dets: list[Detection], label: str, obs: Observation, target: Ta
 #: how far a box's nearest surface may lie from where the target's would (half its width in front
 #: of its centre, plus that half width again either way) and still count as at the target's range
 AT_RANGE_M = 0.5
+
+
+def _middle_at_range(obs: Observation, det: Detection, target: Target) -> bool:
+    """Whether what the middle of the box shows (the planar depth the tracker ranges it by,
+    ``box_depth``) lies where the target's surface would: within its half width and ``AT_RANGE_M``
+    of its centre."""
+    r = box_depth(obs, det.box)
+    return r is not None and abs(r - _ahead(obs, target)) <= AT_RANGE_M + target.width_m / 2
+
+
+def _ahead(obs: Observation, target: Target) -> float:
+    """The target's planar depth in the frame."""
+    yaw, pitch = math.radians(obs.pose.yaw_deg), math.radians(obs.pose.pitch_deg)
+    return ((target.x_m - obs.pose.x_m) * math.sin(yaw) + (target.z_m - obs.pose.z_m) * math.cos(yaw)) * math.cos(pitch) \
+        + (target.height_m - obs.pose.y_m) * math.sin(pitch)
 
 
 def _range_gap(obs: Observation, det: Detection, target: Target) -> float | None:
@@ -75,10 +95,7 @@ def _range_gap(obs: Observation, det: Detection, target: Target) -> float | None
     if not finite.size:
         return None  # nothing measured: no reason to doubt it
     nearest = float(np.percentile(finite, 5))
-    yaw, pitch = math.radians(obs.pose.yaw_deg), math.radians(obs.pose.pitch_deg)
-    ahead = ((target.x_m - obs.pose.x_m) * math.sin(yaw) + (target.z_m - obs.pose.z_m) * math.cos(yaw)) * math.cos(pitch) \
-        + (target.height_m - obs.pose.y_m) * math.sin(pitch)  # the target's planar depth
-    return nearest - ahead
+    return nearest - _ahead(obs, target)
 
 
 def centre_on(driver: Driver, detector: Detector, target: Target, phase: str = "near", tolerance_px: float = 0.06,

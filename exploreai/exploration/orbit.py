@@ -31,8 +31,8 @@ from ..sides import CLOCKWISE, angle_diff, heading_to, side_bearing
 from .centre import Target, centre_on, match_target
 from .face import ANGLED, face_bearing
 from .motion import Driver
-from .views import (BILLBOARD_SPREAD_DEG, FLAT, CaptureResult, Shot, fill_from_frames, flatness, label_by_heading,
-                    refit_axis, seen_from)
+from .views import (BILLBOARD_SPREAD_DEG, FLAT, CaptureResult, Shot, fill_from_frames, flatness, footprint_axis,
+                    free_axis, label_by_heading, refit_axis, seen_from)
 
 __all__ = ["Shot", "CaptureResult", "WhenBlocked", "orbit_capture", "orbit_stride", "capture_at_angle_and_turn_back",
            "step_to", "MAX_STRAFE_M"]
@@ -87,8 +87,7 @@ class _Orbit:
     def __init__(self, driver: Driver, detector: Detector, target: Target, wanted: tuple[str, ...],
                  when_blocked: WhenBlocked, grid_deg: float = 10.0, stride_deg: float | None = None) -> None:
         self.driver, self.detector, self.target, self.wanted = driver, detector, target, wanted
-        self.when_blocked = when_blocked
-        self.grid, self.stride_cap = grid_deg, stride_deg
+        self.grid, self.stride_cap, self.when_blocked = grid_deg, stride_deg, when_blocked
         # a striding orbit looks before it steps (no input on a point seen blocked); the paper's,
         # every position, walks as it always did, bumps and all
         self.look_first = stride_deg is None or stride_deg >= 2 * grid_deg
@@ -100,9 +99,9 @@ class _Orbit:
         self.decisions: list[str] = []
         self.done: set[str] = set()
         self.oblique: set[str] = set()  # sides captured up to 40° off their bearing, where the way was blocked
-        self.blocked_steps = 0
         self.flat_from: list[float] = []  # lines of sight (headings) of the latest run of frames flat to the camera
         self.unsided = ""  # why the target has no sides, once its frames show it
+        self.blocked_steps, self.faceless = 0, False  # faceless: no face to square up to (views.free_axis)
         self.start_flat: float | None = None  # the start frame's line of sight, where it was flat
 
     def seen_flat(self, obs: Observation, det: Detection | None) -> None:
@@ -234,8 +233,8 @@ class _Orbit:
         driver, target = self.driver, self.target
         det = match_target(self.detector.detect(driver.obs), target.label, driver.obs, target)
         face = face_bearing(driver.obs, det, corner=target.label in ANGLED) if det is not None else None
-        if face is None:
-            face = 0.0  # no clear face: built scenes square their furniture to the walls
+        if face is None:  # no clear face: built scenes square their furniture to the walls
+            face, self.faceless = 0.0, True
         axis = (face + 90.0 * round(angle_diff(face, bearing0) / 90.0)) % 360  # the face normal nearest to us
         if abs(angle_diff(bearing0, axis)) > 4.0 and self.walk_arc(bearing0, axis, dist):
             return axis, axis, driver.pose.xz
@@ -291,6 +290,9 @@ class _Orbit:
             result = refit_axis(result, target.label, centre)
         result = label_by_heading(result)
         result = fill_from_frames(result, target.label, centre, self.wanted, driver.steps)
+        if self.faceless and len(self.wanted) == 4 and not result.unsided and \
+                footprint_axis(result, target.label, centre) == (True, None):  # no face from all round either
+            result = free_axis(result, target.label, centre, self.grid / 2, driver.steps)
         return replace(result, reached={**{s: False for s in CLOCKWISE}, **result.reached},
                        waypoints=tuple(driver.waypoints[first_wp:]), centre_xz=centre.xz)
 

@@ -23,7 +23,7 @@ from .centre import Target, match_target
 from .face import square_axis, surface_points
 
 __all__ = ["Shot", "CaptureResult", "to_view", "camera_of", "label_by_heading", "fill_from_frames", "refit_axis", "FILL_DEG",
-           "REFIT_DEG", "SIDE_HEADING_DEG", "flatness", "seen_from", "FLAT", "FLAT_DEPTH_TOLERANCE",
+           "REFIT_DEG", "SIDE_HEADING_DEG", "free_axis", "footprint_axis", "flatness", "seen_from", "FLAT", "FLAT_DEPTH_TOLERANCE",
            "RELIEF_TOLERANCES", "BILLBOARD_SPREAD_DEG"]
 
 
@@ -189,8 +189,71 @@ def fill_from_frames(result: CaptureResult, label: str, target: Target, wanted, 
     return replace(result, shots=tuple(shots), taken=tuple(taken), reached=reached)
 
 
+def free_axis(result: CaptureResult, label: str, target: Target, tol_deg: float, step: int) -> CaptureResult:
+    """Sides chosen where the orbit reached, for a target that shows no face (a round table, a
+    lamp, a bottle): its front is the tester's choice, not the object's. Four views a quarter turn
+    apart show four sides however the object is turned; a view at an angle (the way round
+    blocked by a chair) may show the same side as its neighbour. So where the views as captured
+    are not four a quarter turn apart, the front is turned to a bearing from which all four sides
+    have a confirmed view or frame within ``tol_deg`` (half the orbit's step) of their own bearings
+    (the one nearest the front as it was). Nothing changes where no bearing gives four: a lamp in
+    a corner keeps the sides it was seen from."""
+    cands = [(heading_to(target.x_m, target.z_m, *s.obs.pose.xz), s.obs, s.det) for s in result.shots if s.confirmed]
+    for obs, found in result.frames:
+        det = match_target(found, label, obs, target)
+        if det is not None:
+            cands.append((heading_to(target.x_m, target.z_m, *obs.pose.xz), obs, det))
+
+    def pick(front: float):
+        """Each side's candidate nearest its bearing with the front at ``front``, within ``tol_deg``."""
+        chosen = {}
+        for side in SIDE_OFFSET_DEG:
+            b = side_bearing(front, side)
+            near = [(abs(angle_diff(b, c[0])), k) for k, c in enumerate(cands) if abs(angle_diff(b, c[0])) <= tol_deg]
+            if near:
+                chosen[side] = cands[min(near)[1]]
+        return chosen
+
+    best_front, best = result.axis_deg, pick(result.axis_deg)
+    for bearing, _, _ in cands:  # each confirmed frame's bearing as the front, in turn
+        for quarter in range(4):
+            front = (bearing + 90.0 * quarter) % 360
+            chosen = pick(front)
+            if len(chosen) > len(best) or (len(chosen) == len(best) and
+                                           abs(angle_diff(front, result.axis_deg)) < abs(angle_diff(best_front, result.axis_deg))):
+                best_front, best = front, chosen
+    square = len({s.side for s in result.shots if s.confirmed and abs(angle_diff(
+        side_bearing(result.axis_deg, s.side), heading_to(target.x_m, target.z_m, *s.obs.pose.xz))) <= tol_deg})
+    if len(best) < 4 or square == 4:
+        return result
+    shots = tuple(Shot(side, obs, det, step) for side, (_, obs, det) in best.items())
+    note = f"no face to square up to: front at {best_front:.0f}° (was {result.axis_deg:.0f}°), where four " \
+           f"views lie a quarter turn apart ({square} of the views as captured did)"
+    return replace(result, shots=shots, taken=(*result.taken, *shots), axis_deg=best_front,
+                   reached={**result.reached, **{side: True for side in best}}, decisions=(*result.decisions, note))
+
+
 #: how far the footprint fitted from the whole orbit may turn the axis before the sides follow it
 REFIT_DEG = 15.0
+
+
+def footprint_axis(result: CaptureResult, label: str, target: Target) -> tuple[bool, float | None]:
+    """The footprint the orbit's frames outline (the surface points of every position's box, near
+    the target): whether there was enough of it to judge, and its faces' axis (None: no face, a
+    round object, or too little seen)."""
+    pts = []
+    for obs, found in result.frames:
+        det = match_target(found, label, obs, target)
+        p = surface_points(obs, det) if det is not None else None
+        if p is not None:
+            pts.append(p)
+    if len(pts) < 4:
+        return False, None
+    allp = np.concatenate(pts)
+    near = allp[np.hypot(allp[:, 0] - target.x_m, allp[:, 1] - target.z_m) <= target.width_m / 2 + 0.3]
+    if len(near) < 30:
+        return False, None
+    return True, square_axis(near)
 
 
 def refit_axis(result: CaptureResult, label: str, target: Target) -> CaptureResult:
@@ -201,17 +264,7 @@ def refit_axis(result: CaptureResult, label: str, target: Target) -> CaptureResu
     position's frame outline the footprint, and the corner fit on their union finds the object's
     own axes. Where those turn the sides by more than ``REFIT_DEG``, the axis follows (the face
     normal nearest the old front), and :func:`label_by_heading` labels the views again."""
-    pts = []
-    for obs, found in result.frames:
-        det = match_target(found, label, obs, target)
-        p = surface_points(obs, det) if det is not None else None
-        if p is not None:
-            pts.append(p)
-    if len(pts) < 4:
-        return result
-    allp = np.concatenate(pts)
-    near = allp[np.hypot(allp[:, 0] - target.x_m, allp[:, 1] - target.z_m) <= target.width_m / 2 + 0.3]
-    axis = square_axis(near) if len(near) >= 30 else None
+    _, axis = footprint_axis(result, label, target)
     if axis is None:
         return result
     new = nearest_quarter(axis, result.axis_deg)

@@ -165,6 +165,27 @@ def test_match_target_prefers_the_box_at_the_targets_range_over_one_further_off_
     assert _match([left, centre], "table", obs, target) == centre
 
 
+def test_match_target_prefers_the_box_whose_middle_is_at_the_targets_range():
+    """Room 80007's chair: orbiting it 1.5 m off, the camera sees it at the frame's bottom and a
+    chair 3.9 m off near the centre, whose box's lower rows take in the near chair's seat. Both
+    boxes' nearest depth is then at the target's range; only the near one's middle is."""
+    import numpy as np
+
+    from exploreai.app.types import Observation, Pose
+    from exploreai.exploration.centre import match_target as _match
+    from exploreai.perception import Detection
+
+    depth = np.full((360, 640), 9.0, np.float32)
+    depth[146:191, 300:342] = 3.9  # the far chair
+    depth[191:360, 226:348] = 1.3  # the near chair's seat and legs, into the far box's lower rows
+    obs = Observation(rgb=np.zeros((360, 640, 3), np.uint8), pose=Pose(0, 1.6, 0, 0, 0.0), hfov_deg=90.0,
+                      depth_m=depth)
+    near, far = Detection("chair", 0.6, (226.0, 191.0, 348.0, 360.0)), Detection("chair", 0.8, (300.0, 140.0, 342.0, 213.0))
+    target = Target("chair", 0.0, 1.5, 0.5, 0.45)
+    assert _match([near, far], "chair", obs, target) == near
+    assert _match([far], "chair", obs, target) == far  # alone it is kept, as before (a sign's pole)
+
+
 def test_square_axis_finds_an_l_of_two_faces_and_nothing_on_a_round_object():
     """A car seen at its corner shows two faces at right angles; a round bin shows no direction."""
     import numpy as np
@@ -445,3 +466,51 @@ def test_a_solid_object_is_never_taken_for_a_picture_facing_every_viewer():
         result = orbit_capture(driver, detector, table)
     assert result.unsided == ""
     assert {s.side for s in result.shots if s.confirmed} == {"front", "right", "back", "left"}
+
+
+def _round_orbit(bearings, shot_bearings, axis=0.0, r=1.5):
+    """A target at the origin seen from orbit positions at ``bearings`` (each frame's box made out),
+    and shots taken for the sides at ``shot_bearings`` (side -> bearing)."""
+    import numpy as np
+
+    from exploreai.app.types import Observation, Pose
+    from exploreai.exploration.views import CaptureResult, Shot
+    from exploreai.perception import Detection
+
+    def frame(b):
+        a = math.radians(b)
+        obs = Observation(rgb=np.zeros((36, 64, 3), np.uint8), pose=Pose(r * math.sin(a), 1.6, r * math.cos(a),
+                                                                          (b + 180.0) % 360, 0.0), hfov_deg=90.0)
+        return obs, [Detection("table", 0.9, (28.0, 14.0, 36.0, 22.0))]
+
+    frames = tuple(frame(b) for b in bearings)
+    shots = tuple(Shot(side, *frame(b), 0) for side, b in shot_bearings.items())
+    return CaptureResult(shots=shots, taken=shots, frames=frames, axis_deg=axis)
+
+
+def test_a_faceless_targets_front_turns_to_where_four_views_lie_a_quarter_turn_apart():
+    """A round table hemmed in by chairs: the way round is blocked from 160° to 210°, so its back
+    was taken at an angle, at 150°, 30° from the right's view at 120°... as two views of one side
+    for an object whose true front nobody can see. Turned to 330°, four frames the orbit took lie a
+    quarter turn apart: they show four sides however the table is turned."""
+    from exploreai.exploration.views import free_axis
+    from exploreai.sides import heading_to, side_bearing
+
+    reached = [b for b in range(0, 360, 10) if not 160 <= b <= 210]
+    result = _round_orbit(reached, {"front": 0, "right": 90, "back": 150, "left": 270})
+    out = free_axis(result, "table", Target("table", 0.0, 0.0, 1.0), 5.0, 99)
+    assert out.axis_deg == pytest.approx(330.0)
+    got = {s.side: heading_to(0.0, 0.0, *s.obs.pose.xz) % 360 for s in out.shots}
+    assert got == pytest.approx({side: side_bearing(330.0, side) for side in ("front", "right", "back", "left")})
+    assert all(s.confirmed and s.step == 99 for s in out.shots)
+    # four views already a quarter turn apart: left as they are
+    square = _round_orbit(reached, {"front": 0, "right": 90, "back": 180, "left": 270})
+    assert free_axis(square, "table", Target("table", 0.0, 0.0, 1.0), 5.0, 99) is square
+    # the front as it is gives four, one from a frame: that frame replaces the view at an angle
+    oblique = _round_orbit(range(0, 360, 10), {"front": 0, "right": 90, "back": 150, "left": 270})
+    out = free_axis(oblique, "table", Target("table", 0.0, 0.0, 1.0), 5.0, 99)
+    assert out.axis_deg == 0.0 and {s.side: round(heading_to(0.0, 0.0, *s.obs.pose.xz)) % 360 for s in out.shots} == \
+        {"front": 0, "right": 90, "back": 180, "left": 270}
+    # hemmed in behind: no turn gives more than the three views a quarter turn apart it has
+    hemmed = _round_orbit([b for b in range(0, 360, 10) if not 100 <= b <= 250], {"front": 0, "right": 90, "left": 270})
+    assert free_axis(hemmed, "table", Target("table", 0.0, 0.0, 1.0), 5.0, 99) is hemmed
