@@ -33,18 +33,20 @@ def test_weights_are_committed_with_a_model_card():
 # Held-out frames. The shipped weights (data/detector/MODEL_CARD.md) were trained on `detector
 # dataset` frames, whose randomised layouts are seed-indexed (training/dataset.py): a dataset of
 # --seed S trains on layouts from S * 10,000 and validates (picks its best epoch) on layouts from
-# 1,000,000 + S * 10,000, some 230 and 60 layouts of 3,000 frames. The shipped weights saw the
-# datasets of seeds 0 and 1 (layouts 0.., 10,000.., 1,000,000.., 1,010,000..) and the six
-# built-in scenes; no place of the wider generator (added after them, and no dataset of theirs
-# drew places). So the frames below come from seeds no split draws: random_layout from 5,000,000
-# and random_place from 6,000,000, the ranges benchmarks/detector.py holds out. They are its own
-# draws (its first 320 frames of each), so the layouts' figures are the model card's (n=1668 / 324).
+# 1,000,000 + S * 10,000, some 230 and 60 layouts of 3,000 frames; its places of the wider
+# generator are drawn from 3,000,000 + those layout seeds. The shipped weights saw the datasets of
+# seeds 0 and 1 (layouts 0.., 10,000.., 1,000,000.., 1,010,000..), then of seed 7 with 70 % of
+# its layouts places (session 20: layouts and places from 70,000 and 3,070,000, validation from
+# 1,070,000 and 4,070,000), and the six built-in scenes. So the frames below come from seeds no
+# split draws: random_layout from 5,000,000 and random_place from 6,000,000, the ranges
+# benchmarks/detector.py holds out. They are its own draws (its first 320 frames of each), so the
+# figures are the model card's (n=1668 / 324 and 1917 / 280).
 from exploreai.training.dataset import HELD_OUT_SEEDS as HELD_OUT  # noqa: E402
 #: measured here (onnxruntime, conf 0.25, the surer label kept where two cover one box) on the
 #: 320 frames: boxes (>= 0.002 of the frame, 0.0004-0.002), recall of each, precision of all boxes
 #: the detector gives (matched one to one, surest first, same label and IoU >= 0.5)
-MEASURED = {"layouts": {"boxes": (1668, 324), "recall": (1367 / 1668, 122 / 324), "precision": 1485 / 1776},
-            "places": {"boxes": (1917, 280), "recall": (1428 / 1917, 84 / 280), "precision": 1499 / 1904}}
+MEASURED = {"layouts": {"boxes": (1668, 324), "recall": (1377 / 1668, 123 / 324), "precision": 1497 / 1738},
+            "places": {"boxes": (1917, 280), "recall": (1545 / 1917, 94 / 280), "precision": 1628 / 1895}}
 
 
 def held_out_frames(kind: str, n: int = 320):
