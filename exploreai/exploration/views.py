@@ -203,15 +203,17 @@ def free_axis(result: CaptureResult, label: str, target: Target, tol_deg: float,
         det = match_target(found, label, obs, target)
         if det is not None:
             cands.append((heading_to(target.x_m, target.z_m, *obs.pose.xz), obs, det))
+    if not cands:
+        return result
 
     def pick(front: float):
         """Each side's candidate nearest its bearing with the front at ``front``, within ``tol_deg``."""
         chosen = {}
         for side in SIDE_OFFSET_DEG:
             b = side_bearing(front, side)
-            near = [(abs(angle_diff(b, c[0])), k) for k, c in enumerate(cands) if abs(angle_diff(b, c[0])) <= tol_deg]
-            if near:
-                chosen[side] = cands[min(near)[1]]
+            off, k = min((abs(angle_diff(b, c[0])), k) for k, c in enumerate(cands))
+            if off <= tol_deg:
+                chosen[side] = cands[k]
         return chosen
 
     best_front, best = result.axis_deg, pick(result.axis_deg)
