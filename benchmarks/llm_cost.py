@@ -1,7 +1,7 @@
 """Tokens and cost of the LLM brain per run, complete and target mode, on the built-in scenes.
 
-    python benchmarks/llm_cost.py [--scenes bar cabin ...] [--modes complete target]
-                                  [--ask choices all] [--jobs 2] [--out runs/llm-cost] [--reuse] [--json]
+    python benchmarks/llm_cost.py [--scenes bar cabin ...] [--modes complete target] [--seeds 0 1 2 --jitter]
+                                  [--ask plan choices all] [--jobs 2] [--out runs/llm-cost] [--reuse] [--json]
 
 No key and no network here: each run's brain is ``llm:gpt-5-mini`` with a scripted model that
 answers as the rules brain would (``exploreai.brain.scripted.RulesResponder``), through litellm's
@@ -37,12 +37,15 @@ def _query(scene: str) -> str:
 
 
 def run_one(job: tuple) -> dict:
-    scene, mode, brain_kind, out, reuse = job
+    scene, mode, brain_kind, out, reuse, seed, jitter = job
     from exploreai import explore, load
+    from exploreai.app import make
     from exploreai.brain import make_brain
     from exploreai.brain.scripted import RulesResponder
+    from exploreai.evaluation.jitter import SPAWN_JITTER
 
-    folder = Path(out) / f"{scene}-{mode}-{brain_kind}"
+    tag = "" if seed == 0 and not jitter else f"-s{seed}{'j' if jitter else ''}"
+    folder = Path(out) / f"{scene}-{mode}-{brain_kind}{tag}"
     task = "complete" if mode == "complete" else f"target:{_query(scene)}"
     t0 = time.perf_counter()
     if reuse and (folder / "bench.json").exists():
@@ -51,10 +54,16 @@ def run_one(job: tuple) -> dict:
     else:
         brain = "rules" if brain_kind == "rules" else make_brain(f"llm:{RUN_MODEL}", responder=RulesResponder(),
                                                                  ask=brain_kind)
-        result = explore(scene, out=folder, task=task, brain=brain, video=False, replace=True)
+        app = make(f"world:{scene}", width=640, height=360, depth=True, **SPAWN_JITTER) if jitter else scene
+        try:
+            result = explore(app, out=folder, task=task, brain=brain, video=False, replace=True, seed=seed)
+        finally:
+            if jitter:
+                app.close()
         ekb, obj, view, steps = result.ekb, result.score.object, result.score.view, result.steps
         (folder / "bench.json").write_text(json.dumps({"object": obj, "view": view, "steps": steps}))
-    row = {"scene": scene, "mode": mode, "brain": brain_kind, "task": task, "object": obj, "view": view,
+    row = {"scene": scene, "mode": mode, "brain": brain_kind, "seed": seed, "jitter": jitter, "task": task,
+           "object": obj, "view": view,
            "steps": steps, "traces": len(ekb.traces()), "wall_s": round(time.perf_counter() - t0, 1),
            **ekb.model_usage()}
     row["per_model"] = reprice(ekb) if row["model_calls"] else {}
@@ -86,28 +95,30 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--scenes", nargs="+", default=list(SCENES))
     ap.add_argument("--modes", nargs="+", default=["complete", "target"], choices=["complete", "target"])
-    ap.add_argument("--ask", nargs="+", default=["choices", "all"], choices=["choices", "all"])
+    ap.add_argument("--ask", nargs="+", default=["plan", "choices", "all"], choices=["plan", "choices", "all"])
     ap.add_argument("--jobs", type=int, default=1)
     ap.add_argument("--out", type=Path, default=Path("runs/llm-cost"))
     ap.add_argument("--reuse", action="store_true", help="read runs already in --out instead of running them")
+    ap.add_argument("--seeds", nargs="+", type=int, default=[0], help="one run per seed (the app's reset)")
+    ap.add_argument("--jitter", action="store_true", help="jitter each seed's spawn (benchmarks/explore.py's)")
     ap.add_argument("--json", action="store_true")
     args = ap.parse_args()
-    jobs = [(s, m, b, str(args.out), args.reuse) for s in args.scenes for m in args.modes
-            for b in ["rules", *args.ask]]
+    jobs = [(s, m, b, str(args.out), args.reuse, seed, args.jitter) for s in args.scenes for m in args.modes
+            for seed in args.seeds for b in ["rules", *args.ask]]
     with ProcessPoolExecutor(args.jobs) as pool:
         rows = list(pool.map(run_one, jobs))
     if args.json:
         print(json.dumps(rows, indent=2))
         return
-    by = {(r["scene"], r["mode"], r["brain"]): r for r in rows}
-    print(f"{'scene':12} {'mode':8} {'ask':7} {'obj/view (rules)':>22} {'calls':>5} {'dec':>4} {'fb':>3} "
+    by = {(r["scene"], r["mode"], r["brain"], r["seed"]): r for r in rows}
+    print(f"{'scene':12} {'mode':8} {'ask':7} {'seed':4} {'obj/view (rules)':>22} {'calls':>5} {'dec':>4} {'fb':>3} "
           + " ".join(f"{m[:14]:>14}" for m in MODELS))
     for r in rows:
         if r["brain"] == "rules":
             continue
-        base = by[(r["scene"], r["mode"], "rules")]
+        base = by[(r["scene"], r["mode"], "rules", r["seed"])]
         same = "=" if (r["object"], r["view"]) == (base["object"], base["view"]) else "≠"
-        print(f"{r['scene']:12} {r['mode']:8} {r['brain']:7} {r['object']:.3f}/{r['view']:.3f} {same} "
+        print(f"{r['scene']:12} {r['mode']:8} {r['brain']:7} {'s' + str(r['seed']):4} {r['object']:.3f}/{r['view']:.3f} {same} "
               f"({base['object']:.3f}/{base['view']:.3f}) {r['model_calls']:5d} {r['decisions']:4d} {r['fallbacks']:3d} "
               + " ".join(f"{r['per_model'][m]['tokens'] / 1000:6.1f}K ${r['per_model'][m]['cost_usd']:.3f}"
                          for m in MODELS))

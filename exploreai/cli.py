@@ -154,8 +154,9 @@ def explore(
     api_base: Optional[str] = typer.Option(None, "--api-base", help="an OpenAI-compatible server for llm:openai/NAME"),
     mock_model: Optional[str] = typer.Option(None, "--mock-model", help="rules: script the llm brain's model offline "
                                              "(litellm's mock_response, answering as the rules brain would)"),
-    ask: str = typer.Option("choices", help="llm brain: call the model where its answer can change something "
-                                            "(choices) or at every hook (all)"),
+    ask: str = typer.Option("plan", help="llm brain: call the model where its answer can change something, for "
+                                         "decisions the run reuses: a tour of targets, one capture policy, one "
+                                         "review (plan); there for each decision (choices); at every hook (all)"),
     detector: DetectorChoice = typer.Option("yolo", help="yolo (the shipped weights) or oracle (upper-bound ablation only)"),
     grouped: bool = typer.Option(True, "--grouped/--ungrouped", help="functional groups as one trace"),
     budget: int = typer.Option(6000, help="step budget: the most inputs sent to the app (a hard cap)"),
@@ -301,7 +302,7 @@ def reproduce(
 
     from .reproduction import reproduce as run_reproduce
 
-    the_brain = _make_brain(brain, api_base, mock_model, "choices")
+    the_brain = _make_brain(brain, api_base, mock_model, "plan")
     result = run_reproduce(base_run, scene, out=out, budget=budget, brain=the_brain, detector=detector.value,
                            seed=seed, video=video)
     summary = result.summary()

@@ -52,8 +52,8 @@ def ablate_cmd(scene: str = typer.Argument(..., help="a built-in scene (bar, cab
     bad = [h for h in chosen if h not in HOOKS]
     if bad:
         raise typer.BadParameter(f"--hooks: {', '.join(bad)} not a hook; hooks: {', '.join(HOOKS)}")
-    _make_brain(brain, api_base, mock_model, "choices")  # a bad brain fails before any run
-    rows = ablation_rows(scene, out, lambda: _make_brain(brain, api_base, mock_model, "choices"), chosen,
+    _make_brain(brain, api_base, mock_model, "plan")  # a bad brain fails before any run
+    rows = ablation_rows(scene, out, lambda: _make_brain(brain, api_base, mock_model, "plan"), chosen,
                          task=task, detector=detector, seed=seed, max_scan_cycles=cycles or None, video=False)
     if as_json:
         typer.echo(json.dumps(rows, indent=2))

@@ -16,7 +16,7 @@ __all__ = ["ABLATIONS", "Brain", "BrainWrapper", "CandidateInfo", "CapturePolicy
 BRAINS = ("rules", "llm:MODEL", "replay:RUN_DIR")
 
 
-def make_brain(name: str = "rules", *, api_base: str | None = None, ask: str = "choices", responder=None,
+def make_brain(name: str = "rules", *, api_base: str | None = None, ask: str = "plan", responder=None,
                **kwargs) -> Brain:
     """A brain by name: ``rules``; ``llm:MODEL`` (any litellm model string, e.g. ``gpt-5-mini``,
     ``claude-haiku-4-5``, ``gemini/gemini-2.5-flash``, or ``openai/NAME`` with ``api_base`` for a

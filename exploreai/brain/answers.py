@@ -12,12 +12,13 @@ import json
 import re
 from typing import Literal, Optional
 
-from pydantic import BaseModel, ConfigDict, Field, ValidationError
+from pydantic import BaseModel, ConfigDict, Field, StrictInt, ValidationError
 
 from ..errors import ModelCallError
 
 __all__ = ["FAILURE_KINDS", "TRANSPORT_KINDS", "SCHEMAS", "TaskAnswer", "RankAnswer", "CaptureAnswer",
-           "BlockedAnswer", "RecordAnswer", "VerifyRow", "VerifyAnswer", "parse", "json_schema"]
+           "BlockedAnswer", "RecordAnswer", "VerifyRow", "VerifyAnswer", "TourAnswer", "PolicyAnswer", "ReviewAnswer",
+           "parse", "json_schema"]
 
 #: why a try's answer was not used: the transport's, then the answer's
 TRANSPORT_KINDS = ("timeout", "rate_limit", "provider_error")
@@ -72,8 +73,34 @@ class VerifyAnswer(_Answer):
     decisions: list[VerifyRow]
 
 
+# ask="plan": a decision made once and reused (a tour of targets, one capture policy, a table review)
+class TourAnswer(_Answer):
+    order: list[StrictInt]  # row numbers, the first to inspect first; an empty list: none worth inspecting now
+    why: str = ""
+
+
+class LabelPolicy(_Answer):
+    free: int = Field(ge=1, le=4)
+    wall: int = Field(ge=1, le=4)
+
+
+class PolicyAnswer(_Answer):
+    free: int = Field(ge=1, le=4)  # views needed when all four sides are reachable
+    wall: int = Field(ge=1, le=4)  # views needed when only some are (against a wall, a stuck orbit)
+    at_angle: bool = True  # a blocked orbit: capture the sides within reach at an angle
+    other_way: bool = True  # a blocked orbit, first way round: go back and try the other way
+    labels: dict[str, LabelPolicy] = Field(default_factory=dict)  # exceptions by category
+    why: str = ""
+
+
+class ReviewAnswer(_Answer):
+    retry: dict[Side, list[StrictInt]]  # side to approach from -> row numbers; rows not listed are not retried
+    why: str = ""
+
+
 SCHEMAS: dict[str, type[_Answer]] = {"task": TaskAnswer, "rank": RankAnswer, "capture": CaptureAnswer,
-                                     "blocked": BlockedAnswer, "record": RecordAnswer, "verify": VerifyAnswer}
+                                     "blocked": BlockedAnswer, "record": RecordAnswer, "verify": VerifyAnswer,
+                                     "tour": TourAnswer, "policy": PolicyAnswer, "review": ReviewAnswer}
 
 
 def json_schema(hook: str) -> dict:

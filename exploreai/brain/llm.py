@@ -4,12 +4,17 @@
 A planner, not a controller: one ranking call per rescan over a compact table of the eligible
 candidates (the rules brain's top ``top_k``, with their rules scores); a capture-policy call per
 trace; a blocked-orbit call; an evidence record; a verification call over the incomplete traces (a table, ``VERIFY_ROWS`` a
-call); never a call per frame. ``ask="choices"`` (the default) calls the model only where its answer changes
+call); never a call per frame. ``ask="choices"`` calls the model only where its answer changes
 what the tester does: two or more eligible candidates; one to three sides reachable; a blocked
 orbit with a side within reach or the other way still to try; an incomplete trace with views
 missing, unless the budget already decides. Evidence rationales change no
 action, so under ``choices`` the rules template writes them; ``ask="all"`` calls the model at
-every hook, as the paper's tester does.
+every hook, as the paper's tester does. ``ask="plan"`` (the default) asks where ``choices`` does, but
+for decisions the run reuses: a *tour* (the eligible candidates, the rules' top ``tour_k``, put in
+order once and followed over the rescans until none of it is left eligible), one capture *policy*
+for the run (views needed free-standing and against a wall, what a blocked orbit does, exceptions
+by category; applied by the engine to every trace), and a *review* of the incomplete traces by
+row number (only those to retry are named).
 
 Each try is a :class:`~exploreai.ekb.ModelCall` (hook, prompt, reply, tokens, latency, cost,
 outcome). A reply that is not JSON, of the wrong shape, naming an id that is not a candidate or a
@@ -33,20 +38,25 @@ from .rules import COMPLETE_GROUPS, RulesBrain
 from .types import (CandidateInfo, CapturePolicy, OrbitDecision, RankContext, Ranked, Task, TraceReview,
                     VerifyDecision)
 
-__all__ = ["LLMBrain", "ASK", "VERIFY_ROWS"]
+__all__ = ["LLMBrain", "ASK", "MODE_HOOKS", "VERIFY_ROWS", "REVIEW_ROWS"]
 
-ASK = ("choices", "all")
+ASK = ("plan", "choices", "all")
+#: the templates each mode can use
+MODE_HOOKS = {"plan": ("task", "tour", "policy", "review"), "choices": ("task", "rank", "capture", "blocked", "verify"),
+              "all": ("task", "rank", "capture", "blocked", "record", "verify")}
 _COLS = ("id", "label", "dist_m", "frames", "tries", "fails", "score")
+_TOUR_COLS = ("n", "label", "dist_m", "frames", "score")
 _VERIFY_COLS = ("trace", "label", "status", "missing", "failure")
 VERIFY_ROWS = 30  # incomplete traces per verification call
+REVIEW_ROWS = 60  # ask="plan": per review call (its rows are shorter)
 
 
 class LLMBrain:
-    def __init__(self, client: ModelClient, *, ask: str = "choices", top_k: int = 4, max_attempts: int = 3,
-                 backoff_s: float = 1.0, sleep=time.sleep, rules: RulesBrain | None = None) -> None:
+    def __init__(self, client: ModelClient, *, ask: str = "plan", top_k: int = 4, tour_k: int = 8,
+                 max_attempts: int = 3, backoff_s: float = 1.0, sleep=time.sleep, rules: RulesBrain | None = None) -> None:
         if ask not in ASK:
             raise ValueError(f"ask={ask!r}: choose one of {', '.join(ASK)}")
-        self.client, self.ask, self.top_k = client, ask, top_k
+        self.client, self.ask, self.top_k, self.tour_k = client, ask, top_k, tour_k
         self.max_attempts, self.backoff_s, self.sleep = max_attempts, backoff_s, sleep
         self.rules = rules or RulesBrain()
         self.model = client.model
@@ -57,6 +67,12 @@ class LLMBrain:
         self.fallbacks = 0  # of them, decided by the rules brain after the model's tries failed
         self.mismatches: list[str] = []  # replay: calls whose inputs differed from the recording
         self.replay_of = ""  # replay: the run folder the answers come from
+        self._known: tuple[str, ...] = ()  # the detector's labels (from task interpretation)
+        self._scope: tuple[str, ...] = ()  # the task's categories
+        self._tour: list[tuple[str, int]] = []  # ask="plan": the stops still to inspect, in the model's order,
+        # each with the candidate's attempts when the tour was planned (an attempt since: the stop is done)
+        self._tour_call, self._tour_len, self._tour_why = "", 0, ""  # ask="plan": the call that planned it
+        self._policy = None  # ask="plan": the run's capture policy, once asked
 
     def __repr__(self) -> str:
         return f"LLMBrain({self.client!r}, ask={self.ask!r})"
@@ -64,7 +80,8 @@ class LLMBrain:
     @property
     def settings(self) -> dict:
         """What decides which calls are made (a replay must use the same)."""
-        out = {"model": self.model, "ask": self.ask, "top_k": self.top_k, "max_attempts": self.max_attempts}
+        rows = {"tour_k": self.tour_k} if self.ask == "plan" else {"top_k": self.top_k}
+        out = {"model": self.model, "ask": self.ask, **rows, "max_attempts": self.max_attempts}
         return out | ({"replay_of": self.replay_of} if self.replay_of else {})
 
     # ------------------------------------------------------------------ the run's side
@@ -74,7 +91,7 @@ class LLMBrain:
         return out
 
     def prompt_templates(self) -> dict[str, tuple[str, str]]:
-        return {h: (t.version, t.text()) for h, t in TEMPLATES.items()}
+        return {h: (TEMPLATES[h].version, TEMPLATES[h].text()) for h in MODE_HOOKS[self.ask]}
 
     # ------------------------------------------------------------------ one decision
     def _ask(self, hook: str, data: dict, decide, fallback):
@@ -117,6 +134,8 @@ class LLMBrain:
     # ------------------------------------------------------------------ task interpretation
     def interpret(self, query: str, known: tuple[str, ...]) -> Task:
         text = (query or "").strip()
+        self._known = tuple(known)
+        self._tour, self._tour_call, self._policy = [], "", None  # a new run plans afresh
 
         def decide(a) -> Task:
             if a.mode == "complete":
@@ -129,12 +148,16 @@ class LLMBrain:
             groups = _groups(a.groups or [], known)
             return Task("target", text, cats, bool(groups), groups, a.notes)
 
-        return self._ask("task", {"request": text, "labels": list(known)}, decide,
+        task = self._ask("task", {"request": text, "labels": list(known)}, decide,
                          lambda: self.rules.interpret(query, known))
+        self._scope = task.categories
+        return task
 
     # ------------------------------------------------------------------ target selection
     def rank(self, candidates: list[CandidateInfo], ctx: RankContext) -> list[Ranked]:
         ranked = self.rules.rank(candidates, ctx)
+        if self.ask == "plan":
+            return self._follow_tour(ranked, candidates, ctx)
         eligible = [r for r in ranked if r.selected or r.reason == "ranked lower"][: self.top_k]
         if len(eligible) < (1 if self.ask == "all" else 2):
             return ranked
@@ -162,9 +185,52 @@ class LLMBrain:
 
         return self._ask("rank", data, decide, lambda: ranked)
 
+    def _follow_tour(self, ranked: list[Ranked], candidates: list[CandidateInfo], ctx: RankContext) -> list[Ranked]:
+        """The next stop of the model's tour still among the rules' top ``tour_k`` eligible (a stop
+        that has become far, or lost support, from where the tester now stands is dropped) and not
+        attempted since; a new tour when none is left. (A pick the engine does not follow up, a
+        scouting rescan's, stays.)"""
+        eligible = [r for r in ranked if r.selected or r.reason == "ranked lower"]
+        info = {c.id: c for c in candidates}
+        ok = {r.candidate for r in eligible[: self.tour_k]}
+        self._tour = [(c, n) for c, n in self._tour if c in ok and info[c].attempts <= n]
+        if not self._tour:
+            if len(eligible) < 2 or ctx.scouting:  # no choice, or the choice would not be followed
+                return ranked
+            rows_of = eligible[: self.tour_k]
+            rows = [[n, info[r.candidate].label, round(info[r.candidate].distance_m, 1), info[r.candidate].support,
+                     round(r.score, 3)] for n, r in enumerate(rows_of, 1)]  # by row number: shorter than ids
+            data = {"cols": list(_TOUR_COLS), "rows": rows}
+            if ctx.task.mode != "complete":
+                data = {"request": ctx.task.query, "scope": list(ctx.task.categories), **data}
+
+            def decide(a) -> tuple[list[str], str]:
+                bad = [n for n in a.order if not 1 <= n <= len(rows_of)]
+                if bad:
+                    raise ModelCallError("unknown_id", f"order: rows {bad[:3]} are not rows 1-{len(rows_of)}")
+                return [rows_of[n - 1].candidate for n in dict.fromkeys(a.order)], a.why.strip()[:200]
+
+            got = self._ask("tour", data, decide, lambda: None)
+            if got is None:  # the model failed: the rules decide this pick, the next rescan asks again
+                return ranked
+            order, self._tour_why = got
+            self._tour_call, self._tour_len = self._calls[-1].id, len(order)
+            self._tour = [(c, info[c].attempts) for c in order]
+            if not self._tour:  # nothing worth inspecting now, the model says
+                return [replace(r, selected=False, reason="the model's tour: none worth inspecting now")
+                        if r.selected else r for r in ranked]
+        pick = self._tour[0][0]
+        k = self._tour_len - len(self._tour) + 1
+        why = f"the model's tour ({self._tour_call}), stop {k} of {self._tour_len}" + \
+            (f": {self._tour_why}" if k == 1 and self._tour_why else "")
+        return [replace(r, selected=True, reason=why) if r.candidate == pick else
+                replace(r, selected=False, reason="ranked lower") if r.selected else r for r in ranked]
+
     # ------------------------------------------------------------------ capture policy
     def capture_policy(self, label: str, reachable: dict[str, bool]) -> CapturePolicy:
         reached = [a for a in ANGLES if reachable.get(a)]
+        if self.ask == "plan":
+            return self._apply_policy(label, reached)
         if self.ask != "all" and len(reached) in (0, 4):
             return self.rules.capture_policy(label, reachable)
 
@@ -182,6 +248,15 @@ class LLMBrain:
     def when_blocked(self, label: str, captured: tuple[str, ...], missing: tuple[str, ...],
                      within_reach: tuple[str, ...], first_way: bool) -> OrbitDecision:
         rules = lambda: self.rules.when_blocked(label, captured, missing, within_reach, first_way)  # noqa: E731
+        if self.ask == "plan":
+            p = self._run_policy()
+            if p is None:
+                return rules()
+            at = within_reach if p["at_angle"] else ()
+            other = first_way and p["other_way"]
+            return OrbitDecision(at, other, f"blocked with {', '.join(missing)} missing; the model's policy: "
+                                            + (f"{', '.join(at)} at an angle" if at else "nothing at an angle")
+                                            + ("; the other way round" if other else ""))
         if self.ask != "all" and not within_reach and not first_way:
             return rules()
 
@@ -197,6 +272,35 @@ class LLMBrain:
         data = {"label": label, "captured": list(captured), "missing": list(missing),
                 "within_reach": list(within_reach), "first_way": first_way}
         return self._ask("blocked", data, decide, rules)
+
+    def _run_policy(self) -> dict | None:
+        """The run's capture policy, asked once (None: the model failed, the rules decide)."""
+        if self._policy is None:
+            def decide(a) -> dict:
+                bad = [k for k in a.labels if self._known and k not in self._known]
+                if bad:
+                    raise ModelCallError("unknown_category", f"labels: {bad[:3]} are not labels the detector knows")
+                return {"free": a.free, "wall": a.wall, "at_angle": a.at_angle, "other_way": a.other_way,
+                        "labels": {k: (v.free, v.wall) for k, v in a.labels.items()}, "why": a.why.strip()[:120]}
+
+            self._policy = self._ask("policy", {"labels": list(self._scope)}, decide, lambda: False)
+        return self._policy or None
+
+    def _apply_policy(self, label: str, reached: list[str]) -> CapturePolicy:
+        p = self._run_policy()
+        if p is None or not reached:
+            return self.rules.capture_policy(label, {a: True for a in reached})
+        free, wall = p["labels"].get(label, (p["free"], p["wall"]))
+        if len(reached) == 4:
+            return CapturePolicy(ANGLES, free, f"the model's policy: free-standing, {free} views")
+        views = tuple(reached)
+        if len(reached) == 1 and wall > 1:  # a stuck orbit: the neighbouring sides stay expected
+            i = ANGLES.index(reached[0])
+            views = tuple(a for a in ANGLES if a in (reached[0], ANGLES[(i + 1) % 4], ANGLES[(i - 1) % 4]))
+        need = min(wall, len(views))
+        rest = [a for a in views if a not in reached]
+        return CapturePolicy(views, need, f"the model's policy: {', '.join(reached)} reachable, {need} views"
+                                          + (f" ({' or '.join(rest)} still to capture)" if rest else ""))
 
     # ------------------------------------------------------------------ evidence recording
     def record(self, label: str, evidence: dict) -> str:
@@ -220,11 +324,38 @@ class LLMBrain:
                 out[i] = self.rules.verify(r)
             else:
                 asked.append(i)
-        for start in range(0, len(asked), VERIFY_ROWS):
-            chunk = asked[start:start + VERIFY_ROWS]
-            for i, d in zip(chunk, self._verify_rows([reviews[i] for i in chunk])):
+        per = REVIEW_ROWS if self.ask == "plan" else VERIFY_ROWS
+        for start in range(0, len(asked), per):
+            chunk = asked[start:start + per]
+            rows = self._review_rows if self.ask == "plan" else self._verify_rows
+            for i, d in zip(chunk, rows([reviews[i] for i in chunk])):
                 out[i] = d
         return out
+
+    def _review_rows(self, reviews: list[TraceReview]) -> list[VerifyDecision]:
+        """ask="plan": the table by row number; the model names only the rows to retry."""
+        def decide(a) -> list[VerifyDecision]:
+            named = [n for rows in a.retry.values() for n in rows]
+            bad = [n for n in named if not 1 <= n <= len(reviews)]
+            if bad:
+                raise ModelCallError("unknown_id", f"retry: rows {bad[:3]} are not rows 1-{len(reviews)}")
+            twice = sorted({n for n in named if named.count(n) > 1})
+            if twice:
+                raise ModelCallError("schema", f"retry: rows {twice[:3]} listed more than once")
+            sides = {n: side for side, rows in a.retry.items() for n in rows}
+            wrong = [n for n, side in sides.items() if side not in reviews[n - 1].missing_angles]
+            if wrong:
+                raise ModelCallError("schema", f"retry: row {wrong[0]} misses only "
+                                               f"{','.join(reviews[wrong[0] - 1].missing_angles)}")
+            why = a.why.strip()[:200] or "the model's review"
+            return [VerifyDecision(True, sides[n], f"{sides[n]} view: {why}")
+                    if n in sides else VerifyDecision(False, "", "not retried: the model's review")
+                    for n in range(1, len(reviews) + 1)]
+
+        data = {"budget_left": reviews[0].budget_left,
+                "rows": [[n, r.label, ",".join(r.missing_angles), "" if r.failure == "missing_view" else r.failure]
+                         for n, r in enumerate(reviews, 1)]}
+        return self._ask("review", data, decide, lambda: [self.rules.verify(r) for r in reviews])
 
     def _verify_rows(self, reviews: list[TraceReview]) -> list[VerifyDecision]:
         ids = [r.trace for r in reviews]

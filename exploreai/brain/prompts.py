@@ -24,7 +24,7 @@ SYSTEM = "You plan a 3D-app tester's moves. Reply with one JSON object per the s
 
 @dataclass(frozen=True)
 class Template:
-    hook: str  # task | rank | capture | blocked | record | verify
+    hook: str  # task | rank | capture | blocked | record | verify; under ask="plan": tour | policy | review
     instruction: str  # fixed text; the schema the answer must match is part of it
     version: str = VERSION
 
@@ -53,6 +53,16 @@ TEMPLATES: dict[str, Template] = {t.hook: t for t in (
     Template("verify", 'Incomplete traces (DATA.rows): retry each before the run ends, and from which side? '
                        'One decision per row. {"decisions":[{"trace":id,"retry":bool,'
                        '"side":"front"|"left"|"back"|"right"|"","why":str}]}'),
+    # ask="plan": decisions made once and reused
+    Template("tour", 'Order DATA.rows into the tour of objects to inspect next, first first (score: the rules '
+                     'score). Prefer in scope, well seen, near. {"order":[n],"why":str (8 words)}'),
+    Template("policy", 'Set the capture policy for the run: views needed if all 4 sides are reachable (free), if '
+                       'only some (wall); on a blocked orbit, capture sides within reach at an angle, try the other '
+                       'way round. labels: exceptions. {"free":int,"wall":int,"at_angle":bool,"other_way":bool,'
+                       '"labels":{label:{"free":int,"wall":int}},"why":str (8 words)}'),
+    Template("review", 'Incomplete traces (DATA.rows: n, label, missing sides, failure if not a missing view): '
+                       'which to retry before the run ends, and from which side? Rows not listed are not. '
+                       '{"retry":{"front"|"left"|"back"|"right":[n]},"why":str (8 words)}'),
 )}
 
 

@@ -116,6 +116,6 @@ def replay_brain(run_dir: str | Path):
     client = ReplayClient(calls, str(run_dir))
     client.model = settings["model"]
     brain = LLMBrain(client, ask=settings.get("ask", "choices"), top_k=settings.get("top_k", 6),
-                     max_attempts=settings.get("max_attempts", 3))
+                     tour_k=settings.get("tour_k", 8), max_attempts=settings.get("max_attempts", 3))
     brain.replay_of = str(run_dir)
     return brain

@@ -52,6 +52,21 @@ def rules_answer(hook: str, data: dict, rules: RulesBrain | None = None) -> dict
                                          r["failure"], data["budget_left"]))
             out.append({"trace": r["trace"], "retry": d.retry, "side": d.side, "why": d.reason})
         return {"decisions": out}
+    if hook == "tour":  # ask="plan": the rows in the rules' order
+        cols = data["cols"]
+        rows = sorted((dict(zip(cols, r)) for r in data["rows"]), key=lambda r: -r["score"])  # stable: ties keep
+        return {"order": [r["n"] for r in rows], "why": f"{rows[0]['label']} first: the best rules score"}
+    if hook == "policy":
+        return {"free": 4, "wall": 2, "at_angle": True, "other_way": True, "labels": {},
+                "why": "four views free-standing, two against walls"}
+    if hook == "review":
+        retry: dict[str, list[int]] = {}
+        for n, label, missing, failure in data["rows"]:
+            d = rules.verify(TraceReview(str(n), label, "", tuple(s for s in missing.split(",") if s),
+                                         failure or "missing_view", data["budget_left"]))
+            if d.retry:
+                retry.setdefault(d.side, []).append(n)
+        return {"retry": retry, "why": "retry the missing sides while budget lasts"}
     raise KeyError(hook)
 
 

@@ -59,6 +59,9 @@ class RankContext:
     # nothing selectable was left and nowhere new to sweep, with budget to spare: a second look
     # at what was passed over (weak evidence, a place that failed once) before the run ends
     second_look: bool = False
+    # complete mode's first rescans scout on (a sweep from the next frontier) whatever is chosen:
+    # the choice is recorded, not followed
+    scouting: bool = False
 
 
 @dataclass(frozen=True)

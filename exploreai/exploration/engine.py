@@ -218,11 +218,11 @@ class Explorer:
         """Rank the candidates and record the skips; the chosen one's ranking, or what to do
         instead: ``scout`` (walked to a frontier: sweep there), ``again`` (rank once more), ``stop``."""
         cfg = self.config
-        ranked = state.ranked = self._rank(state, [state.candidate_info(c) for c in state.tracker.candidates],
-                                           state.second_look)
-        chosen = next((r for r in ranked if r.selected), None)
         scouting = state.task.mode == "complete" and state.scouted < cfg.explore_sweeps and \
             (cfg.max_scan_cycles is None or state.cycle < cfg.max_scan_cycles // 3)
+        ranked = state.ranked = self._rank(state, [state.candidate_info(c) for c in state.tracker.candidates],
+                                           state.second_look, scouting)
+        chosen = next((r for r in ranked if r.selected), None)
         if scouting:
             state.scouted += 1
         if chosen is not None and not scouting:
@@ -239,12 +239,12 @@ class Explorer:
             return "again"
         return "stop"
 
-    def _rank(self, state: RunState, infos: list, second_look: bool) -> list:
+    def _rank(self, state: RunState, infos: list, second_look: bool, scouting: bool = False) -> list:
         """The brain's ranking of ``infos``; each new reason a candidate is passed over for is
         recorded as a Skip (once per candidate and reason)."""
         cfg, kb = self.config, state.kb
         ranked = self.brain.rank(infos, RankContext(state.task, cfg.sweep_steps * len(state.scans),
-                                                    tuple(state.completed_labels), cfg.weights, second_look))
+                                                    tuple(state.completed_labels), cfg.weights, second_look, scouting))
         state.rank_calls = self._calls(state)
         labels = {i.id: i.label for i in infos}
         for r in ranked:

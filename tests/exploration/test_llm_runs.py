@@ -46,7 +46,10 @@ def runs(tmp_path_factory):
     replayed = explore("living-room", out=base / "replay", brain=make_brain(f"replay:{base / 'llm'}"), **SMALL)
     elsewhere = explore("living-room@rearranged", out=base / "elsewhere", brain=make_brain(f"replay:{base / 'llm'}"),
                         **SMALL)
-    return {"rules": rules, "llm": scripted, "failing": failed, "replay": replayed, "elsewhere": elsewhere}
+    plan = explore("living-room", out=base / "plan", brain=llm(ask="plan"), **SMALL)
+    plan_replay = explore("living-room", out=base / "plan-replay", brain=make_brain(f"replay:{base / 'plan'}"), **SMALL)
+    return {"rules": rules, "llm": scripted, "failing": failed, "replay": replayed, "elsewhere": elsewhere,
+            "plan": plan, "plan-replay": plan_replay}
 
 
 def outcome(result):
@@ -124,6 +127,17 @@ def test_a_replayed_run_reproduces_the_original_ekb(runs):
     assert re.search(r'"replay_of": "[^"]+llm"', replay.ekb.run["configJson"])
 
 
+def test_plan_makes_few_calls_of_its_own_hooks_and_its_replay_reproduces_the_ekb(runs):
+    plan, every = runs["plan"].ekb, runs["llm"].ekb
+    hooks = plan.preset("model-calls")
+    assert set(hooks["hook"]) <= {"task", "tour", "policy", "review"} and {"task", "tour", "policy"} <= set(hooks["hook"])
+    assert plan.model_usage()["fallbacks"] == 0 and plan.run["tokensIn"] < every.run["tokensIn"] / 2
+    assert outcome(runs["plan"]) == outcome(runs["rules"])  # two picks, both the rules' first in order
+    replay = runs["plan-replay"]
+    assert replay.ekb.model_usage()["replay_mismatches"] == 0
+    assert normalised(replay.folder, replay.ekb.run_id) == normalised(runs["plan"].folder, plan.run_id)
+
+
 def test_a_replay_on_another_version_reports_each_call_it_cannot_answer_and_completes(runs):
     other = runs["elsewhere"]
     assert other.ekb.run.get("endedAt") and len(other.ekb.traces()) > 0
@@ -148,7 +162,7 @@ def test_the_cli_runs_the_llm_brain_offline_and_prints_its_cost(tmp_path):
     bad = CliRunner().invoke(app, ["explore", "living-room", "--out", str(tmp_path / "x"), "--brain", "gpt-5"])
     assert bad.exit_code == 2 and "choose rules, llm:MODEL" in bad.output
     q = CliRunner().invoke(app, ["query", str(tmp_path / "cli"), "--preset", "model-calls"])
-    assert q.exit_code == 0 and "rank" in q.output
+    assert q.exit_code == 0 and "tour" in q.output  # ask="plan", the default
 
 
 def test_ablate_prints_the_rq2_table_for_an_llm_brain(tmp_path):
