@@ -56,7 +56,7 @@ def view_ray(obs, det) -> Ray | None:
     w, h = obs.size
     d = pixel_ray(obs.pose, det.centre[0], det.centre[1], w, h, obs.hfov_deg)
     v = np.array([d[0], d[2]])
-    n = float(np.linalg.norm(v))
+    n = math.hypot(float(v[0]), float(v[1]))
     if n < 1e-6:
         return None
     u = v / n
@@ -70,11 +70,12 @@ def cross_rays(rays: Iterable[tuple[Sequence[float], Sequence[float]]]) -> tuple
     for (ox, oz), (dx, dz) in rays:
         m = np.array([[1.0 - dx * dx, -dx * dz], [-dx * dz, 1.0 - dz * dz]])  # the projector off the ray
         a += m
-        b += m @ np.array([ox, oz])
-    try:
-        x, z = np.linalg.solve(a, b)
-    except np.linalg.LinAlgError:
+        b += np.array([m[0, 0] * ox + m[0, 1] * oz, m[1, 0] * ox + m[1, 1] * oz])
+    det = a[0, 0] * a[1, 1] - a[0, 1] * a[1, 0]  # Cramer's rule: LAPACK's kernels vary by CPU
+    if det == 0.0:
         return None
+    x = (b[0] * a[1, 1] - a[0, 1] * b[1]) / det
+    z = (a[0, 0] * b[1] - a[1, 0] * b[0]) / det
     return float(x), float(z)
 
 

@@ -75,18 +75,21 @@ def face_bearing(obs: Observation, det: Detection, rng_seed: int = 0, corner: bo
         if n < 0.1:
             continue
         normal = np.array([-d[1], d[0]]) / n
-        inliers = np.abs((near - near[i]) @ normal) < 0.03
+        inliers = np.abs((near[:, 0] - near[i, 0]) * normal[0] + (near[:, 1] - near[i, 1]) * normal[1]) < 0.03
         if inliers.sum() > best_n:
             best_n, best = int(inliers.sum()), inliers
     camera = np.array(obs.pose.xz)
     if best is not None and best_n >= max(20, 0.5 * len(near)):
         pts_in = near[best]
         centre = pts_in.mean(axis=0)
-        _, _, vt = np.linalg.svd(pts_in - centre)
-        direction = vt[0]
-        if np.ptp((pts_in - centre) @ direction) >= 0.3:  # a long enough stretch of surface to trust
+        c = pts_in - centre  # the principal direction in closed form (no LAPACK: its kernels vary by CPU)
+        sxx, syy = float(np.sum(c[:, 0] * c[:, 0])), float(np.sum(c[:, 1] * c[:, 1]))
+        sxy = float(np.sum(c[:, 0] * c[:, 1]))
+        theta = 0.5 * math.atan2(2 * sxy, sxx - syy)
+        direction = np.array([math.cos(theta), math.sin(theta)])
+        if np.ptp(c[:, 0] * direction[0] + c[:, 1] * direction[1]) >= 0.3:  # a long enough stretch of surface
             normal = np.array([-direction[1], direction[0]])
-            if normal @ (camera - centre) < 0:
+            if normal[0] * (camera[0] - centre[0]) + normal[1] * (camera[1] - centre[1]) < 0:
                 normal = -normal
             return math.degrees(math.atan2(normal[0], normal[1])) % 360
     towards = heading_to(*near.mean(axis=0), *camera)
@@ -125,7 +128,7 @@ def square_axis(points: np.ndarray, bin_m: float = 0.04, sight_deg: float | None
     for k, b in enumerate(angles):
         total = 0.0
         for ax in ((math.sin(b), math.cos(b)), (math.cos(b), -math.sin(b))):
-            r = points @ np.array(ax)
+            r = points[:, 0] * ax[0] + points[:, 1] * ax[1]
             counts = np.bincount(((r - r.min()) / bin_m).astype(int))
             total += float((counts.astype(float) ** 2).sum())
         scores[k] = total

@@ -55,7 +55,7 @@ def frontiers(grid: LocalMap, here: tuple[float, float], visited: list[tuple[flo
             continue
         rs, cs = all_r[bounds[k - 1]:bounds[k]], all_c[bounds[k - 1]:bounds[k]]
         mid_r, mid_c = np.median(rs), np.median(cs)
-        order = np.argsort((rs - mid_r) ** 2 + (cs - mid_c) ** 2)
+        order = np.argsort((rs - mid_r) ** 2 + (cs - mid_c) ** 2, kind="stable")
         for i in order[:40]:
             if math.isfinite(cost[rs[i], cs[i]]):
                 x, z = grid.centre(int(rs[i]) + r0, int(cs[i]) + c0)
@@ -83,7 +83,7 @@ def unswept(grid: LocalMap, here: tuple[float, float], visited: list[tuple[float
         pts = pts[gap >= min_gap_m]
     if not len(pts):
         return []
-    order = np.argsort(np.linalg.norm(pts - np.array(here), axis=1))
+    order = np.argsort(np.linalg.norm(pts - np.array(here), axis=1), kind="stable")
     out: list[tuple[float, float]] = []
     for i in order:  # spread the proposals out: one per 2 m
         p = (float(pts[i][0]), float(pts[i][1]))

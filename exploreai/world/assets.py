@@ -8,6 +8,7 @@ can stand ``on`` (see ``docs/scene-format.md``).
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 from typing import Callable
 
@@ -199,7 +200,7 @@ def plant_pot() -> list[Part]:
 def plant_tall() -> list[Part]:
     parts = [cylinder(0.16, 0.45, "pot_white", 16), cylinder(0.02, 0.7, "bark", 6, (0, 0.45, 0))]
     for i, ang in enumerate(np.linspace(0, 2 * np.pi, 6, endpoint=False)):
-        dx, dz = 0.18 * np.cos(ang), 0.18 * np.sin(ang)
+        dx, dz = 0.18 * math.cos(ang), 0.18 * math.sin(ang)
         parts.append(cylinder(0.09, 0.5, "leaf", 6, (dx, 0.75 + 0.05 * i, dz), top_radius=0.0))
     return parts
 
@@ -329,7 +330,7 @@ def hydrant_pillar() -> list[Part]:
 
 
 def sign_stop() -> list[Part]:
-    octagon = [(0.38 * np.cos(a), 2.1 + 0.38 * np.sin(a)) for a in np.linspace(np.pi / 8, 2 * np.pi + np.pi / 8, 8,
+    octagon = [(0.38 * math.cos(a), 2.1 + 0.38 * math.sin(a)) for a in np.linspace(np.pi / 8, 2 * np.pi + np.pi / 8, 8,
                                                                                  endpoint=False)]
     return [cylinder(0.03, 2.1, "metal", 8), extrude(octagon, 0.03, "sign_red", "z", (0, 0, 0.04))]
 

@@ -7,6 +7,7 @@ centred on the origin in ``x``/``z`` with its base at ``y = 0``.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -35,32 +36,38 @@ class Part:
         return Part(self.vertices + np.float32([dx, dy, dz]), self.triangles, self.material)
 
     def rotated_y(self, yaw_deg: float) -> "Part":
-        return Part(self.vertices @ yaw_matrix(yaw_deg).T, self.triangles, self.material)
+        return Part(_rot(self.vertices, yaw_matrix(yaw_deg)), self.triangles, self.material)
 
     def rotated_x(self, angle_deg: float) -> "Part":
-        a = np.radians(angle_deg)
-        c, s = np.cos(a), np.sin(a)
+        a = math.radians(angle_deg)
+        c, s = math.cos(a), math.sin(a)
         rot = np.float32([[1, 0, 0], [0, c, -s], [0, s, c]])
-        return Part(self.vertices @ rot.T, self.triangles, self.material)
+        return Part(_rot(self.vertices, rot), self.triangles, self.material)
 
     def rotated_z(self, angle_deg: float) -> "Part":
-        a = np.radians(angle_deg)
-        c, s = np.cos(a), np.sin(a)
+        a = math.radians(angle_deg)
+        c, s = math.cos(a), math.sin(a)
         rot = np.float32([[c, -s, 0], [s, c, 0], [0, 0, 1]])
-        return Part(self.vertices @ rot.T, self.triangles, self.material)
+        return Part(_rot(self.vertices, rot), self.triangles, self.material)
+
+
+def _rot(v: np.ndarray, m: np.ndarray) -> np.ndarray:
+    """``v @ m.T`` without BLAS: elementwise products and sums round alike on every CPU."""
+    v = np.asarray(v, np.float32)
+    return (v[:, 0:1] * m[:, 0] + v[:, 1:2] * m[:, 1] + v[:, 2:3] * m[:, 2]).astype(np.float32)
 
 
 def yaw_matrix(yaw_deg: float) -> np.ndarray:
     """Rotation about ``+y`` by a compass yaw: yaw 0 faces ``+z``, yaw 90 faces ``+x``."""
-    a = np.radians(yaw_deg)
-    c, s = np.cos(a), np.sin(a)
+    a = math.radians(yaw_deg)
+    c, s = math.cos(a), math.sin(a)
     # maps local +z (front) to (sin a, 0, cos a) and local +x (right) to (cos a, 0, -sin a)
     return np.float32([[c, 0, s], [0, 1, 0], [-s, 0, c]])
 
 
 def transform(part: Part, yaw_deg: float, position: tuple[float, float, float]) -> Part:
     """Place a local-frame part in the world: rotate by ``yaw_deg`` then translate."""
-    verts = part.vertices @ yaw_matrix(yaw_deg).T + np.float32(position)
+    verts = _rot(part.vertices, yaw_matrix(yaw_deg)) + np.float32(position)
     return Part(verts.astype(np.float32), part.triangles, part.material)
 
 
@@ -98,8 +105,9 @@ def lathe(profile: list[tuple[float, float]], material: str, segments: int = 16,
     """
     prof = np.float32(profile)
     rings = len(prof)
-    ang = np.linspace(0.0, 2 * np.pi, segments, endpoint=False, dtype=np.float32)
-    cos, sin = np.cos(ang), np.sin(ang)
+    # libm on float64, then float32: numpy's float32 sin/cos round differently per SIMD level
+    ang = [2 * math.pi * k / segments for k in range(segments)]
+    cos, sin = np.float32([math.cos(a) for a in ang]), np.float32([math.sin(a) for a in ang])
     verts = np.empty((rings * segments + 2, 3), np.float32)
     for i, (r, h) in enumerate(prof):
         verts[i * segments:(i + 1) * segments] = np.stack([r * cos, np.full_like(cos, h), r * sin], 1)
@@ -133,7 +141,7 @@ def sphere(radius: float, material: str, at: tuple[float, float, float] = (0, 0,
     """A sphere centred at ``at`` (``squash`` scales it vertically)."""
     n = max(4, segments // 2)
     th = np.linspace(-np.pi / 2, np.pi / 2, n + 1)[1:-1]
-    prof = [(0.0, -radius * squash)] + [(radius * np.cos(t), radius * np.sin(t) * squash) for t in th]
+    prof = [(0.0, -radius * squash)] + [(radius * math.cos(t), radius * math.sin(t) * squash) for t in th]
     prof.append((0.0, radius * squash))
     part = lathe(prof[1:-1], material, segments)
     # close the poles at the sphere's true extent

@@ -259,7 +259,9 @@ def _tile(name: str) -> np.ndarray:
         grout = (np.minimum(fu, 1 - fu) < 0.03) | (np.minimum(fv, 1 - fv) < 0.03)
         return np.where(grout, 0.72, 0.97 - ((np.floor(u) + np.floor(v)) % 2) * 0.06)
     if name == "wood":
-        return 0.93 + 0.07 * np.sin(2 * np.pi * u + 0.6 * np.sin(2 * np.pi * v / 4))
+        sin = np.vectorize(math.sin, otypes=[np.float64])  # libm: numpy's float32 sin rounds per SIMD level
+        u64, v64 = u.astype(np.float64), v.astype(np.float64)
+        return (0.93 + 0.07 * sin(2 * np.pi * u64 + 0.6 * sin(2 * np.pi * v64 / 4))).astype(np.float32)
     if name == "stripes":  # dashed lane lines every period, dashes half a period long
         return np.where((np.minimum(fv, 1 - fv) < 0.02) & (fu < 0.5), 2.6, 1.0)
     if name == "noise":
