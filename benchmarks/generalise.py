@@ -2,7 +2,8 @@
 
     python benchmarks/generalise.py [--layouts 24] [--seed 70000] [--kinds room cafe ...] [--jobs 2]
                                     [--runs 0 1 2 --jitter] [--targets] [--detector yolo|oracle]
-                                    [--cycles 30] [--budget 6000] [--out runs/generalise] [--json]
+                                    [--cycles 30] [--budget 6000] [--brain rules|scripted:plan]
+                                    [--out runs/generalise] [--json]
 
 Draws ``--layouts`` places from the wider generator (``exploreai.training.places``: rooms, cafés,
 offices, garages, outdoor lots, plazas and streets, round-robin), place ``i`` from seed
@@ -45,6 +46,17 @@ def _query_category(manifest, seed: int) -> str | None:
     return sorted(counts.items(), key=lambda kv: (-kv[1], kv[0]))[0][0]
 
 
+def _brain(name: str):
+    """``rules``, or ``scripted:ASK``: the LLM brain (``llm:gpt-5-mini``, asked under ``ASK``) with the
+    scripted model that answers as the rules brain would (offline; ``benchmarks/llm_cost.py``'s)."""
+    if name == "rules":
+        return "rules"
+    from exploreai.brain import make_brain
+    from exploreai.brain.scripted import RulesResponder
+
+    return make_brain("llm:gpt-5-mini", responder=RulesResponder(), ask=name.partition(":")[2])
+
+
 def run_place(job: dict) -> dict:
     """One place and run seed: draft and freeze its manifest, explore it (complete, then the target
     query), score (audited, and heading-only beside it)."""
@@ -75,7 +87,8 @@ def run_place(job: dict) -> dict:
         app = WorldApp(spec, width=640, height=360, depth=True, **jitter)
         try:
             result = explore(app, out=Path(job["out"]) / f"{spec.name}-{mode}{suffix}", task=task,
-                             detector=job["detector"], video=False, replace=True, seed=run_seed,
+                             brain=_brain(job.get("brain", "rules")), detector=job["detector"], video=False,
+                             replace=True, seed=run_seed,
                              max_scan_cycles=job["cycles"] or None, step_budget=job["budget"])
         finally:
             app.close()
@@ -107,6 +120,8 @@ def main() -> None:
     ap.add_argument("--jitter", action="store_true", help="jitter each run seed's spawn (0.5 m, 30 degrees)")
     ap.add_argument("--targets", action="store_true", help="also one target query per place")
     ap.add_argument("--detector", default="yolo", choices=("yolo", "oracle"))
+    ap.add_argument("--brain", default="rules", choices=("rules", "scripted:plan", "scripted:choices"),
+                    help="the rules brain, or the LLM brain with a scripted model answering as rules would")
     ap.add_argument("--cycles", type=int, default=30, help="a cap on scan cycles (0: none)")
     ap.add_argument("--budget", type=int, default=6000, help="the step budget")
     ap.add_argument("--out", type=Path, default=Path("runs/generalise"))
@@ -114,8 +129,8 @@ def main() -> None:
     args = ap.parse_args()
 
     jobs = [{"seed": args.seed + i, "kind": args.kinds[i % len(args.kinds)], "targets": args.targets,
-             "detector": args.detector, "out": str(args.out), "cycles": args.cycles, "budget": args.budget,
-             "run": run, "jitter": args.jitter}
+             "detector": args.detector, "brain": args.brain, "out": str(args.out), "cycles": args.cycles,
+             "budget": args.budget, "run": run, "jitter": args.jitter}
             for i in range(args.layouts) for run in args.runs]
     t0 = time.perf_counter()
     rows = []
