@@ -34,7 +34,7 @@ from ..sides import ANGLES
 from .answers import TRANSPORT_KINDS, json_schema, parse
 from .client import ModelClient, redact
 from .prompts import TEMPLATES, digest, messages, render, retry_note
-from .rules import COMPLETE_GROUPS, RulesBrain
+from .rules import COMPLETE_GROUPS, RulesBrain, with_neighbours
 from .types import (CandidateInfo, CapturePolicy, OrbitDecision, RankContext, Ranked, Task, TraceReview,
                     VerifyDecision)
 
@@ -295,8 +295,7 @@ class LLMBrain:
             return CapturePolicy(ANGLES, free, f"the model's policy: free-standing, {free} views")
         views = tuple(reached)
         if len(reached) == 1 and wall > 1:  # a stuck orbit: the neighbouring sides stay expected
-            i = ANGLES.index(reached[0])
-            views = tuple(a for a in ANGLES if a in (reached[0], ANGLES[(i + 1) % 4], ANGLES[(i - 1) % 4]))
+            views = with_neighbours(reached[0])
         need = min(wall, len(views))
         rest = [a for a in views if a not in reached]
         return CapturePolicy(views, need, f"the model's policy: {', '.join(reached)} reachable, {need} views"

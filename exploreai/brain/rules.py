@@ -8,7 +8,7 @@ from ..sides import ANGLES
 from .types import (CandidateInfo, CapturePolicy, OrbitDecision, RankContext, Ranked, ScoreWeights, Task,
                     TraceReview, VerifyDecision)
 
-__all__ = ["RulesBrain", "SYNONYMS", "GROUPS", "COMPLETE_GROUPS", "score_terms"]
+__all__ = ["RulesBrain", "SYNONYMS", "GROUPS", "COMPLETE_GROUPS", "score_terms", "with_neighbours"]
 
 
 #: words a tester uses -> detectable categories
@@ -60,6 +60,12 @@ def score_terms(c: CandidateInfo, ctx: RankContext, maxima: dict[str, float]) ->
         recent = ctx.completed_labels[-5:]
         terms["diversity"] = recent.count(c.label) / len(recent) if recent else 0.0
     return terms
+
+
+def with_neighbours(side: str) -> tuple[str, ...]:
+    """``side`` and the two sides next to it, in ``ANGLES`` order: the views a stuck orbit still expects."""
+    i = ANGLES.index(side)
+    return tuple(a for a in ANGLES if a in (side, ANGLES[(i + 1) % 4], ANGLES[(i - 1) % 4]))
 
 
 class RulesBrain:
@@ -152,8 +158,7 @@ class RulesBrain:
             # one side is not "wall-adjacent", it is an orbit that got stuck: the paper's policy
             # still wants two views, so the neighbouring sides stay expected for verification
             side = sides[0]
-            i = ANGLES.index(side)
-            expected = tuple(a for a in ANGLES if a in (side, ANGLES[(i + 1) % 4], ANGLES[(i - 1) % 4]))
+            expected = with_neighbours(side)
             return CapturePolicy(expected, 2, f"only {side} reached on the orbit: 2 views required, "
                                               f"{' or '.join(a for a in expected if a != side)} still to capture")
         return CapturePolicy(sides, 2, f"wall-adjacent: {', '.join(blocked)} not reachable, 2 views suffice")
