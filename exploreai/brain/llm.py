@@ -323,10 +323,9 @@ class LLMBrain:
                 out[i] = self.rules.verify(r)
             else:
                 asked.append(i)
-        per = REVIEW_ROWS if self.ask == "plan" else VERIFY_ROWS
+        per, rows = (REVIEW_ROWS, self._review_rows) if self.ask == "plan" else (VERIFY_ROWS, self._verify_rows)
         for start in range(0, len(asked), per):
             chunk = asked[start:start + per]
-            rows = self._review_rows if self.ask == "plan" else self._verify_rows
             for i, d in zip(chunk, rows([reviews[i] for i in chunk])):
                 out[i] = d
         return out
