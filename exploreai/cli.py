@@ -706,10 +706,13 @@ def _app_id(scene: str) -> str:
 def evaluate_diff(scenes: str = typer.Option("all", help="comma-separated built-in scenes, or all"),
                   per_scene: int = typer.Option(20, help="injected changes per scene (in one derived version)"),
                   seed: int = typer.Option(0, help="the injection seed (scene i draws from seed + i)"),
-                  runs: int = typer.Option(2, help="explorations of each version (a regression must hold in "
+                  runs: int = typer.Option(1, help="explorations of each version (a regression must hold in "
                                                    "every baseline-candidate pair)"),
                   jobs: int = typer.Option(2, help="explorations at once (processes)"),
                   out: Path = typer.Option(Path("out/evaluate-diff"), help="where runs, specs and reports go"),
+                  recheck: bool = typer.Option(True, "--recheck/--no-recheck",
+                                               help="re-check each diff's findings in both versions from the same "
+                                                    "stands (exploreai.diff.recheck)"),
                   as_json: bool = typer.Option(False, "--json", help="print the per-scene results as JSON")) -> None:
     """Evaluate DiffEKBs: baselines, injected changes with ground truth, candidates, an unchanged
     re-run; prints per-category TP / FP / FN with precision and recall (the paper's table)."""
@@ -727,7 +730,7 @@ def evaluate_diff(scenes: str = typer.Option("all", help="comma-separated built-
     if per_scene < 1 or runs < 1 or jobs < 1:
         raise typer.BadParameter("--per-scene, --runs and --jobs must be at least 1")
     t0 = time.perf_counter()
-    results = run_eval(names, per_scene, seed, out, runs=runs, jobs=jobs,
+    results = run_eval(names, per_scene, seed, out, runs=runs, jobs=jobs, recheck=recheck,
                        log=lambda m: typer.echo(m, err=True))
     wall = time.perf_counter() - t0
     from dataclasses import asdict
@@ -737,6 +740,7 @@ def evaluate_diff(scenes: str = typer.Option("all", help="comma-separated built-
              "barriers_seen": r.score.barriers_seen, "outcomes": [asdict(o) for o in r.score.outcomes],
              "report": r.report_path, "runs_s": round(r.runs_s, 1)} for r in results]
     (out / "results.json").write_text(json.dumps({"scenes": names, "per_scene": per_scene, "seed": seed, "runs": runs,
+                                                  "recheck": recheck,
                                                   "table": format_table(results), "wall_s": round(wall, 1),
                                                   "results": rows}, indent=2) + "\n")
     if as_json:
@@ -748,7 +752,13 @@ def evaluate_diff(scenes: str = typer.Option("all", help="comma-separated built-
 
 from .cli_diff import register as _register_diff  # noqa: E402 (diff, approve)
 
-_register_diff(app)
+def _recheck(*args, **kw):
+    from .rechecking import recheck
+
+    return recheck(*args, **kw)
+
+
+_register_diff(app, _recheck)
 
 from .cli_ablate import register as _register_ablate  # noqa: E402 (ablate)
 

@@ -16,6 +16,10 @@ import typer
 
 __all__ = ["register"]
 
+#: the re-check runner (:func:`exploreai.rechecking.recheck`), given by :func:`register`: it drives
+#: apps, and this module stays on the black-box side of the import contract
+_RECHECK: list = []
+
 
 def diff(base_run: Path = typer.Argument(..., help="the baseline run folder (e.g. one `approve` promoted)"),
          cand_run: Path = typer.Argument(..., help="the candidate run folder (the new version's run)"),
@@ -28,7 +32,15 @@ def diff(base_run: Path = typer.Argument(..., help="the baseline run folder (e.g
          notes: bool = typer.Option(False, "--notes", help="also list what is not a regression (views missed by "
                                                            "chance, duplicate traces)"),
          move_m: float = typer.Option(0.75, help="a position shift beyond this (metres) is a move"),
-         signature: float = typer.Option(0.60, help="the appearance distance beyond which an asset differs")) -> None:
+         signature: float = typer.Option(0.60, help="the appearance distance beyond which an asset differs"),
+         recheck: bool = typer.Option(False, "--recheck", help="re-check each finding in both versions from the "
+                                                               "same stands (runs both apps; see docs/regressions.md)"),
+         base_app: Optional[str] = typer.Option(None, help="the baseline version's app for --recheck (default: "
+                                                          "the one its run explored)"),
+         cand_app: Optional[str] = typer.Option(None, help="the candidate version's app for --recheck (default: "
+                                                          "the one its run explored)"),
+         recheck_out: Optional[Path] = typer.Option(None, help="where --recheck's runs go (default: "
+                                                               "CAND_RUN.recheck beside the candidate run)")) -> None:
     """Diff two runs of one scene (DiffEKBs): missing and added objects, wrong objects, moves,
     unreachable objects and lost views. Exit 0: nothing regressed; 1: something did; 2: bad input."""
     from .diff import Tolerance
@@ -38,6 +50,15 @@ def diff(base_run: Path = typer.Argument(..., help="the baseline run folder (e.g
         raise typer.BadParameter(f"--move-m must be above 0 and --signature in (0, 1] (got {move_m}, {signature})")
     report = run_diff(base_run, cand_run, Tolerance(move_m=move_m, signature=signature), base_reruns=base_rerun,
                       cand_reruns=cand_rerun)
+    if recheck:
+        from .diff.recheck import app_of, recheck_summary
+
+        where = recheck_out or cand_run.parent / f"{cand_run.name}.recheck"
+        report = _RECHECK[0](report, base_app or app_of(base_run), cand_app or app_of(cand_run), where,
+                             log=lambda m: typer.echo(m, err=True))
+        s = recheck_summary(report)
+        typer.echo(f"re-check: {s['held']} held, {s['refuted']} refuted, {s['not_rechecked']} not re-checked "
+                   f"(runs under {where})", err=True)
     if html is not None:
         from .diff.html import write_html
 
@@ -106,6 +127,8 @@ def approve(cand_run: Path = typer.Argument(..., help="the candidate run folder 
     typer.echo(f"approved {ekb.run_id} as the baseline at {baseline}")
 
 
-def register(app: typer.Typer) -> None:
+def register(app: typer.Typer, recheck) -> None:
+    """``recheck``: the function ``diff --recheck`` re-checks a report with."""
+    _RECHECK[:] = [recheck]
     app.command()(diff)
     app.command()(approve)

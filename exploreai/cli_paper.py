@@ -29,8 +29,10 @@ def paper_tables_cmd(out: Path = typer.Option(Path("out/paper-tables"), help="wh
                                                            "another is named in every table)"),
                      diff_changes: int = typer.Option(6, help="injected changes per scene for the DiffEKBs table "
                                                               "(the paper: 36 over six scenes)"),
-                     diff_runs: int = typer.Option(2, help="explorations of each version for the DiffEKBs table "
-                                                           "(a regression must hold in every pair)")) -> None:
+                     diff_runs: int = typer.Option(1, help="explorations of each version for the DiffEKBs table "
+                                                           "(a regression must hold in every pair)"),
+                     diff_recheck: bool = typer.Option(True, "--diff-recheck/--no-diff-recheck",
+                                                       help="re-check the DiffEKBs table's findings in both versions")) -> None:
     """Regenerate the paper's tables on the embedded world: RQ1 (complete and target, per scene),
     RQ2 (ablations), RQ3 (reproduction with and without the EKB) and DiffEKBs, as Markdown and
     CSV, with the machine, commit and seeds; what cannot be measured here is listed as missing."""
@@ -39,7 +41,7 @@ def paper_tables_cmd(out: Path = typer.Option(Path("out/paper-tables"), help="wh
 
     result = paper_tables(out, scenes=_names(scenes), parts=_names(parts), jobs=jobs, seed=seed, budget=budget,
                           hooks=None if hooks is None else tuple(_names(hooks)), diff_changes=diff_changes,
-                          diff_runs=diff_runs, log=lambda m: typer.echo(m, err=True))
+                          diff_runs=diff_runs, diff_recheck=diff_recheck, log=lambda m: typer.echo(m, err=True))
     for table in result.tables:
         typer.echo(markdown(table))
     typer.echo("missing: " + "; ".join(t for t, _ in result.missing))

@@ -40,20 +40,23 @@ class ReproduceResult:
 def reproduce(base_run: str | Path, scene: str | None = None, *, out: str | Path, budget: int | None = None,
               brain="rules", detector="yolo", seed: int = 0, width: int = 640, height: int = 360,
               video: bool = True, depth: bool = True, replace: bool = False, run_id: str | None = None,
-              spawn: dict | None = None, on_event: Callable | None = None) -> ReproduceResult:
+              spawn: dict | None = None, on_event: Callable | None = None, plan=None) -> ReproduceResult:
     """Reproduce the run in ``base_run`` on ``scene`` (a built-in scene or version, ``bar@missing-stool``,
     a spec file, an app id or an :class:`~exploreai.app.App` the caller closes; by default the
     baseline's own app) into ``out``, within ``budget``
     steps (by default as many as the baseline spent). ``spawn``: the world's spawn overrides
     (``spawn_jitter_m`` ...), as for a jittered benchmark run. Raises
     :class:`~exploreai.errors.RunFolderError` for a baseline folder that is no run and
-    :class:`~exploreai.errors.ExploreAIError` for a scene other than the baseline's."""
+    :class:`~exploreai.errors.ExploreAIError` for a scene other than the baseline's. ``plan``: what to
+    reproduce, where not the whole of ``base_run``'s plan (a diff's re-check: a few of its objects,
+    :mod:`exploreai.diff.recheck`)."""
     import time
 
     from .app import make
     from .runner import RunResult, _app_id, _score_and_audit, drive, prepare
 
-    plan = plan_from_run(base_run)
+    if plan is None:
+        plan = plan_from_run(base_run)
     ekb = load_run(base_run)
     if budget is None:
         budget = max(1, baseline_steps(ekb))

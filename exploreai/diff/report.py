@@ -55,6 +55,7 @@ class DiffReport:
     findings: tuple[Finding, ...]
     pairs: int = 1  # run pairs a regression had to hold in (see :mod:`.confirm`)
     merged: tuple[dict, dict] = ({}, {})  # per run, trace id -> the trace with its duplicates' views merged in
+    rechecks: tuple[str, ...] = ()  # the re-check runs' folders (:mod:`.recheck`), where findings were re-checked
 
     def _trace(self, side: int, trace_id: str):
         run = (self.base, self.cand)[side]
@@ -114,7 +115,8 @@ class DiffReport:
         return {"format": DIFF_FORMAT, "scene": self.base.scene,
                 "baseline": {"run": self.base.run_id, "version": self.base.version, "folder": self.base.folder},
                 "candidate": {"run": self.cand.run_id, "version": self.cand.version, "folder": self.cand.folder},
-                "policy": self.policy.record(), "run_pairs": self.pairs, "regressed": bool(self.regressions), "counts": self.counts(),
+                "policy": self.policy.record(), "run_pairs": self.pairs, "rechecks": list(self.rechecks),
+                "regressed": bool(self.regressions), "counts": self.counts(),
                 "regressions": self.rows(), "notes": [r for r in self.rows(notes=True) if not r["flagged"]]}
 
     def to_json(self) -> str:

@@ -4,8 +4,9 @@ Per scene: ``runs`` baseline runs of the scene as written, one injected version 
 ``per_scene`` changes (``exploreai inject``) explored ``runs`` times, and the unchanged scene
 explored ``runs`` more times from other seeds. The first run of a version starts from its spawn,
 the others from jittered spawns (0.5 m, 30°), each from its own seed. The candidate's diff is
-confirmed over every baseline-candidate pair (:mod:`exploreai.diff.confirm`) and scored against
-the injection's ground truth (:mod:`.diffscore`); the unchanged runs' diff must flag nothing.
+confirmed over every baseline-candidate pair (:mod:`exploreai.diff.confirm`), its findings
+re-checked in both versions (:mod:`exploreai.diff.recheck`), and scored against the injection's
+ground truth (:mod:`.diffscore`); the unchanged runs' diff, re-checked alike, must flag nothing.
 """
 
 from __future__ import annotations
@@ -101,10 +102,12 @@ def _fit(scene: str, seed: int, count: int, kinds):
     raise AssertionError("unreachable")
 
 
-def evaluate_diff(scenes: list[str], per_scene: int, seed: int, out: str | Path, runs: int = 2, jobs: int = 2,
+def evaluate_diff(scenes: list[str], per_scene: int, seed: int, out: str | Path, runs: int = 1, jobs: int = 2,
                   kinds: tuple[str, ...] | None = None, log=print, cycles: int | None = None, budget: int = 6000,
-                  base_runs: dict[str, str] | None = None, code: str = "") -> list[SceneResult]:
-    """``cycles``: the explorations' cap on scan cycles (None: none); ``base_runs``: scene →
+                  base_runs: dict[str, str] | None = None, code: str = "", recheck: bool = True) -> list[SceneResult]:
+    """``recheck``: each diff's findings re-checked in both versions (:mod:`exploreai.diff.recheck`,
+    from jittered starts, seeds 100 + 10 × the scene's index on), the unchanged runs' diff too;
+    ``cycles``: the explorations' cap on scan cycles (None: none); ``base_runs``: scene →
     a finished run folder of the scene as written, explored from its own spawn with seed 0 and
     the same ``cycles`` and ``budget`` (it is then the first baseline, not run again); ``code``:
     what the runs are made by (an earlier evaluation's run is reused only when made by the same;
@@ -145,13 +148,19 @@ def evaluate_diff(scenes: list[str], per_scene: int, seed: int, out: str | Path,
         for done in pool.map(_explore, todo):
             walls[done["out"]] = done["wall_s"]
             log(f"  {Path(done['out']).name}: {done['wall_s']:.0f} s")
+    diffs = {}
+    for scene, (spec, truth, js) in plan.items():
+        folders = {role: [Path(j["out"]) for j in js if j["role"] == role] for role in ("base", "cand", "same")}
+        diffs[scene] = (diff(folders["base"][0], folders["cand"][0], base_reruns=folders["base"][1:],
+                             cand_reruns=folders["cand"][1:]),
+                        diff(folders["base"][0], folders["same"][0], base_reruns=folders["base"][1:],
+                             cand_reruns=folders["same"][1:]))
+    if recheck:
+        diffs = _recheck_all(diffs, plan, out, jobs, log, walls)
     results = []
     for scene, (spec, truth, js) in plan.items():
         folders = {role: [Path(j["out"]) for j in js if j["role"] == role] for role in ("base", "cand", "same")}
-        report = diff(folders["base"][0], folders["cand"][0], base_reruns=folders["base"][1:],
-                      cand_reruns=folders["cand"][1:])
-        same = diff(folders["base"][0], folders["same"][0], base_reruns=folders["base"][1:],
-                    cand_reruns=folders["same"][1:])
+        report, same = diffs[scene]
         html = write_html(report, out / "reports" / scene)
         base_runs = [read_run(load(f)) for f in folders["base"]]
         results.append(SceneResult(scene, truth.get("version", ""), truth,
@@ -159,6 +168,31 @@ def evaluate_diff(scenes: list[str], per_scene: int, seed: int, out: str | Path,
                                    tuple((f.category, f.object_category, f.evidence) for f in same.regressions),
                                    str(html), sum(walls[j["out"]] for j in js)))
     return results
+
+
+def _recheck_all(diffs: dict, plan: dict, out: Path, jobs: int, log, walls: dict) -> dict:
+    """Every scene's two diffs re-checked, ``jobs`` re-check runs at a time; ``walls["rechecks"]``:
+    their wall seconds."""
+    from ..diff.recheck import finish, jobs_for
+    from ..rechecking import run_job
+
+    todo, pending = [], {}
+    for i, (scene, (report, same)) in enumerate(diffs.items()):
+        spec = plan[scene][0]
+        for k, (name, rep, cand_app) in enumerate((("injected", report, spec), ("unchanged", same, scene))):
+            checks, js = jobs_for(rep, scene, cand_app, out / "rechecks" / scene / name,
+                                  seed=100 + 10 * i + 4 * k, spawn=SPAWN_JITTER)
+            pending[(scene, name)] = (rep, checks, js)
+            todo += [job for _, job in js]
+    log(f"{len(todo)} re-check runs ({sum(j.budget for j in todo)} steps at most), {jobs} at once")
+    t0 = time.perf_counter()
+    with ProcessPoolExecutor(max_workers=jobs) as pool:
+        for done in pool.map(run_job, todo):
+            log(f"  {Path(done['out']).parent.parent.name}/{Path(done['out']).parent.name}/"
+                f"{Path(done['out']).name}: {done['steps']} steps")
+    walls["rechecks"] = time.perf_counter() - t0
+    judged = {key: finish(rep, checks, js) for key, (rep, checks, js) in pending.items()}
+    return {scene: (judged[(scene, "injected")], judged[(scene, "unchanged")]) for scene in diffs}
 
 
 def merged_score(results: list[SceneResult]):

@@ -42,7 +42,8 @@ class DiffScore:
     outcomes: tuple[Outcome, ...]
     false_positives: tuple[tuple[str, str, str], ...]  # (category, object category, evidence)
     benign_flags: tuple[tuple[str, str, str], ...]
-    barriers_seen: int = 0  # added barriers flagged where a change put one (true, but no manifest target)
+    barriers_seen: int = 0  # added objects flagged where a change put a barrier (true, but no manifest target;
+    #                        under whatever name the detector gave it)
 
     def table(self) -> list[dict]:
         rows = []
@@ -124,14 +125,22 @@ def score_diff(report, truth: dict, base_runs, spec=None, tolerance_m: float = 1
             continue
         pos = f.cand_position if f.category == "added" else f.base_position
         row = (f.category, f.object_category, f.evidence)
-        if f.category == "added" and f.object_category == "barrier" and pos is not None \
-                and any(math.dist(_xz(pos), b) <= tolerance_m + 1.0 for b in barriers):
+        if pos is not None and any(math.dist(_xz(pos), b) <= tolerance_m for b in benign_at):
+            benign.append(row)  # a benign change must not be flagged, whatever it added
+        elif f.category == "added" and pos is not None and _at_barrier(f.object_category, _xz(pos), barriers,
+                                                                       tolerance_m):
             seen += 1
-        elif pos is not None and any(math.dist(_xz(pos), b) <= tolerance_m for b in benign_at):
-            benign.append(row)
         else:
             fps.append(row)
     return DiffScore(tuple(outcomes), tuple(fps), tuple(benign), seen)
+
+
+def _at_barrier(category: str, xz: tuple[float, float], barriers, tolerance_m: float) -> bool:
+    """An added object where a change put a barrier: the barrier itself, seen (true, though no
+    target), under its own name anywhere along its stack (2 m), or taken by the detector for
+    something else (crates read as a cabinet or a shelf) within the matching tolerance of one."""
+    reach = tolerance_m + 1.0 if category == "barrier" else tolerance_m
+    return any(math.dist(xz, b) <= reach for b in barriers)
 
 
 def _flagged_as(e: dict, flagged, used: set[int], tolerance_m: float) -> str:

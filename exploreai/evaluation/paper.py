@@ -322,11 +322,12 @@ def _run_all(jobs: list[Job], runs: Path, code: str, workers: int, log: Callable
 
 def paper_tables(out: str | Path, *, scenes: list[str] | None = None, parts: list[str] | None = None,
                  jobs: int = 2, seed: int = 0, budget: int = 6000, hooks: tuple[str, ...] | None = None,
-                 diff_changes: int = 6, diff_runs: int = 2, reproduction_fraction: float = 1 / 3,
-                 log: Callable[[str], None] = print) -> PaperResult:
+                 diff_changes: int = 6, diff_runs: int = 1, reproduction_fraction: float = 1 / 3,
+                 diff_recheck: bool = True, log: Callable[[str], None] = print) -> PaperResult:
     """Regenerate the paper's tables into ``out`` (see the module's doc). ``scenes``: built-in
     scenes (default the six); ``parts``: of :data:`PARTS` (default all); ``budget``: the step
-    budget of every exploration (the paper's 6,000; another is recorded and named in the tables)."""
+    budget of every exploration (the paper's 6,000; another is recorded and named in the tables);
+    ``diff_recheck``: the DiffEKBs table's findings re-checked in both versions (:mod:`exploreai.diff.recheck`)."""
     from ..brain import HOOKS
     from ..errors import ExploreAIError
     from ..world.loader import builtin_scenes
@@ -387,11 +388,12 @@ def paper_tables(out: str | Path, *, scenes: list[str] | None = None, parts: lis
         t1 = time.perf_counter()
         given = {s: r["folder"] for s, r in complete.items()} if seed == 0 else {}  # its baselines are seed 0's
         results = evaluate_diff(scenes, diff_changes, seed, out / "diff", runs=diff_runs, jobs=jobs, cycles=30,
-                                budget=budget, base_runs=given, code=tree, log=lambda m: log(f"  {m}"))
+                                budget=budget, base_runs=given, code=tree, recheck=diff_recheck,
+                                log=lambda m: log(f"  {m}"))
         merged = merged_score(results)
         found.append(tables.diff_table(merged.table(), sum(len(r.unchanged_flags) for r in results),
                                        len(merged.benign_flags)))
-        diff_meta = {"changes_asked_per_scene": diff_changes, "runs_per_version": diff_runs,
+        diff_meta = {"changes_asked_per_scene": diff_changes, "runs_per_version": diff_runs, "recheck": diff_recheck,
                      "injection_seeds": {s: seed + i for i, s in enumerate(scenes)},
                      "run_seeds": {"baseline": list(range(diff_runs)), "candidate": list(range(diff_runs)),
                                    "unchanged re-run": list(range(diff_runs, 2 * diff_runs)),

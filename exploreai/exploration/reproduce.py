@@ -90,6 +90,10 @@ class Plan:
     dead_ends: tuple[tuple[str, float, float], ...] = ()
     # the ways its walks took, as (from, to) segments: free ground unless this run learns otherwise
     walked: tuple[tuple[tuple[float, float], tuple[float, float]], ...] = ()
+    # objects known but not to be checked (a re-check of a few): a candidate nearer one of them is that one
+    context: tuple[Known, ...] = ()
+    # after the tour, document the candidates no known object accounts for (a re-check does not)
+    discover: bool = True
 
 
 def gap(a: tuple[float, float, float], b: tuple[float, float, float], category: str) -> float:
@@ -172,7 +176,8 @@ class Reproducer(Explorer):
         try:
             while pending:
                 yield from self._reproduce(state, pending.pop(0), pending)
-            yield from self._added(state)
+            if plan.discover:
+                yield from self._added(state)
             yield from self._recover(state)
         except BudgetExhausted as exc:
             for k in pending:  # never got there: recorded as not checked, so a diff says so
@@ -213,6 +218,15 @@ class Reproducer(Explorer):
             if cand is None and not state.swept_near():
                 self._sweep_here(state)
                 cand = self._match(state, k, k.search_m, pending)
+            veil = self._hidden(state, k) if cand is None else None
+            if veil is not None:
+                x, z = state.driver.pose.xz
+                trace = self._unseen(state, k, Failure(
+                    "blocked", f"{k.trace_id}'s place ({k.xz[0]:.1f},{k.xz[1]:.1f}) is hidden from ({x:.1f},{z:.1f}), "
+                    f"where the baseline saw it from: something stands {veil:.1f} m off, nearer than its place "
+                    f"({math.dist((x, z), k.xz):.1f} m)", state.driver.steps), "unreachable")
+                yield _event("reproduce", {"baseline": k.trace_id, "outcome": "unreachable", "trace": trace.id})
+                return
             if cand is None:
                 x, z = state.driver.pose.xz
                 trace = self._unseen(state, k, Failure(
@@ -264,7 +278,9 @@ class Reproducer(Explorer):
     def _match(self, state: RunState, k: Known, within_m: float, pending: list[Known]) -> Candidate | None:
         """The nearest candidate of ``k``'s category within ``within_m`` of its baseline place that
         is not documented, not a baseline dead end, and not nearer another known object of its
-        category still to come (that one is its own)."""
+        category still to come or known as context (that one is its own)."""
+        others = tuple(pending) + self.plan.context
+
         def fits(c: Candidate) -> bool:
             d = math.dist((c.position[0], c.position[2]), k.xz)
             if c.label != k.category or d > within_m:
@@ -272,8 +288,8 @@ class Reproducer(Explorer):
             info = state.candidate_info(c)
             if info.done or info.failures >= FAILED_WALK_WEIGHT:
                 return False
-            return not any(o.category == k.category and math.dist((c.position[0], c.position[2]), o.xz) < d
-                           for o in pending)
+            return not any(o.category == k.category and o.trace_id != k.trace_id
+                           and math.dist((c.position[0], c.position[2]), o.xz) < d for o in others)
 
         fitting = [c for c in state.tracker.candidates if fits(c)]
         return min(fitting, key=lambda c: (math.dist((c.position[0], c.position[2]), k.xz), c.id), default=None)
@@ -301,6 +317,20 @@ class Reproducer(Explorer):
                       aim_y_m=k.position[1] if k.category in ELEVATED else HEIGHT_PRIOR_M.get(k.category, 0.8) / 2)
         self._fold_scan(state, looked)
         return outcome
+
+    def _hidden(self, state: RunState, k: Known) -> float | None:
+        """Facing ``k``'s place from where the tester stands (the baseline's stand, after a look
+        there found nothing): the depth of what hides it, else None (:func:`~.occlusion.hidden_by`)."""
+        from .occlusion import hidden_by
+
+        driver = state.driver
+        if math.dist(driver.pose.xz, k.xz) < 0.5:
+            return None
+        y = k.position[1] if k.category in ELEVATED else HEIGHT_PRIOR_M.get(k.category, 0.8) / 2
+        pitch = max(-45.0, min(30.0, math.degrees(math.atan2(y - driver.pose.y_m, math.dist(driver.pose.xz, k.xz)))))
+        driver.pitch_to(pitch, "scan")
+        driver.face_point(*k.xz, "scan")
+        return hidden_by(driver.obs, k.xz, y, max(k.width_m, 0.3))
 
     def _sweep_here(self, state: RunState) -> None:
         state.scan_states.append(state.driver.pose.xz)

@@ -113,3 +113,11 @@ def test_a_value_that_is_not_a_number_is_a_one_line_error(runs, tmp_path):
     assert out.returncode == 2, out.stderr
     assert "trace sofa: ekb:y: not a number (got 'half a metre')" in out.stderr
     assert len(out.stderr.strip().splitlines()) == 1
+
+
+def test_recheck_with_an_app_that_cannot_be_made_is_a_one_line_error(runs, tmp_path):
+    # the fixture's runs record the app world:toy, a scene no one wrote: nothing to re-check in
+    out = cli("diff", runs["v1"], runs["v2"], "--recheck", "--recheck-out", tmp_path / "rc")
+    assert out.returncode == 2, out.stderr
+    assert out.stderr.startswith("error: ") and "toy" in out.stderr
+    assert len(out.stderr.strip().splitlines()) == 1 and "Traceback" not in out.stderr

@@ -47,3 +47,13 @@ def test_score_counts_each_category():
     assert [c for c, _, _ in score.benign_flags] == ["wrong_object"]
     assert [(c, o) for c, o, _ in score.false_positives] == [("added", "stool")]
     assert score.barriers_seen == 1
+
+
+def test_crates_the_detector_calls_a_cabinet_are_the_barrier_seen_not_a_false_flag():
+    base = run(BASE, "b")
+    cand = _moved(BASE, lamp={"sides": ("front",), "expected": ("front",), "reason": "boxed in"})
+    cand += [{"id": "crates", "category": "cabinet", "x": 5.3, "z": 2.6, "sides": ("front",)},  # 0.5 m off: the crates
+             {"id": "far", "category": "cabinet", "x": 5.0, "z": 5.5, "sides": ("front",)}]  # 2.5 m off: a false flag
+    score = score_diff(diff(base, run(cand, "c")), TRUTH, [read_run(base)])
+    assert score.barriers_seen == 1
+    assert [(c, o) for c, o, _ in score.false_positives] == [("added", "cabinet")]

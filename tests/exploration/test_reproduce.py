@@ -4,6 +4,7 @@ of the living room (shipped YOLO detector) on the unchanged version and on a cha
 from __future__ import annotations
 
 import math
+from pathlib import Path
 
 import pytest
 
@@ -185,3 +186,54 @@ def test_on_a_changed_version_removed_is_missing_moved_is_found_added_is_documen
     # the new plant by the south wall: documented as an object the baseline never had
     added = rows[rows["trace_id"].isin(rep.added)]
     assert any(abs(r.x - 6.4) < 0.8 and abs(r.z - 0.6) < 0.8 and r.category == "plant" for r in added.itertuples())
+
+
+def test_a_diffs_findings_rechecked_in_both_versions(baseline, tmp_path):
+    """exploreai.diff.recheck on real runs: the changed version's regressions hold, each with the
+    re-check's word; an unchanged version explored from another start flags nothing once its
+    findings are looked at again in both versions."""
+    from exploreai.diff import diff
+    from exploreai.rechecking import recheck
+    from exploreai.evaluation.jitter import SPAWN_JITTER
+    from exploreai.runner import explore
+
+    spec = tmp_path / "lr-changed.yaml"
+    spec.write_text(CHANGED)
+    cand = explore(str(spec), out=tmp_path / "cand", video=False)
+    report = recheck(diff(baseline.folder, cand.folder), "living-room", str(spec), tmp_path / "rc-changed",
+                     seed=100, spawn=SPAWN_JITTER)
+    flagged = [(f.category, f.object_category, f.base_position or f.cand_position) for f in report.regressions]
+
+    def at(f, x, z):
+        p = f.base_position if f.base_position is not None else f.cand_position
+        return math.dist((p[0], p[2]), (x, z)) < 1.0
+
+    # the removed plant and the plant added across the room: one plant gone from its place, read
+    # as moved (one of its kind left on each side, alike: which went where cannot be told) or as
+    # missing there; either way re-checked: the baseline's version shows it from its stands, the
+    # candidate's does not
+    plant = [f for f in report.regressions if f.object_category == "plant" and at(f, 0.6, 5.4)]
+    assert plant and plant[0].category in ("moved", "missing") and "[re-checked:" in plant[0].evidence, flagged
+    # the armchair moved 1.2 m
+    chair = [f for f in report.regressions if f.object_category == "chair" and at(f, 5.6, 3.8)]
+    assert chair and chair[0].category == "moved" and "[re-checked:" in chair[0].evidence, flagged
+    assert report.rechecks and all(Path(r, "run.json").exists() for r in report.rechecks)
+    for f in report.findings:
+        if f.category == "refuted":
+            assert not f.flagged and "refuted by a re-check" in f.evidence
+    # the unchanged version from a jittered start: whatever a single pair of runs differs in is not
+    # a difference of the versions
+    world = make_world("living-room", **SPAWN_JITTER)
+    try:
+        again = explore(world, out=tmp_path / "again", video=False, seed=1)
+    finally:
+        world.close()
+    same = recheck(diff(baseline.folder, again.folder), "living-room", "living-room", tmp_path / "rc-same",
+                   seed=104, spawn=SPAWN_JITTER)
+    assert not same.regressions, [(f.category, f.object_category, f.evidence) for f in same.regressions]
+
+
+def make_world(scene, **kw):
+    from exploreai.app import make
+
+    return make(f"world:{scene}", width=640, height=360, depth=True, **kw)
