@@ -109,11 +109,9 @@ def _known_for(plan, category: str, position, policy) -> str | None:
 
     if position is None:
         return None
-    from ..perception.tracking import TYPICAL_LENGTH_M
-
     near = [(gap(k.position, tuple(position), category), k.trace_id) for k in plan.known if k.category == category]
     best = min(near, default=None)
-    within = max(_KNOWN_WITHIN_M, policy.merge_share * TYPICAL_LENGTH_M.get(category, 0.5))
+    within = max(_KNOWN_WITHIN_M, policy.merge_share * policy.length(category))
     return best[1] if best is not None and best[0] <= within else None
 
 
@@ -235,13 +233,17 @@ def _judge_one(f: Finding, own: Seen, other: Seen, policy, views: tuple[tuple[st
     object's views (side, camera x, z), where a lost side's stand is."""
     if other.outcome in ("", "not_reached"):  # not looked at in time: the diff's word stands
         return replace(f, evidence=f"{f.evidence} [not re-checked: the re-check's budget ran out]")
+    if other.outcome in ("confirmed", "covered") and other.trace is None:  # found, its trace elsewhere
+        return replace(f, evidence=f"{f.evidence} [not re-checked: the other version's re-check found it but "
+                                   f"documented it away from its place]")
     if f.category == "added":
         if not own.present:
             return _refuted(f, f"the candidate's version does not show it again from the stands it was seen from "
                                f"({own.outcome})")
-        if other.present or other.outcome == "moved":
-            return _refuted(f, "the baseline's version shows one there too, looked at from the candidate's stands")
-        if other.outcome in ("missing", "lost"):
+        if other.present or other.outcome in ("moved", "lost"):  # lost: one of its kind there, not made out up close
+            return _refuted(f, "the baseline's version shows one there too, looked at from the candidate's stands "
+                               f"({other.outcome})")
+        if other.outcome == "missing":
             return _held(f, "shown again by the candidate's version; none in the baseline's, looked at from there")
         return replace(f, evidence=f"{f.evidence} [not re-checked: the baseline's version gave no way there]")
     if not own.present:
@@ -256,7 +258,7 @@ def _judge_one(f: Finding, own: Seen, other: Seen, policy, views: tuple[tuple[st
             return _held(f, "the baseline's version shows it from its stands; the candidate's gives no way there",
                          category="unreachable")
         return _held(f, f"the baseline's version shows it from its stands; the candidate's does not "
-                        f"({other.outcome})", category="missing" if other.outcome in ("missing", "lost")
+                        f"({other.outcome})", category="missing" if other.outcome == "missing"
                      else ("missing" if f.category == "not_checked" else f.category))
     if f.category == "wrong_object":
         if f.candidate_category and f.candidate_category != f.object_category:
@@ -322,7 +324,7 @@ def judge(report: DiffReport, checks: list[Check], seen: dict[tuple[str, str], d
         findings[c.finding] = _judge_one(findings[c.finding], own, other, report.policy, c.views)
         p = partners.get(c.finding)
         f = findings[c.finding]
-        if p is not None and f.flagged and f.category in ("wrong_object", "moved"):
+        if p is not None and f.flagged and f.category in ("wrong_object", "moved") and "[re-checked:" in f.evidence:
             there = seen.get(("candidate", "candidate"), {}).get(p.known, Seen(""))
             before = seen.get(("candidate", "baseline"), {}).get(p.known, Seen(""))
             if there.present and before.present:

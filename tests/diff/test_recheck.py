@@ -209,3 +209,19 @@ def test_a_swap_whose_new_object_stood_there_before_is_a_missing_object():
     seen = {("baseline", "baseline"): {"k0": SEEN}, ("baseline", "candidate"): {"k0": GONE},
             ("candidate", "candidate"): {"c0": SEEN}, ("candidate", "baseline"): {"c0": SEEN}}
     assert judge(_report([moved]), checks, seen).findings[0].category == "missing"
+
+
+def test_found_but_documented_elsewhere_and_unchecked_findings_keep_the_diffs_word():
+    # the candidate's re-check found it (confirmed) but its documented trace lies away from its place
+    kept = _judge_one(_finding("missing"), SEEN, Seen("confirmed", None), POLICY)
+    assert kept.flagged and kept.category == "missing" and "not re-checked" in kept.evidence
+    # "lost" (one of its kind seen there, not made out up close) reads alike for an added object
+    added = _finding("added", baseline="", candidate="t020", base_position=None, cand_position=(4.0, 0.4, 1.0))
+    assert _judge_one(added, SEEN, Seen("lost"), POLICY).category == "refuted"
+    # a swap the re-check did not get to is not turned into a missing object by its partner's check
+    f = _finding("wrong_object", candidate="t030", candidate_category="cabinet", cand_position=(1.0, 0.4, 2.0))
+    checks = [Check(0, "k0", "baseline"), Check(0, "c0", "candidate", partner=True)]
+    seen = {("baseline", "baseline"): {"k0": SEEN}, ("baseline", "candidate"): {"k0": Seen("not_reached")},
+            ("candidate", "candidate"): {"c0": SEEN}, ("candidate", "baseline"): {"c0": SEEN}}
+    out = judge(_report([f]), checks, seen).findings[0]
+    assert out.category == "wrong_object" and "not re-checked" in out.evidence

@@ -34,3 +34,14 @@ def test_out_of_frame_behind_or_no_depth_says_nothing():
     assert hidden_by(_obs(near, yaw=80.0), (0.0, 4.0), 0.4, 0.6) is None  # outside the field of view
     no_depth = Observation(rgb=np.zeros((180, 320, 3), np.uint8), pose=Pose(0.0, 1.6, 0.0, 0.0), hfov_deg=90.0)
     assert hidden_by(no_depth, (0.0, 4.0), 0.4, 0.6) is None
+
+
+def test_the_place_is_looked_for_in_its_own_rows():
+    # 1.2 m below the eye 4 m ahead: about row 138 of 180 (focal 160 px)
+    place, y, width = (0.0, 4.0), 0.4, 0.6
+    above = np.full((180, 320), 7.0)
+    above[:60, :] = 1.0  # something near, high in the frame only (a beam overhead)
+    assert hidden_by(_obs(above), place, y, width) is None
+    low = np.full((180, 320), 7.0)
+    low[120:160, :] = 1.5  # a low wall across its rows
+    assert hidden_by(_obs(low), place, y, width) == 1.5
