@@ -21,7 +21,7 @@ import math
 from typing import Iterable
 
 __all__ = ["SIDE_OFFSET_DEG", "CLOCKWISE", "ANGLES", "heading_to", "angle_diff", "side_bearing", "nearest_side",
-           "nearest_quarter", "side_seen", "completes"]
+           "nearest_quarter", "side_seen", "completes", "front_of", "turned_labels"]
 
 #: a side's compass offset from the front's bearing, clockwise from the front (the orbit's order)
 SIDE_OFFSET_DEG: dict[str, float] = {"front": 0.0, "right": 90.0, "back": 180.0, "left": 270.0}
@@ -66,3 +66,26 @@ def completes(have: Iterable[str], expected: Iterable[str], required: int) -> bo
     """What completes a trace: at least ``required`` of the ``expected`` sides have a confirmed
     view. A policy that requires nothing (no side reachable) completes nothing."""
     return required > 0 and len(set(have) & set(expected)) >= required
+
+
+def front_of(xz: tuple[float, float], views: Iterable[tuple[str, float, float]]) -> float:
+    """The front's bearing from an object at ``xz`` that its views' stands ``(side, x, z)`` imply
+    (the circular mean over them): each stand stood on its side, so its bearing less the side's
+    offset is one estimate of the front."""
+    sx = sy = 0.0
+    for side, x, z in views:
+        b = math.radians(heading_to(xz[0], xz[1], x, z) - SIDE_OFFSET_DEG[side])
+        sx, sy = sx + math.sin(b), sy + math.cos(b)
+    return math.degrees(math.atan2(sx, sy)) % 360
+
+
+def turned_labels(front_deg: float, to_front_deg: float) -> dict[str, str]:
+    """Each side's name, for an object whose front was taken at ``front_deg``, in the names of
+    an estimate that takes it at ``to_front_deg`` (turned by the nearest quarter turn between the
+    two): two runs name a table's sides from their own estimates of its front.
+
+    >>> turned_labels(90.0, 0.0)["front"]
+    'right'
+    """
+    quarter = round(angle_diff(to_front_deg, front_deg) / 90.0) * 90.0
+    return {s: nearest_side((SIDE_OFFSET_DEG[s] + quarter) % 360.0) for s in CLOCKWISE}

@@ -26,7 +26,7 @@ import math
 from dataclasses import dataclass
 
 from ..sides import ANGLES
-from .match import appearance, assign, assign_far, distance, merge_duplicates
+from .match import appearance, assign, assign_far, distance, merge_duplicates, swap_distance
 from .policy import Tolerance
 from .traces import RunEvidence, TraceEvidence
 
@@ -89,7 +89,8 @@ def _absent(b: TraceEvidence, cand: RunEvidence, leftovers: list[TraceEvidence],
 
 
 def _compare(b: TraceEvidence, c: TraceEvidence, policy: Tolerance) -> list[Finding]:
-    d = distance(b, c)
+    c = c.named_as(b)  # its sides as the baseline names them: each run took the front from its own estimate
+    d = distance(b, c) if policy.same_kind(b.category, c.category) else swap_distance(b, c)
     look, per_side = appearance(b, c)
     common = dict(object_category=b.category, baseline=b.trace_id, candidate=c.trace_id, base_position=b.position,
                   cand_position=c.position, distance_m=round(d, 3), candidate_category=c.category,
@@ -119,13 +120,20 @@ def _compare(b: TraceEvidence, c: TraceEvidence, policy: Tolerance) -> list[Find
         primary = bool(out)
         out.append(Finding("lost_view", sides=tuple(lost), flagged=not primary,
                            evidence=("with the change above, " if primary else "")
-                           + f"{', '.join(lost)} no longer reachable: {c.expected_reason or 'not expected'}", **common))
+                           + f"{', '.join(lost)} no longer reachable: {c.expected_reason or 'not expected'}"
+                           + _renamed(c), **common))
     if noise:
         why = c.recovery_reason or "; ".join(dt for k, dt in c.failures if k == "missing_view") or c.status
         out.append(Finding("not_captured", flagged=False, sides=tuple(noise),
                            evidence=f"{', '.join(noise)} held reachable by the candidate but not captured ({why}): "
-                                    f"exploration noise, not a regression", **common))
+                                    f"exploration noise, not a regression" + _renamed(c), **common))
     return out
+
+
+def _renamed(c: TraceEvidence) -> str:
+    """Where the candidate named the sides from another front: how its names read in the baseline's."""
+    moved = [f"its {k} is the baseline's {v}" for k, v in c.renamed if k != v]
+    return f" (the candidate took the front elsewhere: {', '.join(moved)})" if moved else ""
 
 
 def diff_runs(base: RunEvidence, cand: RunEvidence, policy: Tolerance = Tolerance()) -> list[Finding]:

@@ -18,7 +18,7 @@ from ..perception.signature import SIGNATURE_SIZE, signature_distance
 from .policy import Tolerance
 from .traces import TraceEvidence
 
-__all__ = ["appearance", "distance", "assign"]
+__all__ = ["appearance", "distance", "swap_distance", "assign"]
 
 _FORBIDDEN = 1e6
 _APPEARANCE_WEIGHT_M = 1.0  # a full appearance difference costs as much as a 1 m shift
@@ -31,7 +31,9 @@ def distance(a: TraceEvidence, b: TraceEvidence) -> float:
 
 def appearance(a: TraceEvidence, b: TraceEvidence) -> tuple[float | None, tuple[tuple[str, float], ...]]:
     """The mean signature distance over the sides both traces confirmed (None when they share
-    no side with a signature), and each side's distance."""
+    no side with a signature), and each side's distance; ``b``'s sides named as ``a`` names
+    them (:meth:`~.traces.TraceEvidence.named_as`), so like is compared with like."""
+    b = b.named_as(a)
     per = []
     for side in sorted(a.confirmed & b.confirmed):
         va, vb = a.view(side), b.view(side)
@@ -42,9 +44,20 @@ def appearance(a: TraceEvidence, b: TraceEvidence) -> tuple[float | None, tuple[
     return float(np.mean([d for _, d in per])), tuple(per)
 
 
+def swap_distance(a: TraceEvidence, b: TraceEvidence) -> float:
+    """Distance between two traces of different categories: along the floor, plus the height
+    difference their typical heights do not explain (a trace's height is its seen centre's: a
+    car where a building stood is some 5 m lower; a glass where a bottle stood on a shelf is not)."""
+    from ..perception.tracking import HEIGHT_PRIOR_M
+
+    expected = abs(HEIGHT_PRIOR_M.get(a.category, 0.8) - HEIGHT_PRIOR_M.get(b.category, 0.8)) / 2
+    floor = math.dist(a.xz, b.xz)
+    return floor + max(0.0, abs(a.position[1] - b.position[1]) - expected)
+
+
 def _stage_cost(b: TraceEvidence, c: TraceEvidence, policy: Tolerance, stage: str) -> float:
-    d = distance(b, c)
     same = policy.same_kind(b.category, c.category)
+    d = distance(b, c) if same else swap_distance(b, c)
     if stage == "same":  # unchanged: one kind, within the tolerance
         ok = same and d <= policy.move_tolerance(b.category)
     elif stage == "swap":  # another category at the same spot
@@ -132,6 +145,7 @@ def merge_duplicates(traces: list[TraceEvidence], policy: Tolerance) -> tuple[li
         o = c[0]
         extra, seen = [], set(o.confirmed)
         for t in c[1:]:
+            t = t.named_as(o)  # a second estimate can take the front elsewhere
             for v in t.views:
                 if v.confirmed and v.angle not in seen:
                     extra.append(v)

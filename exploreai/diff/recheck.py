@@ -21,9 +21,13 @@ black-box boundary only: the apps are driven and seen, nothing else.
 - ``moved``: the baseline's version shows it and the candidate's not at its old place;
 - ``lost_view``: the view from the baseline's stand of that side re-taken in the baseline's
   version and not in the candidate's (whatever side each re-check reads it as: the stands are
-  the same), the object found there. A ``not_captured`` note (a side the candidate held reachable
-  and did not capture) stays a note: re-checked, such sides flagged 10 false lost views for 2
-  true ones over the six scenes (``docs/regressions.md``).
+  the same), the object found there;
+- a ``not_captured`` note (a side the candidate held reachable and did not capture: noise, or a
+  side shut off in a way the candidate's map did not show) becomes a ``lost_view`` only on
+  evidence: the baseline's version shows the side again from its stand, and in the candidate's
+  that stand gives no way there or the object is hidden from it (the re-check's record of that
+  stand, :mod:`exploreai.exploration.revisit`); a side just not made out there stays a note
+  (re-checked without that evidence, such sides flagged 10 false lost views for 2 true ones).
 
 A finding the re-check contradicts becomes a ``refuted`` note saying why; one it could not look
 at (the re-check's budget ran out first, no known object for it) stands as the diff made it.
@@ -57,7 +61,7 @@ RECHECK_STEPS_PER_OBJECT = 300
 
 #: the findings a re-check looks at (a lost view flagged only as following from a swap or move is not)
 _GONE = ("missing", "unreachable", "not_checked")
-_CHECKED = _GONE + ("wrong_object", "moved", "lost_view", "added")
+_CHECKED = _GONE + ("wrong_object", "moved", "lost_view", "added", "not_captured")
 #: a known object this near a finding's place (along the floor; for a long one, as near as a diff
 #: merges two traces into one object: a diff's and a plan's estimates merge them differently) is its object
 _KNOWN_WITHIN_M = 1.0
@@ -227,10 +231,44 @@ def _from_stand(seen: Seen, side: str, views: tuple[tuple[str, float, float], ..
                for v in seen.trace.views)
 
 
-def _judge_one(f: Finding, own: Seen, other: Seen, policy, views: tuple[tuple[str, float, float], ...] = ()) -> Finding:
+def _refusal(seen: Seen, side: str, views: tuple[tuple[str, float, float], ...]) -> str:
+    """Why the re-check took no view from where the known run's view of ``side`` was taken: its
+    record of that stand (no way there, hidden from there), else ''."""
+    import re
+
+    if seen.trace is None:
+        return ""
+    stands = [(x, z) for s, x, z in views if s == side]
+    for kind, detail in seen.trace.failures:
+        m = re.search(r"known stand \((-?[\d.]+),(-?[\d.]+)\)", detail) if kind in ("blocked", "occluded") else None
+        if m and any(math.dist((float(m[1]), float(m[2])), p) <= _SAME_STAND_M for p in stands):
+            return detail.split(": ", 1)[-1] if ": " in detail else detail
+    return ""
+
+
+def _judge_noise(f: Finding, own: Seen, other: Seen, views) -> Finding:
+    """A ``not_captured`` note: a lost view where the candidate's version shuts off the stand the
+    baseline's version still shows the side from; else the note, with what the re-check saw."""
+    shown = tuple(s for s in ANGLES if s in f.sides and _from_stand(own, s, views))
+    if not shown or not other.present:
+        return replace(f, evidence=f"{f.evidence} [re-checked: {'not shown again by the baseline' if not shown else 'the object not found in the candidate'}'s version from its stands]")
+    why = {s: _refusal(other, s, views) for s in shown if not _from_stand(other, s, views)}
+    lost = tuple(s for s in shown if why.get(s))
+    if not lost:
+        return replace(f, evidence=f"{f.evidence} [re-checked: nothing shuts its stands off in the candidate's version]")
+    reasons = "; ".join(f"{s}: {why[s]}" for s in lost)
+    return replace(f, category="lost_view", flagged=True, sides=lost,
+                   evidence=f"{', '.join(lost)} re-taken in the baseline's version from its stands; in the "
+                            f"candidate's: {reasons} [re-checked; the candidate's run had held "
+                            f"{'it' if len(lost) == 1 else 'them'} reachable and not captured]")
+
+
+def _judge_one(f: Finding, own: Seen, other: Seen, policy, views: tuple[tuple[str, float, float], ...] = (),
+               partner: tuple[Seen, Seen] | None = None) -> Finding:
     """``own``: the object in the version its run explored (the baseline's for a baseline object,
     the candidate's for an added one); ``other``: in the other version; ``views``: the known
-    object's views (side, camera x, z), where a lost side's stand is."""
+    object's views (side, camera x, z), where a lost side's stand is; ``partner``: what a swap was
+    matched to, in the candidate's version and in the baseline's."""
     if other.outcome in ("", "not_reached"):  # not looked at in time: the diff's word stands
         return replace(f, evidence=f"{f.evidence} [not re-checked: the re-check's budget ran out]")
     if other.outcome in ("confirmed", "covered") and other.trace is None:  # found, its trace elsewhere
@@ -246,6 +284,8 @@ def _judge_one(f: Finding, own: Seen, other: Seen, policy, views: tuple[tuple[st
         if other.outcome == "missing":
             return _held(f, "shown again by the candidate's version; none in the baseline's, looked at from there")
         return replace(f, evidence=f"{f.evidence} [not re-checked: the baseline's version gave no way there]")
+    if f.category == "not_captured":
+        return _judge_noise(f, own, other, views)
     if not own.present:
         return _refuted(f, f"the baseline's version itself does not show it again from its stands ({own.outcome})")
     if f.category in _GONE:
@@ -264,7 +304,13 @@ def _judge_one(f: Finding, own: Seen, other: Seen, policy, views: tuple[tuple[st
         if f.candidate_category and f.candidate_category != f.object_category:
             if other.outcome in ("moved", "lost"):
                 return _refuted(f, f"the candidate's version shows a {f.object_category} about its place ({other.outcome})")
-            if other.outcome == "unreachable":  # what stands there hides it or shuts the way (a barrier taken for an object)
+            if other.outcome == "unreachable":
+                there, before = partner or (Seen(""), Seen(""))
+                if there.present and not before.present and before.outcome not in ("", "not_reached"):
+                    # the new object stands on the old one's place (a truck where a car was hides it)
+                    return _held(f, f"the baseline's version shows the {f.object_category}; the candidate's shows the "
+                                    f"{f.candidate_category} on its place, which the baseline's does not")
+                # what stands there hides it or shuts the way (a barrier taken for an object)
                 return _held(f, f"the baseline's version shows the {f.object_category}; in the candidate's its place "
                                 f"cannot be reached or is hidden", category="unreachable")
             if other.present:
@@ -283,6 +329,9 @@ def _judge_one(f: Finding, own: Seen, other: Seen, policy, views: tuple[tuple[st
     if f.category == "moved":
         if other.present:
             return _refuted(f, "the candidate's version shows it at its baseline place")
+        if other.outcome == "lost":  # one of its kind found there, not made out up close: as for a gone one
+            return _refuted(f, f"the candidate's version shows a {f.object_category} about its baseline place (lost: "
+                               f"found and not made out up close)")
         if other.outcome == "unreachable":
             return _refuted(f, "the candidate's re-check could not look at its baseline place")
         return _held(f, f"the candidate's version does not show it at its baseline place ({other.outcome})")
@@ -298,8 +347,9 @@ def _judge_one(f: Finding, own: Seen, other: Seen, policy, views: tuple[tuple[st
     lost = tuple(s for s in shown if not _from_stand(other, s, views))
     if not lost:
         return _refuted(f, f"{', '.join(shown)} shown again by the candidate's version from the baseline's stands")
+    refusals = "; ".join(f"{s}: {r}" for s in lost if (r := _refusal(other, s, views)))
     why = f"{', '.join(lost)} re-taken in the baseline's version from its stands, not in the candidate's " \
-          f"({_reason(other)})"
+          f"({refusals or _reason(other)})"
     return _held(f, why, sides=lost)
 
 
@@ -321,12 +371,13 @@ def judge(report: DiffReport, checks: list[Check], seen: dict[tuple[str, str], d
             findings[c.finding] = replace(findings[c.finding], evidence=f"{findings[c.finding].evidence} "
                                                                        "[not re-checked: the re-check's budget ran out]")
             continue
-        findings[c.finding] = _judge_one(findings[c.finding], own, other, report.policy, c.views)
         p = partners.get(c.finding)
+        there = seen.get(("candidate", "candidate"), {}).get(p.known, Seen("")) if p is not None else Seen("")
+        before = seen.get(("candidate", "baseline"), {}).get(p.known, Seen("")) if p is not None else Seen("")
+        findings[c.finding] = _judge_one(findings[c.finding], own, other, report.policy, c.views,
+                                         (there, before) if p is not None else None)
         f = findings[c.finding]
         if p is not None and f.flagged and f.category in ("wrong_object", "moved") and "[re-checked:" in f.evidence:
-            there = seen.get(("candidate", "candidate"), {}).get(p.known, Seen(""))
-            before = seen.get(("candidate", "baseline"), {}).get(p.known, Seen(""))
             if there.present and before.present:
                 what = "swapped" if f.category == "wrong_object" else "moved"
                 findings[c.finding] = replace(f, category="missing", evidence=(

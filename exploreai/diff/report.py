@@ -61,6 +61,13 @@ class DiffReport:
         run = (self.base, self.cand)[side]
         return self.merged[side].get(trace_id) or run.trace(trace_id)
 
+    def baseline_trace(self, trace_id: str):
+        """The baseline's trace ``trace_id`` as the diff compared it (its duplicates' views merged in)."""
+        try:
+            return self._trace(0, trace_id)
+        except StopIteration:
+            return None
+
     @property
     def regressions(self) -> tuple[Finding, ...]:
         return tuple(f for f in self.findings if f.flagged)

@@ -10,13 +10,14 @@ there".
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
+from functools import cached_property
 
 import numpy as np
 
 from ..ekb.artifact import EKB
 from ..errors import RunFolderError
-from ..sides import ANGLES
+from ..sides import ANGLES, SIDE_OFFSET_DEG, front_of, turned_labels
 
 __all__ = ["SideView", "TraceEvidence", "RunEvidence", "read_run"]
 
@@ -88,6 +89,7 @@ class TraceEvidence:
     seen_from_m: float = 0.0  # the furthest distance a supporting detection was made from
     width_m: float = 0.0  # the larger of its estimated extents along x and z
     has_policy: bool = False  # it records a capture policy (expected views), possibly with no side reachable
+    renamed: tuple[tuple[str, str], ...] = ()  # its own side names -> the names it was given (:meth:`named_as`)
 
     @property
     def confirmed(self) -> frozenset[str]:
@@ -106,6 +108,29 @@ class TraceEvidence:
     @property
     def xz(self) -> tuple[float, float]:
         return self.position[0], self.position[2]
+
+    @cached_property
+    def front_deg(self) -> float | None:
+        """The bearing of the front this trace's run named its sides from, as its confirmed views'
+        cameras imply (:func:`~exploreai.sides.front_of`); None where no view records its camera."""
+        stands = [(v.angle, v.camera[0], v.camera[1]) for v in self.views
+                  if v.confirmed and v.camera is not None and v.angle in SIDE_OFFSET_DEG]
+        return front_of(self.xz, stands) if stands else None
+
+    def named_as(self, other: "TraceEvidence") -> "TraceEvidence":
+        """This trace with its sides named from ``other``'s front: each run (each trace) names an
+        object's sides from its own estimate of the front, which for a table, a stool or a
+        hydrant is arbitrary, so the same side can be one run's ``left`` and another's ``back``.
+        Views and expected sides are renamed by the quarter turn between the two fronts; a trace
+        whose views record no camera keeps its names."""
+        if self.front_deg is None or other.front_deg is None:
+            return self
+        names = turned_labels(self.front_deg, other.front_deg)
+        if all(k == v for k, v in names.items()):
+            return self
+        return replace(self, views=tuple(replace(v, angle=names.get(v.angle, v.angle)) for v in self.views),
+                       expected=tuple(a for a in ANGLES if any(names.get(e, e) == a for e in self.expected)),
+                       renamed=tuple(sorted(names.items())))
 
 
 @dataclass(frozen=True)

@@ -1,9 +1,9 @@
 """A diff scored against injected ground truth: per-category TP / FP / FN in the paper's table shape.
 
 Each expected regression of an injection's ground truth (``exploreai inject``: category, object,
-position) is a true positive when the diff flagged that category within ``tolerance_m`` of where
-it must appear (the new position for an added object, the baseline position otherwise); a
-flagged regression that answers no expected one is a false positive, counted as a *benign flag*
+position) is a true positive when the diff flagged that category within ``tolerance_m`` (or half
+the object's length, where longer: the audit's rule) of where it must appear (the new position
+for an added object, the baseline position otherwise); a flagged regression that answers no expected one is a false positive, counted as a *benign flag*
 when it lies at a benign change's object. An expected regression whose object the baseline runs
 never documented cannot be found by any diff: it is reported as unobservable, outside recall.
 """
@@ -15,7 +15,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-__all__ = ["ROWS", "DiffScore", "score_diff"]
+__all__ = ["ROWS", "DiffScore", "score_diff", "true_sides"]
 
 #: the table's rows: (label, regression categories)
 ROWS = (("Object set (missing/added)", ("missing", "added")),
@@ -68,8 +68,31 @@ def _xz(p) -> tuple[float, float]:
     return (float(p[0]), float(p[2])) if len(p) == 3 else (float(p[0]), float(p[1]))
 
 
-def _observable(e: dict, base_runs, tolerance_m: float) -> bool:
-    """Did every baseline run document the object the expectation is about (added: always)?"""
+def true_sides(views, labels, placement) -> frozenset[str]:
+    """The sides of the scene's object at ``placement`` (its true place and front) that the views
+    labelled ``labels`` were taken from, read from where each camera stood as the audit reads a
+    view's side (``docs/evaluation.md``); a run's labels follow its own estimate of the front
+    (a table's or a stool's is arbitrary), the injection's ground truth the object's. A view
+    without a camera pose keeps its label; without a placement the labels are all there is."""
+    from ..sides import angle_diff, heading_to, nearest_side
+
+    if placement is None:
+        return frozenset(labels)
+    out = set()
+    for v in views:
+        if v.angle not in labels or not v.confirmed:
+            continue
+        if v.camera is None:
+            out.add(v.angle)
+            continue
+        bearing = heading_to(placement.x_m, placement.z_m, v.camera[0], v.camera[1])
+        out.add(nearest_side(angle_diff(placement.yaw_deg, bearing) % 360.0))
+    return frozenset(out)
+
+
+def _observable(e: dict, base_runs, tolerance_m: float, placement=None) -> bool:
+    """Did every baseline run document the object the expectation is about (added: always), and,
+    for a lost view, confirm a view from the side it loses?"""
     if e["category"] == "added":
         return True
     where = _xz(e["position"])
@@ -78,7 +101,8 @@ def _observable(e: dict, base_runs, tolerance_m: float) -> bool:
                 and math.dist(t.xz, where) <= tolerance_m]
         if not near:
             return False
-        if e["category"] == "lost_view" and not any(set(e.get("sides", ())) & t.confirmed for t in near):
+        if e["category"] == "lost_view" and not any(
+                set(e.get("sides", ())) & true_sides(t.views, t.confirmed, placement) for t in near):
             return False
     return True
 
@@ -89,8 +113,27 @@ def score_diff(report, truth: dict, base_runs, spec=None, tolerance_m: float = 1
     ``spec`` the base scene (where benign changes' objects stand)."""
     from scipy.optimize import linear_sum_assignment
 
+    from ..world.layout import footprint, placements
+
     flagged = list(report.regressions)
     expected = [(change, e) for change in truth["changes"] for e in change.get("expected", ())]
+    placed = placements(spec) if spec is not None else {}
+
+    def reach(e: dict) -> float:
+        """How far from the object's place a finding about it may lie: ``tolerance_m``, or half the
+        object's length where longer (the audit's rule: a bus's trace lies wherever its seen part was)."""
+        pl = placed.get(e.get("object", ""))
+        if pl is None:
+            return tolerance_m
+        quad = footprint(pl)
+        return max(tolerance_m, 0.5 * max(math.dist(quad[k], quad[(k + 1) % 4]) for k in range(4)))
+
+    def lost_sides(e: dict, f) -> frozenset[str]:
+        """The true sides of ``e``'s object a lost-view finding's sides were seen from in the baseline."""
+        trace = report.baseline_trace(f.baseline) if f.baseline else None
+        if trace is None:
+            return frozenset(f.sides)
+        return true_sides(trace.views, set(f.sides), placed.get(e.get("object", "")))
 
     def cost(e: dict, f) -> float:
         pos = f.cand_position if f.category == "added" else f.base_position
@@ -98,10 +141,10 @@ def score_diff(report, truth: dict, base_runs, spec=None, tolerance_m: float = 1
             return math.inf
         if f.category != "added" and f.object_category != e["target_category"]:
             return math.inf
-        if f.category == "lost_view" and not set(f.sides) & set(e.get("sides", ())):
+        if f.category == "lost_view" and not lost_sides(e, f) & set(e.get("sides", ())):
             return math.inf
         d = math.dist(_xz(pos), _xz(e["position"]))
-        return d if d <= tolerance_m else math.inf
+        return d if d <= reach(e) else math.inf
 
     hit: dict[int, int] = {}  # expected index -> flagged index, one to one, nearest overall
     if expected and flagged:
@@ -114,7 +157,7 @@ def score_diff(report, truth: dict, base_runs, spec=None, tolerance_m: float = 1
         swap_kind = e.get("swap_kind") or change.get("detail", {}).get("swap_kind", "")
         other = "" if i in hit else _flagged_as(e, flagged, used, tolerance_m)
         outcomes.append(Outcome(change["index"], change["kind"], e["category"], e.get("object", ""), i in hit,
-                                _observable(e, base_runs, tolerance_m),
+                                _observable(e, base_runs, reach(e), placed.get(e.get("object", ""))),
                                 same_category_swap=e["category"] == "wrong_object" and swap_kind == "variant",
                                 finding=flagged[hit[i]].evidence if i in hit else "", flagged_as=other))
     benign_at = benign_places(truth, spec)

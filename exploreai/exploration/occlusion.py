@@ -14,7 +14,7 @@ import numpy as np
 
 from ..rays import camera_axes
 
-__all__ = ["hidden_by", "HIDDEN_MARGIN_M"]
+__all__ = ["hidden_by", "cover_from_here", "HIDDEN_MARGIN_M"]
 
 #: what stands this much nearer than the place's near face hides it (depth noise and a thin
 #: object's estimate spread, ~0.3 m, stay below it)
@@ -50,3 +50,14 @@ def hidden_by(obs, xz: tuple[float, float], y_m: float, width_m: float) -> float
     if nearer.mean() < 0.5:
         return None
     return float(np.median(window[nearer]))
+
+
+def cover_from_here(driver, xz: tuple[float, float], y_m: float, width_m: float) -> float | None:
+    """Face the place ``xz`` (tilted to ``y_m``) from where the tester stands and read the depth
+    of what hides it (:func:`hidden_by`); None when in plain sight, or too near to tell (0.5 m)."""
+    if math.dist(driver.pose.xz, xz) < 0.5:
+        return None
+    pitch = max(-45.0, min(30.0, math.degrees(math.atan2(y_m - driver.pose.y_m, math.dist(driver.pose.xz, xz)))))
+    driver.pitch_to(pitch, "scan")
+    driver.face_point(*xz, "scan")
+    return hidden_by(driver.obs, xz, y_m, width_m)

@@ -56,9 +56,21 @@ def merge_known(known: list) -> list:
             kept.append(k)
             continue
         o = kept[i]
-        kept[i] = replace(o, sides=tuple(sorted(set(o.sides) | set(k.sides))),
-                          stands=tuple(dict.fromkeys(o.stands + k.stands)), views=tuple(dict.fromkeys(o.views + k.views)))
+        views, sides = _named_as(k, o)
+        kept[i] = replace(o, sides=tuple(sorted(set(o.sides) | set(sides))),
+                          stands=tuple(dict.fromkeys(o.stands + k.stands)), views=tuple(dict.fromkeys(o.views + views)))
     return kept
+
+
+def _named_as(k, o) -> tuple[tuple[tuple[str, float, float], ...], tuple[str, ...]]:
+    """``k``'s views and sides named from ``o``'s front: each estimate of an object took its front
+    where its own views put it (a table's is arbitrary), so one side can be two estimates' two names."""
+    from ..sides import front_of, turned_labels
+
+    if not k.views or not o.views:
+        return k.views, k.sides
+    names = turned_labels(front_of(k.xz, k.views), front_of(o.xz, o.views))
+    return tuple((names[s], x, z) for s, x, z in k.views), tuple(names.get(s, s) for s in k.sides)
 
 
 def plan_from_run(run_dir: str | Path):

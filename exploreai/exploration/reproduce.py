@@ -321,16 +321,10 @@ class Reproducer(Explorer):
     def _hidden(self, state: RunState, k: Known) -> float | None:
         """Facing ``k``'s place from where the tester stands (the baseline's stand, after a look
         there found nothing): the depth of what hides it, else None (:func:`~.occlusion.hidden_by`)."""
-        from .occlusion import hidden_by
+        from .occlusion import cover_from_here
 
-        driver = state.driver
-        if math.dist(driver.pose.xz, k.xz) < 0.5:
-            return None
         y = k.position[1] if k.category in ELEVATED else HEIGHT_PRIOR_M.get(k.category, 0.8) / 2
-        pitch = max(-45.0, min(30.0, math.degrees(math.atan2(y - driver.pose.y_m, math.dist(driver.pose.xz, k.xz)))))
-        driver.pitch_to(pitch, "scan")
-        driver.face_point(*k.xz, "scan")
-        return hidden_by(driver.obs, k.xz, y, max(k.width_m, 0.3))
+        return cover_from_here(state.driver, k.xz, y, max(k.width_m, 0.3))
 
     def _sweep_here(self, state: RunState) -> None:
         state.scan_states.append(state.driver.pose.xz)

@@ -21,10 +21,11 @@ import numpy as np
 from ..ekb import ExpectedViews, Failure, NavigationPath, ObjectTrace, SelectedTarget
 from ..perception.tracking import Candidate
 from ..rays import crossing, view_ray
-from ..sides import CLOCKWISE, SIDE_OFFSET_DEG, angle_diff, heading_to, nearest_quarter, nearest_side
+from ..sides import CLOCKWISE, SIDE_OFFSET_DEG, angle_diff, front_of, heading_to, nearest_quarter, nearest_side
 from .centre import centre_on
 from .document import Documented, aim_target, judge_views, trace_position, unwalled
 from .face import square_axis, surface_points
+from .occlusion import cover_from_here
 from .motion import Driver
 from .state import Kit
 from .views import REFIT_DEG, CaptureResult, Shot
@@ -49,16 +50,6 @@ EXTRA_APART_M = 0.5
 TURNED_DEG = REFIT_DEG
 
 
-def front_of(xz: tuple[float, float], views: tuple[tuple[str, float, float], ...]) -> float:
-    """The front's bearing from an object at ``xz`` that its views' stands ``(side, x, z)`` imply
-    (the circular mean over them)."""
-    sx = sy = 0.0
-    for side, x, z in views:
-        b = math.radians(heading_to(xz[0], xz[1], x, z) - SIDE_OFFSET_DEG[side])
-        sx, sy = sx + math.sin(b), sy + math.cos(b)
-    return math.degrees(math.atan2(sx, sy)) % 360
-
-
 def revisit(kit: Kit, driver: Driver, cand: Candidate, trace_id: str, selected: SelectedTarget,
             support: tuple[tuple[str, ...], tuple[str, ...]], anchor: bool = False, *,
             views: tuple[tuple[str, float, float], ...], known_xz: tuple[float, float],
@@ -78,6 +69,7 @@ def revisit(kit: Kit, driver: Driver, cand: Candidate, trace_id: str, selected: 
     failures: list[Failure] = []
     left = list(dict.fromkeys(stands))
     walked = False
+    refused: list[Failure] = []  # per known stand that gave no view: why (no way there, hidden from there)
     surface: list[np.ndarray] = []
     while left:
         side, x, z = min(left, key=lambda s: math.dist(driver.pose.xz, (s[1], s[2])))
@@ -93,9 +85,17 @@ def revisit(kit: Kit, driver: Driver, cand: Candidate, trace_id: str, selected: 
             outcome = driver.go_to(x, z, within_m=STAND_NEAR_M, phase=phase, max_replans=4)
         walked = walked or outcome == "reached"
         if outcome != "reached":
+            if side:
+                refused.append(Failure("blocked", f"{side} view: no way to its known stand ({x:.2f},{z:.2f}) "
+                                                  f"({outcome})", driver.steps))
             continue
         det = centre_on(driver, kit.detector, target, phase="near", tolerance_px=CENTRED_PX)
         if det is None:
+            cover = cover_from_here(driver, target.xz, target.height_m, width) if side else None
+            if cover is not None:  # what the earlier run saw from here is behind something now
+                refused.append(Failure("occluded", f"{side} view: hidden from its known stand ({x:.2f},{z:.2f}): "
+                                                   f"something stands {cover:.1f} m off, nearer than the object "
+                                                   f"({math.dist(driver.pose.xz, target.xz):.1f} m)", driver.steps))
             continue
         shown = nearest_side(angle_diff(front, heading_to(target.x_m, target.z_m, *driver.pose.xz)))
         reached[shown] = True
@@ -103,6 +103,7 @@ def revisit(kit: Kit, driver: Driver, cand: Candidate, trace_id: str, selected: 
         pts = surface_points(driver.obs, det)
         if pts is not None:
             surface.append(pts)
+    failures += refused
     if not walked:
         failures.append(Failure("path_failure", f"could not reach any of {len(stands)} known stands", driver.steps))
     elif not shots:

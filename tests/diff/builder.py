@@ -3,7 +3,9 @@
 Each object is a dict: ``id``, ``category``, ``x``, ``z`` (and ``y``), ``asset`` (its look: the
 same asset gives the same signatures, another asset others), ``sides`` confirmed, ``expected``
 (the sides its capture policy held reachable) and ``reason``, ``outcome`` of its path and
-``failures``. Every run has one scan whose cameras face every object from 2 m, except where a
+``failures``; ``front_deg``, where the run took its front (its sides are named from there), and
+``look_as``, the side of the asset each named side shows (a run that named them otherwise).
+Every run has one scan whose cameras face every object from 2 m, except where a
 ``blind`` region says no frame faced it.
 """
 
@@ -37,13 +39,16 @@ def look(asset: str, side: str, noise: float = 0.0, seed: int = 0) -> tuple[floa
 def trace(o: dict, seed: int = 0) -> ObjectTrace:
     x, z, y = o["x"], o["z"], o.get("y", 0.5)
     views = []
+    front = o.get("front_deg", 0.0)  # where this run took the object's front: its sides are named from there
     for i, side in enumerate(o.get("sides", ())):
-        b = math.radians(_BEARING[side])
+        b = math.radians(_BEARING[side] + front)
         cx, cz = x + 1.5 * math.sin(b), z + 1.5 * math.cos(b)
-        views.append(View(side, (_BEARING[side] + 180) % 360, 1.0 + i, True, 0.9, f"views/{o['id']}_{side}.png",
-                          f"views/{o['id']}_{side}_frame.png", look(o.get("asset", o["category"]), side,
+        facing = (_BEARING[side] + front + 180) % 360
+        views.append(View(side, facing, 1.0 + i, True, 0.9, f"views/{o['id']}_{side}.png",
+                          f"views/{o['id']}_{side}_frame.png", look(o.get("asset", o["category"]),
+                                                                     o.get("look_as", {}).get(side, side),
                                                                      o.get("noise", 0.02), seed + i),
-                          step=10 + i, camera=(cx, 1.6, cz, (_BEARING[side] + 180) % 360, 0.0),
+                          step=10 + i, camera=(cx, 1.6, cz, facing, 0.0),
                           box=(200.0, 100.0, 400.0, 300.0)))
     expected = tuple(o.get("expected", o.get("sides", ())))
     outcome = o.get("outcome", "reached")

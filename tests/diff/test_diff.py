@@ -95,6 +95,30 @@ def test_a_side_missed_by_chance_is_a_note_not_a_regression(base):
     assert notes == [("not_captured", "sofa", ("left",))]
 
 
+def test_sides_are_compared_as_the_baseline_names_them(base):
+    # the candidate took the sofa's front a quarter turn round (at the baseline's right), so its
+    # names are the baseline's turned: its "right" (the side it held shut) is the baseline's back
+    turned = {"front": "right", "right": "back", "back": "left", "left": "front"}
+    cand = _moved(BASE, sofa={"front_deg": 90.0, "sides": ("front", "back", "left"), "expected": ("front", "back", "left"),
+                              "reason": "wall-adjacent: right not reachable", "status": "completed",
+                              "look_as": turned})
+    report = diff(base, run(cand, "v1-turned"))
+    lost = [f for f in report.regressions if f.category == "lost_view"]
+    assert [(f.baseline, f.sides) for f in lost] == [("sofa", ("back",))]
+    assert "its right is the baseline's back" in lost[0].evidence
+    assert not [f for f in report.findings if f.category == "wrong_object"]  # like compared with like
+
+
+def test_a_swap_is_matched_along_the_floor_less_the_heights_the_categories_explain():
+    # a trace's height is its seen centre's: a car where a building stood lies some 3 m lower
+    block = [{"id": "block", "category": "building", "x": 12.0, "y": 3.8, "z": 33.1, "sides": ("front",), "width": 8.0}]
+    car = [{"id": "car", "category": "car", "x": 12.3, "y": 0.8, "z": 34.2, "sides": ("front",), "width": 2.0}]
+    report = diff(run(block, "city1"), run(car, "city2"))
+    assert [(f.category, f.object_category, f.candidate_category) for f in report.regressions] == \
+        [("wrong_object", "building", "car")]
+    assert report.regressions[0].distance_m == pytest.approx(1.14, abs=0.01)
+
+
 def test_a_duplicate_trace_is_merged_not_added(base):
     cand = _moved(BASE) + [{"id": "table-again", "category": "table", "x": 3.3, "z": 3.1, "sides": ("back",),
                             "width": 1.0}]

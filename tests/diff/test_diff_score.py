@@ -57,3 +57,36 @@ def test_crates_the_detector_calls_a_cabinet_are_the_barrier_seen_not_a_false_fl
     score = score_diff(diff(base, run(cand, "c")), TRUTH, [read_run(base)])
     assert score.barriers_seen == 1
     assert [(c, o) for c, o, _ in score.false_positives] == [("added", "cabinet")]
+
+
+def test_a_lost_side_is_scored_by_where_the_baseline_stood_not_by_its_name():
+    from types import SimpleNamespace
+
+    from exploreai.diff.traces import SideView
+    from exploreai.evaluation.diffscore import true_sides
+
+    # the object faces north (yaw 0); the run took its front at the west, so its "left" view was
+    # taken from the south: the object's back
+    lamp = SimpleNamespace(x_m=0.0, z_m=0.0, yaw_deg=0.0)
+    views = (SideView("front", True, camera=(-1.5, 0.0, 90.0)), SideView("left", True, camera=(0.0, -1.5, 0.0)))
+    assert true_sides(views, {"left"}, lamp) == {"back"}
+    assert true_sides(views, {"front", "left"}, lamp) == {"left", "back"}
+    assert true_sides(views, {"left"}, None) == {"left"}  # no placement: the names are all there is
+    assert true_sides((SideView("left", True),), {"left"}, lamp) == {"left"}  # no camera recorded
+
+
+def test_a_long_objects_finding_may_lie_half_its_length_off_as_in_the_audit():
+    from exploreai.world.loader import load_spec
+
+    # parking's city bus stands at (26, 15), 12 m long: a run's trace lies where the part it saw was
+    truth = {"changes": [{"index": 0, "kind": "move", "benign": False, "expected": [
+        {"category": "moved", "object": "city_bus", "target_category": "bus", "position": [26.0, 0.0, 15.0],
+         "to": [15.4, 0.0, 27.7]}]}]}
+    bus = [{"id": "bus", "category": "bus", "x": 28.2, "z": 14.0, "sides": ("front", "left"), "width": 3.0}]
+    base = run(bus, "pb")
+    report = diff(base, run([dict(bus[0], x=15.8, z=26.7)], "pc"))
+    assert [f.category for f in report.regressions] == ["moved"]
+    score = score_diff(report, truth, [read_run(base)], load_spec("parking"))
+    assert [(o.found, o.observable) for o in score.outcomes] == [(True, True)]
+    # without the scene (no length known) the plain tolerance holds: 2.4 m off is too far
+    assert [(o.found, o.observable) for o in score_diff(report, truth, [read_run(base)]).outcomes] == [(False, False)]

@@ -77,11 +77,25 @@ def test_a_swap_to_another_category_and_a_same_category_swap():
     assert agreed.category == "refuted" and "agree" in agreed.evidence
 
 
+def test_a_bigger_object_on_the_old_ones_place_is_a_swap_not_a_hidden_object():
+    f = _finding("wrong_object", object_category="car", candidate="t030", candidate_category="truck")
+    car = Seen("confirmed", _trace(category="car", asset="sedan"))
+    truck = Seen("confirmed", _trace(category="truck", asset="pickup"))
+    hidden = Seen("unreachable")  # looking for the car from its stands: something nearer than its place
+    held = _judge_one(f, car, hidden, POLICY, partner=(truck, Seen("missing")))
+    assert held.flagged and held.category == "wrong_object" and "on its place" in held.evidence
+    # the truck stood there in the baseline's version too (or nothing says): a way shut, not a swap
+    assert _judge_one(f, car, hidden, POLICY, partner=(truck, truck)).category == "unreachable"
+    assert _judge_one(f, car, hidden, POLICY).category == "unreachable"
+    assert _judge_one(f, car, hidden, POLICY, partner=(truck, Seen("not_reached"))).category == "unreachable"
+
+
 def test_a_move_holds_unless_the_object_is_at_its_old_place():
     f = _finding("moved", candidate="t040", cand_position=(5.0, 0.4, 2.0))
     assert _judge_one(f, SEEN, Seen("missing"), POLICY).flagged
     assert _judge_one(f, SEEN, Seen("moved", _trace()), POLICY).flagged
     assert _judge_one(f, SEEN, Seen("confirmed", _trace()), POLICY).category == "refuted"
+    assert _judge_one(f, SEEN, Seen("lost"), POLICY).category == "refuted"  # one of its kind there, not made out
 
 
 def test_a_lost_view_keeps_the_sides_lost_in_the_candidates_version_only():
@@ -99,7 +113,7 @@ def test_a_lost_view_keeps_the_sides_lost_in_the_candidates_version_only():
     assert _judge_one(f, base_short, cand, POLICY).category == "refuted"
 
 
-def test_a_side_missed_by_chance_stays_a_note_and_is_not_rechecked(runs):
+def test_a_side_missed_by_chance_is_rechecked_and_stays_a_note_without_evidence(runs):
     from exploreai.diff import diff
 
     base, cand = runs
@@ -107,7 +121,35 @@ def test_a_side_missed_by_chance_stays_a_note_and_is_not_rechecked(runs):
     note = _finding("not_captured", flagged=False, sides=("back",), candidate="t060")
     report = replace(report, findings=report.findings + (note,))
     checks, _ = plan_checks(report)
-    assert len(report.findings) - 1 not in {c.finding for c in checks}
+    assert len(report.findings) - 1 in {c.finding for c in checks}
+    views = (("front", 1.0, 0.5), ("back", 1.0, 3.5))
+    base_seen = Seen("confirmed", _at(_trace(sides=("front", "back")), (1.0, 0.5), (1.0, 3.5)))
+    # the candidate's re-check stood there and just did not make it out: noise, a note still
+    short = Seen("confirmed", _at(_trace(sides=("front",)), (1.0, 0.5)))
+    kept = _judge_one(note, base_seen, short, POLICY, views)
+    assert not kept.flagged and kept.category == "not_captured" and "nothing shuts" in kept.evidence
+    # re-taken there in the candidate's version too: a note
+    assert not _judge_one(note, base_seen, base_seen, POLICY, views).flagged
+
+
+def test_a_side_missed_whose_stand_is_now_shut_off_is_a_lost_view():
+    note = _finding("not_captured", flagged=False, sides=("back",), candidate="t060")
+    views = (("front", 1.0, 0.5), ("back", 1.0, 3.5))
+    base_seen = Seen("confirmed", _at(_trace(sides=("front", "back")), (1.0, 0.5), (1.0, 3.5)))
+    for kind, detail, word in (
+            ("occluded", "back view: hidden from its known stand (1.02,3.45): something stands 0.6 m off, nearer "
+                         "than the object (1.5 m)", "hidden from its known stand"),
+            ("blocked", "back view: no way to its known stand (0.95,3.50) (blocked)", "no way to its known stand")):
+        shut = Seen("confirmed", _at(_trace(sides=("front",), failures=((kind, detail),)), (1.0, 0.5)))
+        lost = _judge_one(note, base_seen, shut, POLICY, views)
+        assert lost.flagged and lost.category == "lost_view" and lost.sides == ("back",) and word in lost.evidence
+    # a record of another stand is no evidence for this one
+    elsewhere = Seen("confirmed", _at(_trace(sides=("front",), failures=(
+        ("blocked", "back view: no way to its known stand (4.00,4.00) (blocked)"),)), (1.0, 0.5)))
+    assert not _judge_one(note, base_seen, elsewhere, POLICY, views).flagged
+    # nor is a stand the baseline's version did not show the side from again
+    front_only = Seen("confirmed", _at(_trace(sides=("front",)), (1.0, 0.5)))
+    assert not _judge_one(note, front_only, shut, POLICY, views).flagged
 
 
 def _report(findings):

@@ -70,6 +70,20 @@ def test_estimates_of_one_object_become_one_known_object():
     assert merged[0].views == (("front", 1.0, 2.0), ("back", 1.0, 0.0))
 
 
+def test_a_second_estimate_named_from_another_front_is_renamed_when_merged():
+    from exploreai.exploration.plan import merge_known
+
+    # the baseline took the chair's front at the north (its front view's camera stands north of it)
+    chair = Known("t1", "chair", (1.0, 0.5, 1.0), 0.5, ("front", "left"), ((1.0, 2.0), (0.0, 1.0)),
+                  views=(("front", 1.0, 2.0), ("left", 0.0, 1.0)))
+    # a second estimate took it at the east: its "front" view stood east, the first one's right
+    again = Known("t2", "chair", (1.1, 0.5, 1.0), 0.5, ("front",), ((2.0, 1.0),), views=(("front", 2.0, 1.0),))
+    merged = merge_known([chair, again])
+    assert [k.trace_id for k in merged] == ["t1"]
+    assert merged[0].sides == ("front", "left", "right")
+    assert merged[0].views == (("front", 1.0, 2.0), ("left", 0.0, 1.0), ("right", 2.0, 1.0))
+
+
 def test_the_front_is_read_from_the_stands_of_the_views():
     # an object at the origin whose front faces east (90°): the front view's camera stands east of it
     views = (("front", 2.0, 0.0), ("left", 0.0, -2.0), ("back", -2.0, 0.0))
