@@ -132,8 +132,9 @@ def _compare(b: TraceEvidence, c: TraceEvidence, policy: Tolerance) -> list[Find
 
 def _renamed(c: TraceEvidence) -> str:
     """Where the candidate named the sides from another front: how its names read in the baseline's."""
-    moved = [f"its {k} is the baseline's {v}" for k, v in c.renamed if k != v]
-    return f" (the candidate took the front elsewhere: {', '.join(moved)})" if moved else ""
+    names = dict(c.renamed)
+    return f" (the candidate took the front elsewhere: its front is the baseline's {names['front']})" \
+        if names.get("front", "front") != "front" else ""
 
 
 def diff_runs(base: RunEvidence, cand: RunEvidence, policy: Tolerance = Tolerance()) -> list[Finding]:

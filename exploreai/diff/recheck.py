@@ -40,6 +40,7 @@ from __future__ import annotations
 
 import json
 import math
+import re
 from dataclasses import dataclass, replace
 from pathlib import Path
 
@@ -50,7 +51,7 @@ from .report import DiffReport
 from .traces import TraceEvidence, read_run
 
 __all__ = ["Check", "Seen", "RecheckJob", "plan_checks", "observed", "judge", "app_of", "jobs_for", "finish",
-           "recheck_summary", "budget_for",
+           "recheck_summary", "budget_for", "stand_of",
            "RECHECK_FIXED_STEPS", "RECHECK_STEPS_PER_OBJECT"]
 
 #: the re-check's budget: the first sweep where it starts (some 40 inputs) and the walk out ...
@@ -231,18 +232,27 @@ def _from_stand(seen: Seen, side: str, views: tuple[tuple[str, float, float], ..
                for v in seen.trace.views)
 
 
+_STAND = re.compile(r"^(\w+) view from its known stand \((-?[\d.]+),(-?[\d.]+)\): (.*)$")
+
+
+def stand_of(kind: str, detail: str) -> tuple[str, float, float, str] | None:
+    """A re-check's record of a known stand that gave no view (``blocked``: no way to it;
+    ``occluded``: the object hidden from it; :func:`exploreai.exploration.revisit.stand_failure`):
+    side, stand x, z and why; None for any other failure."""
+    m = _STAND.match(detail) if kind in ("blocked", "occluded") else None
+    return (m[1], float(m[2]), float(m[3]), m[4]) if m else None
+
+
 def _refusal(seen: Seen, side: str, views: tuple[tuple[str, float, float], ...]) -> str:
     """Why the re-check took no view from where the known run's view of ``side`` was taken: its
     record of that stand (no way there, hidden from there), else ''."""
-    import re
-
     if seen.trace is None:
         return ""
     stands = [(x, z) for s, x, z in views if s == side]
     for kind, detail in seen.trace.failures:
-        m = re.search(r"known stand \((-?[\d.]+),(-?[\d.]+)\)", detail) if kind in ("blocked", "occluded") else None
-        if m and any(math.dist((float(m[1]), float(m[2])), p) <= _SAME_STAND_M for p in stands):
-            return detail.split(": ", 1)[-1] if ": " in detail else detail
+        rec = stand_of(kind, detail)
+        if rec and any(math.dist(rec[1:3], p) <= _SAME_STAND_M for p in stands):
+            return rec[3]
     return ""
 
 
@@ -251,7 +261,8 @@ def _judge_noise(f: Finding, own: Seen, other: Seen, views) -> Finding:
     baseline's version still shows the side from; else the note, with what the re-check saw."""
     shown = tuple(s for s in ANGLES if s in f.sides and _from_stand(own, s, views))
     if not shown or not other.present:
-        return replace(f, evidence=f"{f.evidence} [re-checked: {'not shown again by the baseline' if not shown else 'the object not found in the candidate'}'s version from its stands]")
+        what = "not shown again by the baseline's version" if not shown else "not found by the candidate's version"
+        return replace(f, evidence=f"{f.evidence} [re-checked: {what} from its stands]")
     why = {s: _refusal(other, s, views) for s in shown if not _from_stand(other, s, views)}
     lost = tuple(s for s in shown if why.get(s))
     if not lost:

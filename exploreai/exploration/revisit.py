@@ -25,12 +25,12 @@ from ..sides import CLOCKWISE, SIDE_OFFSET_DEG, angle_diff, front_of, heading_to
 from .centre import centre_on
 from .document import Documented, aim_target, judge_views, trace_position, unwalled
 from .face import square_axis, surface_points
-from .occlusion import cover_from_here
 from .motion import Driver
+from .occlusion import cover_from_here
 from .state import Kit
 from .views import REFIT_DEG, CaptureResult, Shot
 
-__all__ = ["revisit", "front_of"]
+__all__ = ["revisit", "front_of", "stand_failure"]
 
 #: how near a known stand the tester stops: a stand 0.3 m short of it on the way in can put the
 #: camera at the object's end (a sofa's end filling the frame, its box holding half of it)
@@ -48,6 +48,13 @@ EXTRA_APART_M = 0.5
 
 #: a fit of the faces seen turning the sides by more than this relabels them (as an orbit's refit does)
 TURNED_DEG = REFIT_DEG
+
+
+def stand_failure(kind: str, side: str, x: float, z: float, why: str, step: int) -> Failure:
+    """The record of a known stand that gave no view of ``side``: ``blocked`` (no way to it) or
+    ``occluded`` (the object hidden from it); a diff's re-check reads the stand back
+    (:func:`exploreai.diff.recheck.stand_of`)."""
+    return Failure(kind, f"{side} view from its known stand ({x:.2f},{z:.2f}): {why}", step)
 
 
 def revisit(kit: Kit, driver: Driver, cand: Candidate, trace_id: str, selected: SelectedTarget,
@@ -86,16 +93,15 @@ def revisit(kit: Kit, driver: Driver, cand: Candidate, trace_id: str, selected: 
         walked = walked or outcome == "reached"
         if outcome != "reached":
             if side:
-                refused.append(Failure("blocked", f"{side} view: no way to its known stand ({x:.2f},{z:.2f}) "
-                                                  f"({outcome})", driver.steps))
+                refused.append(stand_failure("blocked", side, x, z, f"no way to it ({outcome})", driver.steps))
             continue
         det = centre_on(driver, kit.detector, target, phase="near", tolerance_px=CENTRED_PX)
         if det is None:
             cover = cover_from_here(driver, target.xz, target.height_m, width) if side else None
             if cover is not None:  # what the earlier run saw from here is behind something now
-                refused.append(Failure("occluded", f"{side} view: hidden from its known stand ({x:.2f},{z:.2f}): "
-                                                   f"something stands {cover:.1f} m off, nearer than the object "
-                                                   f"({math.dist(driver.pose.xz, target.xz):.1f} m)", driver.steps))
+                refused.append(stand_failure("occluded", side, x, z, f"hidden from it: something stands {cover:.1f} m "
+                                             f"off, nearer than the object "
+                                             f"({math.dist(driver.pose.xz, target.xz):.1f} m)", driver.steps))
             continue
         shown = nearest_side(angle_diff(front, heading_to(target.x_m, target.z_m, *driver.pose.xz)))
         reached[shown] = True
@@ -103,7 +109,6 @@ def revisit(kit: Kit, driver: Driver, cand: Candidate, trace_id: str, selected: 
         pts = surface_points(driver.obs, det)
         if pts is not None:
             surface.append(pts)
-    failures += refused
     if not walked:
         failures.append(Failure("path_failure", f"could not reach any of {len(stands)} known stands", driver.steps))
     elif not shots:
@@ -124,6 +129,7 @@ def revisit(kit: Kit, driver: Driver, cand: Candidate, trace_id: str, selected: 
                      f"expected")
     kept, images, kept_paths, policy, status, failures, rationale = judge_views(kit, driver, cand, shots, reached,
                                                                                 failures)
+    failures = [*failures, *refused]  # last: verification reads the first failure as the trace's
     position = trace_position(cand.position, found.xz if found else None, None, width,
                               agreed=bool(found and found.agreed))
     outcome = "reached" if shots else "failed"

@@ -105,7 +105,7 @@ def test_sides_are_compared_as_the_baseline_names_them(base):
     report = diff(base, run(cand, "v1-turned"))
     lost = [f for f in report.regressions if f.category == "lost_view"]
     assert [(f.baseline, f.sides) for f in lost] == [("sofa", ("back",))]
-    assert "its right is the baseline's back" in lost[0].evidence
+    assert "its front is the baseline's right" in lost[0].evidence
     assert not [f for f in report.findings if f.category == "wrong_object"]  # like compared with like
 
 

@@ -8,7 +8,8 @@ from dataclasses import replace
 import pytest
 
 from exploreai.diff import Finding, Tolerance
-from exploreai.diff.recheck import Check, Seen, _judge_one, judge, plan_checks, recheck_summary
+from exploreai.diff.recheck import Check, Seen, _judge_one, judge, plan_checks, recheck_summary, stand_of
+from exploreai.exploration.revisit import stand_failure
 from exploreai.diff.traces import SideView, TraceEvidence
 
 from .builder import look, write
@@ -136,16 +137,16 @@ def test_a_side_missed_whose_stand_is_now_shut_off_is_a_lost_view():
     note = _finding("not_captured", flagged=False, sides=("back",), candidate="t060")
     views = (("front", 1.0, 0.5), ("back", 1.0, 3.5))
     base_seen = Seen("confirmed", _at(_trace(sides=("front", "back")), (1.0, 0.5), (1.0, 3.5)))
-    for kind, detail, word in (
-            ("occluded", "back view: hidden from its known stand (1.02,3.45): something stands 0.6 m off, nearer "
-                         "than the object (1.5 m)", "hidden from its known stand"),
-            ("blocked", "back view: no way to its known stand (0.95,3.50) (blocked)", "no way to its known stand")):
-        shut = Seen("confirmed", _at(_trace(sides=("front",), failures=((kind, detail),)), (1.0, 0.5)))
+    for kind, x, z, why in (("occluded", 1.02, 3.45, "hidden from it: something stands 0.6 m off"),
+                            ("blocked", 0.95, 3.5, "no way to it (blocked)")):
+        failure = stand_failure(kind, "back", x, z, why, 9)  # the re-check's record, as revisit writes it
+        assert stand_of(failure.kind, failure.detail) == ("back", x, z, why)
+        shut = Seen("confirmed", _at(_trace(sides=("front",), failures=((failure.kind, failure.detail),)), (1.0, 0.5)))
         lost = _judge_one(note, base_seen, shut, POLICY, views)
-        assert lost.flagged and lost.category == "lost_view" and lost.sides == ("back",) and word in lost.evidence
+        assert lost.flagged and lost.category == "lost_view" and lost.sides == ("back",) and why in lost.evidence
     # a record of another stand is no evidence for this one
-    elsewhere = Seen("confirmed", _at(_trace(sides=("front",), failures=(
-        ("blocked", "back view: no way to its known stand (4.00,4.00) (blocked)"),)), (1.0, 0.5)))
+    far = stand_failure("blocked", "back", 4.0, 4.0, "no way to it (blocked)", 9)
+    elsewhere = Seen("confirmed", _at(_trace(sides=("front",), failures=((far.kind, far.detail),)), (1.0, 0.5)))
     assert not _judge_one(note, base_seen, elsewhere, POLICY, views).flagged
     # nor is a stand the baseline's version did not show the side from again
     front_only = Seen("confirmed", _at(_trace(sides=("front",)), (1.0, 0.5)))
