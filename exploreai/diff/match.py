@@ -143,9 +143,9 @@ def merge_duplicates(traces: list[TraceEvidence], policy: Tolerance) -> tuple[li
     kept, dups = [], []
     for c in clusters:
         o = c[0]
+        c = [o] + [t.named_as(o) for t in c[1:]]  # a second estimate can take the front elsewhere
         extra, seen = [], set(o.confirmed)
         for t in c[1:]:
-            t = t.named_as(o)  # a second estimate can take the front elsewhere
             for v in t.views:
                 if v.confirmed and v.angle not in seen:
                     extra.append(v)

@@ -125,6 +125,19 @@ def _subplan(plan, ids: set[str]):
     return replace(plan, known=chosen, context=tuple(k for k in plan.known if k.trace_id not in ids), discover=False)
 
 
+def _named_for(views: tuple[tuple[str, float, float], ...], xz: tuple[float, float],
+               trace: TraceEvidence | None) -> tuple[tuple[str, float, float], ...]:
+    """A known object's views (side, camera x, z) with their sides named as the diff's baseline
+    trace names them (the plan may have kept another estimate of the object as its primary,
+    with another front): a finding's sides are that trace's names."""
+    from ..sides import front_of, turned_labels
+
+    if not views or trace is None or trace.front_deg is None:
+        return views
+    names = turned_labels(front_of(xz, views), trace.front_deg)
+    return tuple((names.get(s, s), x, z) for s, x, z in views)
+
+
 def plan_checks(report: DiffReport) -> tuple[list[Check], dict[str, object]]:
     """Which findings can be re-checked, on which known object of which run, and per run the plan
     of just those objects (the run's others kept as context: a detection nearer one of them is
@@ -146,7 +159,9 @@ def plan_checks(report: DiffReport) -> tuple[list[Check], dict[str, object]]:
             run = "baseline"
         if k is not None:
             known = next(o for o in plans[run].known if o.trace_id == k)
-            checks.append(Check(i, k, run, known.views))
+            views = known.views if run != "baseline" else _named_for(known.views, known.xz,
+                                                                     report.baseline_trace(f.baseline))
+            checks.append(Check(i, k, run, views))
         swapped = f.category == "wrong_object" and f.candidate_category and f.candidate_category != f.object_category
         if (swapped or f.category == "moved") and f.cand_position is not None:
             # what it was matched to: was that there in the baseline's version too (then nothing was
@@ -268,10 +283,10 @@ def _judge_noise(f: Finding, own: Seen, other: Seen, views) -> Finding:
     if not lost:
         return replace(f, evidence=f"{f.evidence} [re-checked: nothing shuts its stands off in the candidate's version]")
     reasons = "; ".join(f"{s}: {why[s]}" for s in lost)
-    return replace(f, category="lost_view", flagged=True, sides=lost,
-                   evidence=f"{', '.join(lost)} re-taken in the baseline's version from its stands; in the "
-                            f"candidate's: {reasons} [re-checked; the candidate's run had held "
-                            f"{'it' if len(lost) == 1 else 'them'} reachable and not captured]")
+    return _held(replace(f, category="lost_view", evidence=f"{', '.join(lost)} held reachable by the candidate's run "
+                                                            f"and not captured"),
+                 f"{', '.join(lost)} re-taken in the baseline's version from its stands; in the candidate's: "
+                 f"{reasons}", sides=lost)
 
 
 def _judge_one(f: Finding, own: Seen, other: Seen, policy, views: tuple[tuple[str, float, float], ...] = (),
@@ -317,7 +332,7 @@ def _judge_one(f: Finding, own: Seen, other: Seen, policy, views: tuple[tuple[st
                 return _refuted(f, f"the candidate's version shows a {f.object_category} about its place ({other.outcome})")
             if other.outcome == "unreachable":
                 there, before = partner or (Seen(""), Seen(""))
-                if there.present and not before.present and before.outcome not in ("", "not_reached"):
+                if there.present and before.outcome == "missing":
                     # the new object stands on the old one's place (a truck where a car was hides it)
                     return _held(f, f"the baseline's version shows the {f.object_category}; the candidate's shows the "
                                     f"{f.candidate_category} on its place, which the baseline's does not")

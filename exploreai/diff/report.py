@@ -94,6 +94,8 @@ class DiffReport:
         out = {}
         b = self._trace(0, f.baseline) if f.baseline else None
         c = self._trace(1, f.candidate) if f.candidate else None
+        if b is not None and c is not None:
+            c = c.named_as(b)  # side by side as the baseline names them (a finding's sides do)
         for side in ANGLES:
             vb = b.view(side) if b else None
             vc = c.view(side) if c else None

@@ -155,7 +155,7 @@ def score_diff(report, truth: dict, base_runs, spec=None, tolerance_m: float = 1
     outcomes = []
     for i, (change, e) in enumerate(expected):
         swap_kind = e.get("swap_kind") or change.get("detail", {}).get("swap_kind", "")
-        other = "" if i in hit else _flagged_as(e, flagged, used, tolerance_m)
+        other = "" if i in hit else _flagged_as(e, flagged, used, reach(e))
         outcomes.append(Outcome(change["index"], change["kind"], e["category"], e.get("object", ""), i in hit,
                                 _observable(e, base_runs, reach(e), placed.get(e.get("object", ""))),
                                 same_category_swap=e["category"] == "wrong_object" and swap_kind == "variant",

@@ -119,7 +119,31 @@ def test_a_swap_is_matched_along_the_floor_less_the_heights_the_categories_expla
     assert report.regressions[0].distance_m == pytest.approx(1.14, abs=0.01)
 
 
-def test_a_duplicate_trace_is_merged_not_added(base):
+def test_a_second_trace_named_from_another_front_is_merged_under_the_first_ones_names():
+    from exploreai.diff import read_run
+    from exploreai.diff.match import merge_duplicates
+
+    # one table twice: the first took the front at the north, the second at the east (its "front"
+    # view stood east: the first one's right), and each held its own front reachable
+    table = [{"id": "t1", "category": "table", "x": 0.0, "z": 0.0, "sides": ("front", "left"), "width": 1.0},
+             {"id": "t2", "category": "table", "x": 0.1, "z": 0.0, "sides": ("front",), "width": 1.0,
+              "front_deg": 90.0}]
+    kept, dups = merge_duplicates(list(read_run(run(table, "dup")).traces), Tolerance())
+    assert dups == [("t2", "t1")]
+    assert sorted(kept[0].confirmed) == ["front", "left", "right"] and kept[0].expected == ("front", "left", "right")
+
+
+def test_the_side_by_side_frames_pair_sides_as_the_baseline_names_them(base):
+    turned = {"front": "right", "right": "back", "back": "left", "left": "front"}
+    cand = _moved(BASE, sofa={"front_deg": 90.0, "sides": ("front", "back", "left"), "expected": ("front", "back", "left"),
+                              "reason": "wall-adjacent: right not reachable", "look_as": turned})
+    report = diff(base, run(cand, "v1-turned-frames"))
+    lost = next(f for f in report.regressions if f.category == "lost_view")
+    frames = report.frames(lost)
+    # the candidate's "front" view stood at the baseline's right: it is shown beside the baseline's right
+    assert frames["right"]["candidate"].endswith("sofa_front_frame.png")
+    assert frames["back"]["candidate"] == ""  # the side it lost
+
     cand = _moved(BASE) + [{"id": "table-again", "category": "table", "x": 3.3, "z": 3.1, "sides": ("back",),
                             "width": 1.0}]
     report = diff(base, run(cand, "v1-dup"))

@@ -89,6 +89,9 @@ def test_a_bigger_object_on_the_old_ones_place_is_a_swap_not_a_hidden_object():
     assert _judge_one(f, car, hidden, POLICY, partner=(truck, truck)).category == "unreachable"
     assert _judge_one(f, car, hidden, POLICY).category == "unreachable"
     assert _judge_one(f, car, hidden, POLICY, partner=(truck, Seen("not_reached"))).category == "unreachable"
+    # one of the truck's kind about there before (lost, moved), or no way to look: no evidence of a swap
+    for before in ("lost", "moved", "unreachable"):
+        assert _judge_one(f, car, hidden, POLICY, partner=(truck, Seen(before))).category == "unreachable"
 
 
 def test_a_move_holds_unless_the_object_is_at_its_old_place():
@@ -144,6 +147,7 @@ def test_a_side_missed_whose_stand_is_now_shut_off_is_a_lost_view():
         shut = Seen("confirmed", _at(_trace(sides=("front",), failures=((failure.kind, failure.detail),)), (1.0, 0.5)))
         lost = _judge_one(note, base_seen, shut, POLICY, views)
         assert lost.flagged and lost.category == "lost_view" and lost.sides == ("back",) and why in lost.evidence
+        assert recheck_summary(_report([lost]))["held"] == 1  # counted as held, like any re-checked finding
     # a record of another stand is no evidence for this one
     far = stand_failure("blocked", "back", 4.0, 4.0, "no way to it (blocked)", 9)
     elsewhere = Seen("confirmed", _at(_trace(sides=("front",), failures=((far.kind, far.detail),)), (1.0, 0.5)))
