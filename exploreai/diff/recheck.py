@@ -86,6 +86,7 @@ class Seen:
 
     outcome: str  # confirmed | covered | moved | missing | unreachable | lost | not_reached | '' (not looked at)
     trace: TraceEvidence | None = None
+    lost_at_m: float | None = None  # lost: how far from the known place what it made nothing of up close was
 
     @property
     def present(self) -> bool:
@@ -211,7 +212,10 @@ def observed(folder: str | Path, plan) -> dict[str, Seen]:
         near = min(docs, key=lambda t: gap(t.position, k.position, k.category), default=None)
         if near is not None and gap(near.position, k.position, k.category) > max(k.near_m, k.same_m):
             near = None
-        out[k.trace_id] = Seen(outcomes.get(k.trace_id, ""), near)
+        outcome = outcomes.get(k.trace_id, "")
+        lost_at = min((gap(t.position, k.position, k.category) for t in run.traces
+                       if not t.documented and t.category == k.category), default=None) if outcome == "lost" else None
+        out[k.trace_id] = Seen(outcome, near, lost_at)
     return out
 
 
@@ -355,9 +359,11 @@ def _judge_one(f: Finding, own: Seen, other: Seen, policy, views: tuple[tuple[st
     if f.category == "moved":
         if other.present:
             return _refuted(f, "the candidate's version shows it at its baseline place")
-        if other.outcome == "lost":  # one of its kind found there, not made out up close: as for a gone one
-            return _refuted(f, f"the candidate's version shows a {f.object_category} about its baseline place (lost: "
-                               f"found and not made out up close)")
+        if other.outcome == "lost" and other.lost_at_m is not None and \
+                other.lost_at_m <= policy.move_tolerance(f.object_category):
+            # one of its kind found at its old place (within the move tolerance), not made out up close
+            return _refuted(f, f"the candidate's version shows a {f.object_category} at its baseline place "
+                               f"({other.lost_at_m:.1f} m off; found and not made out up close)")
         if other.outcome == "unreachable":
             return _refuted(f, "the candidate's re-check could not look at its baseline place")
         return _held(f, f"the candidate's version does not show it at its baseline place ({other.outcome})")

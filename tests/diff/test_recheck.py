@@ -99,7 +99,10 @@ def test_a_move_holds_unless_the_object_is_at_its_old_place():
     assert _judge_one(f, SEEN, Seen("missing"), POLICY).flagged
     assert _judge_one(f, SEEN, Seen("moved", _trace()), POLICY).flagged
     assert _judge_one(f, SEEN, Seen("confirmed", _trace()), POLICY).category == "refuted"
-    assert _judge_one(f, SEEN, Seen("lost"), POLICY).category == "refuted"  # one of its kind there, not made out
+    # one of its kind found at its old place and not made out up close: it did not move
+    assert _judge_one(f, SEEN, Seen("lost", lost_at_m=0.3), POLICY).category == "refuted"
+    # ... but found metres off (the search radius is 3 m or more): that may be another object, or itself moved
+    assert _judge_one(f, SEEN, Seen("lost", lost_at_m=2.6), POLICY).flagged
 
 
 def test_a_lost_view_keeps_the_sides_lost_in_the_candidates_version_only():
