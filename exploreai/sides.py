@@ -21,7 +21,7 @@ import math
 from typing import Iterable
 
 __all__ = ["SIDE_OFFSET_DEG", "CLOCKWISE", "ANGLES", "heading_to", "angle_diff", "side_bearing", "nearest_side",
-           "nearest_quarter", "side_seen", "completes", "front_of", "turned_labels"]
+           "nearest_quarter", "side_seen", "completes", "front_of", "turned_labels", "stands_named_from"]
 
 #: a side's compass offset from the front's bearing, clockwise from the front (the orbit's order)
 SIDE_OFFSET_DEG: dict[str, float] = {"front": 0.0, "right": 90.0, "back": 180.0, "left": 270.0}
@@ -89,3 +89,13 @@ def turned_labels(front_deg: float, to_front_deg: float) -> dict[str, str]:
     """
     quarter = round(angle_diff(to_front_deg, front_deg) / 90.0) * 90.0
     return {s: nearest_side((SIDE_OFFSET_DEG[s] + quarter) % 360.0) for s in CLOCKWISE}
+
+
+def stands_named_from(views: tuple[tuple[str, float, float], ...], xz: tuple[float, float],
+                      front_deg: float | None) -> dict[str, str]:
+    """How the sides of views ``(side, x, z)`` about an object at ``xz`` are named from a front
+    at ``front_deg`` (:func:`turned_labels` from the front they imply); no renaming without
+    views or a front."""
+    if not views or front_deg is None:
+        return {s: s for s in CLOCKWISE}
+    return turned_labels(front_of(xz, views), front_deg)

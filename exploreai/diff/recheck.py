@@ -131,11 +131,9 @@ def _named_for(views: tuple[tuple[str, float, float], ...], xz: tuple[float, flo
     """A known object's views (side, camera x, z) with their sides named as the diff's baseline
     trace names them (the plan may have kept another estimate of the object as its primary,
     with another front): a finding's sides are that trace's names."""
-    from ..sides import front_of, turned_labels
+    from ..sides import stands_named_from
 
-    if not views or trace is None or trace.front_deg is None:
-        return views
-    names = turned_labels(front_of(xz, views), trace.front_deg)
+    names = stands_named_from(views, xz, trace.front_deg if trace is not None else None)
     return tuple((names.get(s, s), x, z) for s, x, z in views)
 
 

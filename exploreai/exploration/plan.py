@@ -65,11 +65,9 @@ def merge_known(known: list) -> list:
 def _named_as(k, o) -> tuple[tuple[tuple[str, float, float], ...], tuple[str, ...]]:
     """``k``'s views and sides named from ``o``'s front: each estimate of an object took its front
     where its own views put it (a table's is arbitrary), so one side can be two estimates' two names."""
-    from ..sides import front_of, turned_labels
+    from ..sides import front_of, stands_named_from
 
-    if not k.views or not o.views:
-        return k.views, k.sides
-    names = turned_labels(front_of(k.xz, k.views), front_of(o.xz, o.views))
+    names = stands_named_from(k.views, k.xz, front_of(o.xz, o.views) if o.views else None)
     return tuple((names[s], x, z) for s, x, z in k.views), tuple(names.get(s, s) for s in k.sides)
 
 
