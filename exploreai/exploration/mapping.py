@@ -297,12 +297,23 @@ class LocalMap:
         return cache
 
     def plan(self, start: tuple[float, float], goal: tuple[float, float], goal_radius_m: float = 0.0,
-             max_expansions: int = 200_000, through_walked: bool = False) -> list[tuple[float, float]] | None:
+             max_expansions: int = 200_000, through_walked: bool = False,
+             squeeze: bool = False) -> list[tuple[float, float]] | None:
         """A* from ``start`` to within ``goal_radius_m`` of ``goal``; waypoints every few cells.
         ``through_walked``: walked cells pass (at a price) however near an obstacle seen since,
-        the fallback where depth closed a narrow way walked (a stair's side walls seen from above)."""
-        cost = self.clearance_cost()
-        if through_walked:  # a new array: the cache stays as it is
+        the fallback where depth closed a narrow way walked (a stair's side walls seen from above).
+        ``squeeze``: the last fallback, keeping the body only its own radius from obstacle cells'
+        centres, and letting it through every cell it has walked. The usual clearance rounds the
+        radius up to whole cells (an obstacle cell's hit may lie anywhere in it), so between two
+        obstacles it needs about 0.8 m between their cells where the 0.5 m body fits through 0.6 m:
+        a cramped room's gaps (between a cabinet, a table's chairs and a bed) close on the map,
+        and every approach there is "blocked" at once. Squeezed, the way may bump: the map learns."""
+        if squeeze:  # a new array, computed afresh (a rare fallback): the cache stays as it is
+            k = max(1, int(math.ceil(self.body_radius_m / self.res_m)))
+            cost = _clearance(self.grid, k, self.body_radius_m / self.res_m, walked=True)
+        else:
+            cost = self.clearance_cost()
+        if through_walked and not squeeze:  # a new array: the cache stays as it is
             cost = np.where((self.grid == WALKED) & ~np.isfinite(cost), np.float32(WALKED_SQUEEZE_COST), cost)
         sr, sc = self.cell(*start)
         gr, gc = self.cell(*goal)
@@ -353,11 +364,23 @@ def _changed(a: np.ndarray, b: np.ndarray) -> tuple[tuple[int, int] | None, tupl
     return (int(rows[0]), int(rows[-1])), (int(cols[0]), int(cols[-1]))
 
 
-def _clearance(grid: np.ndarray, k: int) -> np.ndarray:
+def _clearance(grid: np.ndarray, k: int, hard_cells: float | None = None, walked: bool = False) -> np.ndarray:
+    """The cost of :meth:`LocalMap.clearance_cost`: impassable within ``k`` cells of an obstacle
+    cell (an ellipse ``2k + 1`` cells across), or, with ``hard_cells``, only where a cell's centre
+    lies within that many cells of an obstacle cell's centre; with ``walked``, never where the body
+    has walked. A soft band ``2k`` cells wide costs more."""
     import cv2
 
     blocked = (grid == BLOCKED).astype(np.uint8)
-    hard = cv2.dilate(blocked, cv2.getStructuringElement(cv2.MORPH_ELLIPSE, (2 * k + 1, 2 * k + 1))).astype(bool)
+    if hard_cells is None:
+        kernel = cv2.getStructuringElement(cv2.MORPH_ELLIPSE, (2 * k + 1, 2 * k + 1))
+    else:
+        reach = int(math.floor(hard_cells))
+        dr, dc = np.mgrid[-reach:reach + 1, -reach:reach + 1]
+        kernel = (dr * dr + dc * dc <= hard_cells * hard_cells + 1e-9).astype(np.uint8)
+    hard = cv2.dilate(blocked, kernel).astype(bool)
+    if walked:
+        hard &= grid != WALKED
     soft = cv2.dilate(blocked, cv2.getStructuringElement(cv2.MORPH_ELLIPSE, (4 * k + 1, 4 * k + 1))).astype(bool)
     cost = np.where(grid == UNKNOWN, 1.5, 1.0).astype(np.float32)
     cost[soft] += 2.0

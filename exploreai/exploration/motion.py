@@ -17,7 +17,21 @@ from ..ekb.records import Waypoint
 from ..sides import angle_diff, heading_to
 from .mapping import LocalMap
 
-__all__ = ["Driver"]
+__all__ = ["Driver", "BACK_OUT_M", "TRAIL_POINTS"]
+
+#: the farthest a wedged walker walks back the way it came before it plans again (an orbit's
+#: squeeze between two parked cars is a car's length)
+BACK_OUT_M = 5.0
+#: the points of the way the body came that the driver keeps (a few hundred metres of walking)
+TRAIL_POINTS = 2000
+#: a map cell's planning cost on open ground: free or unknown, with no known obstacle within
+#: twice the body's radius (LocalMap.clearance_cost: 1 or 1.5 there, 3 or 3.5 in the soft band)
+OPEN_COST = 1.5
+#: the replans a walk has left after backing out
+BACKED_REPLANS = 4
+#: a walk whose replans ran out this near where it began, in a tight spot, was wedged there (one
+#: that got farther bumped at the end of a way: a scene's invisible fence, where backing out is no use)
+WEDGED_WITHIN_M = 1.0
 
 
 @dataclass
@@ -29,13 +43,18 @@ class Driver:
     long_step_m: float = 1.2  # a stride where the way is known to be clear (walked, or seen free in depth)
     steps: int = 0  # inputs sent since the start
     waypoints: list[Waypoint] = field(default_factory=list)
-    # a move refused once is refused again from the same pose (the app is deterministic): with
-    # this set, such a move is not sent again within a walk; the cell it would enter is marked
-    # (LocalMap.mark_contact) and the walker replans, or gives up where that cell was marked
-    # already. Off for exploration runs (their figures were measured without it, and the change
-    # waits for their re-measurement: docs/patches/blocked-room.patch); a reproduction, which does
-    # not walk an orbit's path back and so starts walks from tight corners, sets it
-    wedge_guard: bool = False
+    # a move refused once is refused again from the same pose (the app is deterministic): such a
+    # move is not sent again within a walk; the cell it would enter is marked
+    # (LocalMap.mark_contact) and the walker replans, or, where that cell was marked already, backs
+    # out the way it came (:meth:`back_out`) and plans once more from there. Off, the walker sends
+    # the same refused move once per replan (a garage's orbit squeezed between two cars: 300 inputs
+    # refused on one spot, and every later walk failed from there: docs/exploration.md)
+    wedge_guard: bool = True
+    # where the body has stood, one point per move the app carried out (the current pose last):
+    # each leg between two is a way the app let the body go, so it can be walked back exactly
+    # (:meth:`back_out`) when the walker is wedged where its map sees a way the app refuses
+    trail: list = field(default_factory=list)
+    backs_out: bool = True
 
     @classmethod
     def start(cls, app: App, seed: int | None = None, **kw) -> "Driver":
@@ -43,6 +62,7 @@ class Driver:
         driver = cls(app, obs, LocalMap(obs.pose.xz), **kw)
         driver.map.step_m = float(getattr(getattr(app, "info", None), "step_m", 0.0) or 0.0)
         driver.map.integrate_depth(obs)
+        driver.trail.append(obs.pose.xz)
         return driver
 
     @property
@@ -61,6 +81,9 @@ class Driver:
                 self.map.mark_blocked(before, heading, action.amount)
             else:
                 self.map.mark_free(before.xz, obs.pose.xz)
+                if obs.pose.xz != before.xz:
+                    self.trail.append(obs.pose.xz)
+                    del self.trail[:-TRAIL_POINTS]
         self.map.integrate_depth(obs)
         self.obs = obs
         self.waypoints.append(Waypoint(obs.pose.x_m, obs.pose.z_m, obs.pose.yaw_deg, phase, self.steps))
@@ -91,7 +114,11 @@ class Driver:
         Returns ``reached``, ``blocked`` (no known way) or ``failed`` (kept bumping).
         """
         refused: list = []
-        for _ in range(max_replans):
+        backed = not self.backs_out  # backed out once this walk already (or not to)
+        began = self.pose.xz
+        replans = max_replans
+        while replans > 0:
+            replans -= 1
             if math.dist(self.pose.xz, (x, z)) <= within_m:
                 return "reached"
             path = self.map.plan(self.pose.xz, (x, z), goal_radius_m=within_m)
@@ -99,14 +126,61 @@ class Driver:
                 path = self.map.plan(self.pose.xz, (x, z), goal_radius_m=within_m)
             if path is None:  # or by obstacles seen beside a narrow way the body has walked
                 path = self.map.plan(self.pose.xz, (x, z), goal_radius_m=within_m, through_walked=True)
+            if path is None:  # or by the map's margin round obstacles, wider than the body needs
+                path = self.map.plan(self.pose.xz, (x, z), goal_radius_m=within_m, squeeze=True)
             if path is None:
+                # no way known from a tight spot (an orbit squeezed between two cars): from open
+                # ground the map may know one
+                if not backed and self._tight() and self.back_out(phase):
+                    backed, refused, replans = True, [], max(replans, BACKED_REPLANS)
+                    continue
                 return "blocked"
             followed = self._follow(path, (x, z), within_m, phase, refused if self.wedge_guard else None)
-            if followed is None:
-                break
             if followed:
                 return "reached"
+            # wedged: the app refuses again what it refused from here, or the replans ran out in a
+            # tight spot the walk never got out of (a slot the body came down): back out the way the
+            # body came, and plan again from there
+            wedged = followed is None or (not replans and self._tight()
+                                          and math.dist(self.pose.xz, began) < WEDGED_WITHIN_M)
+            if wedged and not backed and self.back_out(phase):
+                backed, refused, replans = True, [], max(replans, BACKED_REPLANS)
+                continue
+            if followed is None:
+                break
         return "reached" if math.dist(self.pose.xz, (x, z)) <= within_m else "failed"
+
+    def _tight(self) -> bool:
+        """Whether the body stands within its radius of an obstacle on the map."""
+        r, c = self.map.cell(*self.pose.xz)
+        return self.map.inside(r, c) and not math.isfinite(float(self.map.clearance_cost()[r, c]))
+
+    def back_out(self, phase: str, max_m: float = BACK_OUT_M) -> bool:
+        """Walk back the way the body came, leg by leg exactly (the app let it come that way),
+        until it stands on open ground (no known obstacle within twice its radius) or ``max_m``
+        has been walked. False where it could not move at all (no trail, or the app refused even
+        the way back: an app whose collision is not symmetric)."""
+        walked = 0.0
+        cost = self.map.clearance_cost
+        while len(self.trail) > 1 and walked < max_m:
+            here, there = self.trail[-1], self.trail[-2]
+            if math.dist(self.pose.xz, here) > 1e-3:
+                break  # the trail and the pose disagree (an app that teleported the body)
+            self.face_point(*there, phase)
+            left = math.dist(self.pose.xz, there)
+            keep = self.trail[:-1]
+            while left > 1e-3:
+                obs = self.act(Action.forward(min(left, self.step_m * 4)), phase)
+                if obs.blocked:
+                    self.trail = keep + [self.pose.xz] if self.pose.xz != keep[-1] else keep
+                    return walked > 0
+                left = math.dist(self.pose.xz, there)
+            self.trail = keep[:-1] + [self.pose.xz]  # where the body stands, to the last bit
+            walked += math.dist(here, there)
+            r, c = self.map.cell(*self.pose.xz)
+            if self.map.inside(r, c) and cost()[r, c] <= OPEN_COST:
+                break
+        return walked > 0
 
     def retrace(self, points: list[tuple[float, float]], phase: str, within_m: float = 0.2) -> None:
         """Walk back through ``points`` (a path just walked, most recent first), cutting a corner

@@ -165,7 +165,6 @@ class Reproducer(Explorer):
     def _steps(self) -> Iterator[Event]:
         plan = self.plan
         state = self._begin(reproduced_from=f"{plan.run_id} {plan.folder}")
-        state.driver.wedge_guard = True
         for a, b in plan.walked:
             state.driver.map.remember(a, b)
         for label, x, z in plan.dead_ends:

@@ -242,3 +242,26 @@ def test_a_point_is_seen_blocked_only_for_an_obstacle_depth_showed_within_the_bo
     m.mark_free((1.0, -1.0), (1.0, 1.0))  # the body walked through where depth saw the obstacle
     assert not m.seen_blocked((1.0, 0.0))
     assert m.seen_blocked((100.0, 0.0))  # off the map
+
+
+def test_a_gap_the_body_fits_through_closes_on_the_map_and_opens_squeezed():
+    """A wall across the whole map with a 0.6 m gap (the 0.5 m body fits): the planner's usual
+    margin (the radius rounded up to whole cells) closes it; squeezed (the radius from obstacle
+    cells' centres) it plans through the gap, and only there."""
+    m = LocalMap((0.0, 0.0), size_m=20.0)
+    r, _ = m.cell(0.0, 2.0)
+    for c in range(m.n):
+        x, _ = m.centre(r, c)
+        if abs(x) > 0.3:
+            m.grid[r, c] = BLOCKED
+    assert m.plan((0.0, 0.0), (0.0, 4.0), 0.2) is None
+    assert m.plan((0.0, 0.0), (0.0, 4.0), 0.2, through_walked=True) is None
+    path = m.plan((0.0, 0.0), (0.0, 4.0), 0.2, squeeze=True)
+    assert path is not None and math.dist(path[-1], (0.0, 4.0)) <= 0.2
+    crossing = [p for p in path if abs(p[1] - 2.0) < 0.15]
+    assert all(abs(x) < 0.3 for x, _ in crossing)
+    # a gap narrower than the body stays shut, squeezed or not
+    for c in range(m.n):
+        x, _ = m.centre(r, c)
+        m.grid[r, c] = BLOCKED if abs(x) > 0.2 else m.grid[r, c]
+    assert m.plan((0.0, 0.0), (0.0, 4.0), 0.2, squeeze=True) is None
