@@ -1,5 +1,6 @@
 """The map's two hot loops, compiled with numba on first use (cached on disk): folding a depth
-image into the grid, and A* over the clearance cost. Also the cell states they read and write."""
+image into the grid, and A* over the clearance cost. Also the cell states they read and write, and
+the clearance cost itself (obstacles grown by the body's radius, with OpenCV)."""
 
 from __future__ import annotations
 
@@ -8,7 +9,8 @@ import math
 
 import numpy as np
 
-__all__ = ["FREE", "UNKNOWN", "BLOCKED", "WALKED", "FREE_RUN", "integrate_kernel", "terrain_kernel", "astar_kernel"]
+__all__ = ["FREE", "UNKNOWN", "BLOCKED", "WALKED", "FREE_RUN", "integrate_kernel", "terrain_kernel", "astar_kernel",
+           "clearance"]
 
 FREE, UNKNOWN, BLOCKED, WALKED = 0, 1, 2, 3  # FREE: seen free in depth; WALKED: the body has been there
 
@@ -211,3 +213,27 @@ def _astar(cost, sr, sc, gr, gc, goal_c, goal_r, reach_cells, max_expansions,
         best[touched[i]] = np.inf
         came[touched[i]] = -1
     return out
+
+
+def clearance(grid: np.ndarray, k: int, hard_cells: float | None = None, walked: bool = False) -> np.ndarray:
+    """The cost of :meth:`~exploreai.exploration.mapping.LocalMap.clearance_cost`: impassable
+    within ``k`` cells of an obstacle cell (an ellipse ``2k + 1`` cells across), or, with
+    ``hard_cells``, only where a cell's centre lies within that many cells of an obstacle cell's
+    centre; with ``walked``, never where the body has walked. A soft band ``2k`` cells wide costs more."""
+    import cv2
+
+    blocked = (grid == BLOCKED).astype(np.uint8)
+    if hard_cells is None:
+        kernel = cv2.getStructuringElement(cv2.MORPH_ELLIPSE, (2 * k + 1, 2 * k + 1))
+    else:
+        reach = int(math.floor(hard_cells))
+        dr, dc = np.mgrid[-reach:reach + 1, -reach:reach + 1]
+        kernel = (dr * dr + dc * dc <= hard_cells * hard_cells + 1e-9).astype(np.uint8)
+    hard = cv2.dilate(blocked, kernel).astype(bool)
+    if walked:
+        hard &= grid != WALKED
+    soft = cv2.dilate(blocked, cv2.getStructuringElement(cv2.MORPH_ELLIPSE, (4 * k + 1, 4 * k + 1))).astype(bool)
+    cost = np.where(grid == UNKNOWN, 1.5, 1.0).astype(np.float32)
+    cost[soft] += 2.0
+    cost[hard] = np.inf
+    return cost

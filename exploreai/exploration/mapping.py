@@ -15,6 +15,7 @@ import numpy as np
 from ..app.types import Observation, Pose
 from ..rays import pixel_ray
 from .mapkernels import BLOCKED, FREE, FREE_RUN, UNKNOWN, WALKED, astar_kernel, integrate_kernel, terrain_kernel
+from .mapkernels import clearance as _clearance
 
 __all__ = ["LocalMap", "FREE", "UNKNOWN", "BLOCKED", "WALKED"]
 
@@ -362,30 +363,6 @@ def _changed(a: np.ndarray, b: np.ndarray) -> tuple[tuple[int, int] | None, tupl
     if rows.size == 0:
         return None, None
     return (int(rows[0]), int(rows[-1])), (int(cols[0]), int(cols[-1]))
-
-
-def _clearance(grid: np.ndarray, k: int, hard_cells: float | None = None, walked: bool = False) -> np.ndarray:
-    """The cost of :meth:`LocalMap.clearance_cost`: impassable within ``k`` cells of an obstacle
-    cell (an ellipse ``2k + 1`` cells across), or, with ``hard_cells``, only where a cell's centre
-    lies within that many cells of an obstacle cell's centre; with ``walked``, never where the body
-    has walked. A soft band ``2k`` cells wide costs more."""
-    import cv2
-
-    blocked = (grid == BLOCKED).astype(np.uint8)
-    if hard_cells is None:
-        kernel = cv2.getStructuringElement(cv2.MORPH_ELLIPSE, (2 * k + 1, 2 * k + 1))
-    else:
-        reach = int(math.floor(hard_cells))
-        dr, dc = np.mgrid[-reach:reach + 1, -reach:reach + 1]
-        kernel = (dr * dr + dc * dc <= hard_cells * hard_cells + 1e-9).astype(np.uint8)
-    hard = cv2.dilate(blocked, kernel).astype(bool)
-    if walked:
-        hard &= grid != WALKED
-    soft = cv2.dilate(blocked, cv2.getStructuringElement(cv2.MORPH_ELLIPSE, (4 * k + 1, 4 * k + 1))).astype(bool)
-    cost = np.where(grid == UNKNOWN, 1.5, 1.0).astype(np.float32)
-    cost[soft] += 2.0
-    cost[hard] = np.inf
-    return cost
 
 
 def _sample_xz(a: tuple[float, float], b: tuple[float, float], step: float) -> tuple[np.ndarray, np.ndarray]:
