@@ -14,10 +14,10 @@ import numpy as np
 
 from ..app import Action, Observation
 from ..perception import Detection, Detector
-from ..perception.tracking import box_depth
+from ..perception.tracking import HEIGHT_PRIOR_M, box_depth
 from .motion import Driver
 
-__all__ = ["Target", "match_target", "centre_on", "aim_pitch", "AT_RANGE_M"]
+__all__ = ["Target", "match_target", "centre_on", "aim_pitch", "AT_RANGE_M", "MIN_HEIGHT_SHARE"]
 
 
 @dataclass(frozen=True)
@@ -39,10 +39,11 @@ def match_target(dets: list[Detection], label: str, obs: Observation, target: Ta
     """The detection of ``label`` nearest the image centre (the target once it is centred).
 
     With depth and a ``target``, a detection showing only what lies beyond the target (a cabinet
-    in the next room, seen through a doorway) is another object of the label and confirms nothing.
+    in the next room, seen through a doorway) is another object of the label and confirms nothing;
+    with a ``target``, so is a whole box too short for it at its range (``MIN_HEIGHT_SHARE``).
     """
     w, h = obs.size
-    same = [d for d in dets if d.label == label]
+    same = [d for d in dets if d.label == label and (target is None or not _too_small(obs, d, target))]
     if target is not None and obs.depth_m is not None:
         slack = target.width_m / 2 + 0.75
         gaps = {id(d): _range_gap(obs, d, target) for d in same}
@@ -60,6 +61,27 @@ def match_target(dets: list[Detection], label: str, obs: Observation, target: Ta
     if not same:
         return None
     return min(same, key=lambda d: math.hypot(d.centre[0] - w / 2, d.centre[1] - h / 2))
+
+
+#: a whole box (not cut by the frame's top or bottom) that would stand less than this share of the
+#: category's typical height at the target's range shows something further off: the car beyond,
+#: seen over the roof of the target that fills the frame from close by (the detector does not box
+#: it there). Of the views audited on the places of seeds 80028-80034 and the six scenes (whole
+#: boxes, at the traces' final places), none of 581 credited stood under 0.45 of it, and 21 of the
+#: 82 that held something else stood under 0.35; the lowest variant of a category in the embedded
+#: world is 0.62 of its typical height (a stone bench)
+MIN_HEIGHT_SHARE = 0.35
+
+
+def _too_small(obs: Observation, det: Detection, target: Target) -> bool:
+    """Whether the box, whole, is too short for the target at the target's planar depth."""
+    typical = HEIGHT_PRIOR_M.get(target.label)
+    x0, y0, x1, y1 = det.box
+    w, h = obs.size
+    ahead = _ahead(obs, target)
+    if typical is None or y0 <= 2 or y1 >= h - 2 or ahead <= 0.1:
+        return False
+    return (y1 - y0) / (w / 2) * math.tan(math.radians(obs.hfov_deg) / 2) * ahead < MIN_HEIGHT_SHARE * typical
 
 
 #: how far a box's nearest surface may lie from where the target's would (half its width in front

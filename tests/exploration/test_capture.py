@@ -186,6 +186,33 @@ def test_match_target_prefers_the_box_whose_middle_is_at_the_targets_range():
     assert _match([far], "chair", obs, target) == far  # alone it is kept, as before (a sign's pole)
 
 
+def test_a_box_too_short_for_the_target_at_its_range_is_something_further_off():
+    """Garage 80031: the orbit stood 0.4 m off a car's side; the car filled the frame unboxed and the
+    detector boxed the car beyond, over its roof (51 px high: 0.3 m at the target's range, where a
+    car is 1.4 m). That box is not the target, with depth or without; a whole box of the target's
+    height is, and so is a box cut by the frame's bottom (its height is not measured)."""
+    import numpy as np
+
+    from exploreai.app.types import Observation, Pose
+    from exploreai.exploration.centre import match_target as _match
+    from exploreai.perception import Detection
+
+    depth = np.full((360, 640), 9.0, np.float32)
+    depth[200:360, :] = 1.2  # the target's roof and side, filling the frame's lower part
+    obs = Observation(rgb=np.zeros((360, 640, 3), np.uint8), pose=Pose(0, 1.6, 0, 0, 0.0), hfov_deg=90.0,
+                      depth_m=depth)
+    car = Target("car", 0.0, 2.0, 1.8, 0.7)
+    beyond = Detection("car", 0.8, (248.0, 162.0, 401.0, 213.0))
+    assert _match([beyond], "car", obs, car) is None
+    assert _match([beyond], "car", Observation(rgb=obs.rgb, pose=obs.pose, hfov_deg=90.0), car) is None
+    whole = Detection("car", 0.8, (100.0, 40.0, 540.0, 300.0))  # 260 px: 1.6 m at 2 m
+    assert _match([beyond, whole], "car", obs, car) == whole
+    cut = Detection("car", 0.8, (0.0, 300.0, 640.0, 360.0))
+    assert _match([cut], "car", obs, car) == cut
+    far_off = Target("car", 0.0, 9.0, 1.8, 0.7)  # the same box is the target when it stands 9 m off
+    assert _match([beyond], "car", obs, far_off) == beyond
+
+
 def test_square_axis_finds_an_l_of_two_faces_and_nothing_on_a_round_object():
     """A car seen at its corner shows two faces at right angles; a round bin shows no direction."""
     import numpy as np
@@ -514,3 +541,4 @@ def test_a_faceless_targets_front_turns_to_where_four_views_lie_a_quarter_turn_a
     # hemmed in behind: no turn gives more than the three views a quarter turn apart it has
     hemmed = _round_orbit([b for b in range(0, 360, 10) if not 100 <= b <= 250], {"front": 0, "right": 90, "left": 270})
     assert free_axis(hemmed, "table", Target("table", 0.0, 0.0, 1.0), 5.0, 99) is hemmed
+
