@@ -76,7 +76,7 @@ MIN_HEIGHT_SHARE = 0.35
 def _too_small(obs: Observation, det: Detection, target: Target) -> bool:
     """Whether the box, whole, is too short for the target at the target's planar depth."""
     typical = HEIGHT_PRIOR_M.get(target.label)
-    x0, y0, x1, y1 = det.box
+    _, y0, _, y1 = det.box
     w, h = obs.size
     ahead = _ahead(obs, target)
     if typical is None or y0 <= 2 or y1 >= h - 2 or ahead <= 0.1:
