@@ -20,7 +20,7 @@ from __future__ import annotations
 import math
 from typing import Iterable
 
-__all__ = ["SIDE_OFFSET_DEG", "CLOCKWISE", "ANGLES", "heading_to", "angle_diff", "side_bearing", "nearest_side",
+__all__ = ["SIDE_OFFSET_DEG", "DIAGONAL_OFFSET_DEG", "CLOCKWISE", "ANGLES", "heading_to", "angle_diff", "side_bearing", "nearest_side",
            "nearest_quarter", "side_seen", "completes", "front_of", "turned_labels", "stands_named_from"]
 
 #: a side's compass offset from the front's bearing, clockwise from the front (the orbit's order)
@@ -28,6 +28,10 @@ SIDE_OFFSET_DEG: dict[str, float] = {"front": 0.0, "right": 90.0, "back": 180.0,
 CLOCKWISE: tuple[str, ...] = tuple(SIDE_OFFSET_DEG)
 #: the paper's order (front, left, back, right): how capture policies list and report sides
 ANGLES: tuple[str, ...] = ("front", "left", "back", "right")
+#: the bearings half-way between two sides, as the extra views of a target that shows no face name
+#: them (views.diagonal_views): not sides, so nothing expects, completes or renames them
+DIAGONAL_OFFSET_DEG: dict[str, float] = {"front-right": 45.0, "back-right": 135.0, "back-left": 225.0,
+                                         "front-left": 315.0}
 
 
 def heading_to(x0: float, z0: float, x1: float, z1: float) -> float:
@@ -71,9 +75,11 @@ def completes(have: Iterable[str], expected: Iterable[str], required: int) -> bo
 def front_of(xz: tuple[float, float], views: Iterable[tuple[str, float, float]]) -> float:
     """The front's bearing from an object at ``xz`` that its views' stands ``(side, x, z)`` imply
     (the circular mean over them): each stand stood on its side, so its bearing less the side's
-    offset is one estimate of the front."""
+    offset is one estimate of the front (a view half-way between two sides gives none)."""
     sx = sy = 0.0
     for side, x, z in views:
+        if side not in SIDE_OFFSET_DEG:
+            continue
         b = math.radians(heading_to(xz[0], xz[1], x, z) - SIDE_OFFSET_DEG[side])
         sx, sy = sx + math.sin(b), sy + math.cos(b)
     return math.degrees(math.atan2(sx, sy)) % 360
@@ -84,11 +90,13 @@ def turned_labels(front_deg: float, to_front_deg: float) -> dict[str, str]:
     an estimate that takes it at ``to_front_deg`` (turned by the nearest quarter turn between the
     two): two runs name a table's sides from their own estimates of its front.
 
-    >>> turned_labels(90.0, 0.0)["front"]
-    'right'
+    >>> turned_labels(90.0, 0.0)["front"], turned_labels(90.0, 0.0)["front-left"]
+    ('right', 'front-right')
     """
     quarter = round(angle_diff(to_front_deg, front_deg) / 90.0) * 90.0
-    return {s: nearest_side((SIDE_OFFSET_DEG[s] + quarter) % 360.0) for s in CLOCKWISE}
+    halves = {d: min(DIAGONAL_OFFSET_DEG, key=lambda h: abs(angle_diff(DIAGONAL_OFFSET_DEG[h], o + quarter)))
+              for d, o in DIAGONAL_OFFSET_DEG.items()}  # a half-way view turns with the sides
+    return {s: nearest_side((SIDE_OFFSET_DEG[s] + quarter) % 360.0) for s in CLOCKWISE} | halves
 
 
 def stands_named_from(views: tuple[tuple[str, float, float], ...], xz: tuple[float, float],
@@ -97,5 +105,5 @@ def stands_named_from(views: tuple[tuple[str, float, float], ...], xz: tuple[flo
     at ``front_deg`` (:func:`turned_labels` from the front they imply); no renaming without
     views or a front."""
     if not views or front_deg is None:
-        return {s: s for s in CLOCKWISE}
+        return {s: s for s in (*CLOCKWISE, *DIAGONAL_OFFSET_DEG)}
     return turned_labels(front_of(xz, views), front_deg)

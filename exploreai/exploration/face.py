@@ -18,7 +18,7 @@ from ..perception import Detection
 from ..rays import pixel_ray
 from ..sides import heading_to, nearest_quarter
 
-__all__ = ["ANGLED", "surface_points", "face_bearing", "square_axis", "SQUARE_AXIS_CONTRAST", "SIGHT_MASK_DEG"]
+__all__ = ["ANGLED", "ROUND", "surface_points", "face_bearing", "square_axis", "SQUARE_AXIS_CONTRAST", "SIGHT_MASK_DEG"]
 
 
 def surface_points(obs: Observation, det: Detection) -> np.ndarray | None:
@@ -50,6 +50,10 @@ def surface_points(obs: Observation, det: Detection) -> np.ndarray | None:
 #: scenes, and a box of theirs often holds other things (a table's chairs, a bed's nightstand)
 #: that would line up at a false angle, so for them the Manhattan prior is the better guess
 ANGLED = frozenset({"car", "truck", "bus", "chair", "sofa", "bench"})
+#: categories whose objects are round (turned any way, they look alike: a floor lamp, a potted plant,
+#: a tree, a bottle): which way the maker turned one nobody can see, so a face fitted to one is noise
+#: and its views are taken half-way between its sides too (views.diagonal_views)
+ROUND = frozenset({"lamp", "plant", "tree", "bottle", "glass", "traffic_cone"})
 
 
 def face_bearing(obs: Observation, det: Detection, rng_seed: int = 0, corner: bool = True) -> float | None:

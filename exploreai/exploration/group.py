@@ -19,8 +19,9 @@ from ..ekb.records import View
 from ..perception import Tracker, signature
 from ..perception.signature import crop
 from ..perception.tracking import Candidate, box_depth
-from ..sides import CLOCKWISE, SIDE_OFFSET_DEG, angle_diff, completes, heading_to, nearest_side
+from ..sides import CLOCKWISE, DIAGONAL_OFFSET_DEG, SIDE_OFFSET_DEG, angle_diff, completes, heading_to, nearest_side
 from .document import Documented, unwalled
+from .face import ROUND
 from .motion import Driver
 from .scan import frame_rec
 from .sink import Image
@@ -144,7 +145,9 @@ def _near_view_scan(kit: Kit, driver: Driver, tracker: Tracker, doc: Documented,
 
 def _member_views(kit: Kit, c: Candidate, detections, front_bearing: float) -> tuple[list[View], set[str]]:
     """A member's best view per side (the frame nearest the side's bearing that shows it), and the
-    sides the group's orbit stood on, whether it was made out there or not."""
+    sides the group's orbit stood on, whether it was made out there or not. A round member (a
+    bottle, a glass: ``ROUND``) also gets its best view half-way between each two sides, within
+    22.5° of that bearing (views.diagonal_views: which way it was turned nobody can see)."""
     best: dict[str, tuple] = {}  # side -> (offset from the side's bearing, frame, detection, its saved path)
     passed: set[str] = set()
     for obs, found, path in detections:
@@ -152,15 +155,19 @@ def _member_views(kit: Kit, c: Candidate, detections, front_bearing: float) -> t
         rel = angle_diff(front_bearing, from_bearing)
         side = nearest_side(rel)
         off = abs(angle_diff(SIDE_OFFSET_DEG[side], rel))
-        if off > MEMBER_SIDE_DEG:
-            continue
-        passed.add(side)
-        det = _projected(c, obs, found)
-        if det is None or (side in best and best[side][0] <= off):
-            continue
-        best[side] = (off, obs, det, path)
+        half = min(DIAGONAL_OFFSET_DEG, key=lambda d: abs(angle_diff(DIAGONAL_OFFSET_DEG[d], rel)))
+        half_off = abs(angle_diff(DIAGONAL_OFFSET_DEG[half], rel))
+        if off <= MEMBER_SIDE_DEG:
+            passed.add(side)
+        # a half-way view within 22.5° of its bearing: nearer it than any side's
+        for name, o, limit in ((side, off, MEMBER_SIDE_DEG), (half, half_off, 45.0 / 2 if c.label in ROUND else -1.0)):
+            if o > limit or (name in best and best[name][0] <= o):
+                continue
+            det = _projected(c, obs, found)
+            if det is not None:
+                best[name] = (o, obs, det, path)
     views = []
-    for side in (a for a in CLOCKWISE if a in best):
+    for side in (a for a in (*CLOCKWISE, *DIAGONAL_OFFSET_DEG) if a in best):
         _, obs, det, path = best[side]
         # the heading along which the member was seen (the camera aims at the anchor)
         seen_along = heading_to(obs.pose.x_m, obs.pose.z_m, c.position[0], c.position[2])

@@ -29,10 +29,10 @@ from ..perception import Detection, Detector
 from ..rays import cross_rays, view_ray
 from ..sides import CLOCKWISE, angle_diff, heading_to, side_bearing
 from .centre import Target, centre_on, match_target
-from .face import ANGLED, face_bearing
+from .face import ANGLED, ROUND, face_bearing
 from .motion import Driver
-from .views import (BILLBOARD_SPREAD_DEG, FLAT, CaptureResult, Shot, fill_from_frames, flatness, footprint_axis,
-                    free_axis, label_by_heading, refit_axis, seen_from)
+from .views import (BILLBOARD_SPREAD_DEG, FLAT, CaptureResult, Shot, faceless_views, fill_from_frames, flatness,
+                    label_by_heading, refit_axis, seen_from, shows_no_face)
 
 __all__ = ["Shot", "CaptureResult", "WhenBlocked", "orbit_capture", "orbit_stride", "capture_at_angle_and_turn_back",
            "step_to", "MAX_STRAFE_M"]
@@ -101,7 +101,8 @@ class _Orbit:
         self.oblique: set[str] = set()  # sides captured up to 40° off their bearing, where the way was blocked
         self.flat_from: list[float] = []  # lines of sight (headings) of the latest run of frames flat to the camera
         self.unsided = ""  # why the target has no sides, once its frames show it
-        self.blocked_steps, self.faceless = 0, False  # faceless: no face to square up to (views.free_axis)
+        self.blocked_steps, self.faceless = 0, False  # faceless: no face to square up to (views.faceless_views)
+        self.half_way = False  # views half-way between the sides too: a faceless or round target's
         self.start_flat: float | None = None  # the start frame's line of sight, where it was flat
 
     def seen_flat(self, obs: Observation, det: Detection | None) -> None:
@@ -189,8 +190,7 @@ class _Orbit:
         stride, resume = self.stride(base_r), None
         if direction < 0:  # the run of flat frames goes one way round, from where the orbit began
             self.flat_from = [self.start_flat] if self.start_flat is not None else []
-        # each pass walks to a position or, once per refused stride, drops to the grid: twice the
-        # circle's positions bound it (the once-round break ends it first)
+        # each pass walks to a position or, once per refused stride, drops to the grid (twice the positions bound it)
         for _ in range(2 * steps):
             rel = _next_position(at, stride, direction)
             if abs(rel - rel0) >= 360.0 - 1e-6:
@@ -219,8 +219,9 @@ class _Orbit:
                         # not made out at the side's own bearing: on one position at a time, so the
                         # frames just past it can show the side instead (views.fill_from_frames)
                         resume, stride = _next_position(rel, stride, direction), self.grid
-            if not self.open_sides():
-                break
+            if not self.open_sides() and not (self.half_way and direction > 0 and rel - rel0 < 315 - self.grid / 2 and
+                                              shows_no_face(CaptureResult(frames=tuple(self.frames)), tgt.label, tgt)):
+                break  # (a target that shows no face goes on to the front-left's frame: views.diagonal_views)
         return True
 
     def stride(self, r: float) -> float:
@@ -274,7 +275,7 @@ class _Orbit:
         if abs(rel0) <= 5.0 and "front" in self.wanted:
             self.reached["front"] = True
             self.capture("front")
-        turn_back = True
+        turn_back, self.half_way = True, (self.faceless or target.label in ROUND) and len(self.wanted) == 4
         for direction in (1.0, -1.0):  # clockwise first, then the other way round for what was missed
             if not self.open_sides() or not turn_back:
                 break
@@ -290,9 +291,8 @@ class _Orbit:
             result = refit_axis(result, target.label, centre)
         result = label_by_heading(result)
         result = fill_from_frames(result, target.label, centre, self.wanted, driver.steps)
-        if self.faceless and len(self.wanted) == 4 and not result.unsided and \
-                footprint_axis(result, target.label, centre) == (True, None):  # no face from all round either
-            result = free_axis(result, target.label, centre, self.grid / 2, driver.steps)
+        if self.half_way and not result.unsided:
+            result = faceless_views(result, target.label, centre, self.grid / 2, driver.steps)
         return replace(result, reached={**{s: False for s in CLOCKWISE}, **result.reached},
                        waypoints=tuple(driver.waypoints[first_wp:]), centre_xz=centre.xz)
 

@@ -68,7 +68,7 @@ def _named_as(k, o) -> tuple[tuple[tuple[str, float, float], ...], tuple[str, ..
     from ..sides import front_of, stands_named_from
 
     names = stands_named_from(k.views, k.xz, front_of(o.xz, o.views) if o.views else None)
-    return tuple((names[s], x, z) for s, x, z in k.views), tuple(names.get(s, s) for s in k.sides)
+    return tuple((names.get(s, s), x, z) for s, x, z in k.views), tuple(names.get(s, s) for s in k.sides)
 
 
 def plan_from_run(run_dir: str | Path):

@@ -18,12 +18,13 @@ from ..app import Observation
 from ..ekb.records import View, Waypoint
 from ..perception import Detection, signature
 from ..perception.signature import crop
-from ..sides import SIDE_OFFSET_DEG, angle_diff, heading_to, nearest_quarter, nearest_side, side_bearing
+from ..sides import DIAGONAL_OFFSET_DEG, SIDE_OFFSET_DEG, angle_diff, heading_to, nearest_quarter, nearest_side, side_bearing
 from .centre import Target, match_target
-from .face import square_axis, surface_points
+from .face import ROUND, square_axis, surface_points
 
 __all__ = ["Shot", "CaptureResult", "to_view", "camera_of", "label_by_heading", "fill_from_frames", "refit_axis", "FILL_DEG",
-           "REFIT_DEG", "SIDE_HEADING_DEG", "free_axis", "footprint_axis", "flatness", "seen_from", "FLAT", "FLAT_DEPTH_TOLERANCE",
+           "REFIT_DEG", "SIDE_HEADING_DEG", "free_axis", "diagonal_views", "faceless_views", "shows_no_face", "footprint_axis", "flatness",
+           "seen_from", "FLAT", "FLAT_DEPTH_TOLERANCE",
            "RELIEF_TOLERANCES", "BILLBOARD_SPREAD_DEG"]
 
 
@@ -165,6 +166,19 @@ def label_by_heading(result: CaptureResult) -> CaptureResult:
 FILL_DEG = 25.0
 
 
+def nearest_frame(result: CaptureResult, label: str, target: Target, bearing: float):
+    """The orbit frame nearest ``bearing`` from the target, within ``FILL_DEG``, in which the
+    detector made the target out: ``(frame, its box)``, or None."""
+    best = None
+    for obs, found in result.frames:
+        off = abs(angle_diff(bearing, heading_to(target.x_m, target.z_m, *obs.pose.xz)))
+        if off <= FILL_DEG and (best is None or off < best[0]):
+            det = match_target(found, label, obs, target)
+            if det is not None:
+                best = (off, obs, det)
+    return None if best is None else best[1:]
+
+
 def fill_from_frames(result: CaptureResult, label: str, target: Target, wanted, step: int) -> CaptureResult:
     """A side with no confirmed view (the target not made out at its exact bearing, or the way
     there blocked) takes the orbit position's frame nearest that bearing, within ``FILL_DEG``, in
@@ -172,17 +186,10 @@ def fill_from_frames(result: CaptureResult, label: str, target: Target, wanted, 
     confirmed = {s.side for s in result.shots if s.confirmed}
     shots, taken, reached = list(result.shots), list(result.taken), dict(result.reached)
     for side in (s for s in wanted if s not in confirmed):
-        bearing = side_bearing(result.axis_deg, side)
-        best = None
-        for obs, found in result.frames:
-            off = abs(angle_diff(bearing, heading_to(target.x_m, target.z_m, *obs.pose.xz)))
-            if off <= FILL_DEG and (best is None or off < best[0]):
-                det = match_target(found, label, obs, target)
-                if det is not None:
-                    best = (off, obs, det)
+        best = nearest_frame(result, label, target, side_bearing(result.axis_deg, side))
         if best is None:
             continue
-        shot = Shot(side, best[1], best[2], step)
+        shot = Shot(side, *best, step)
         taken.append(shot)
         shots = [s for s in shots if s.side != side] + [shot]
         reached[side] = True
@@ -233,6 +240,43 @@ def free_axis(result: CaptureResult, label: str, target: Target, tol_deg: float,
            f"views lie a quarter turn apart ({square} of the views as captured did)"
     return replace(result, shots=shots, taken=(*result.taken, *shots), axis_deg=best_front,
                    reached={**result.reached, **{side: True for side in best}}, decisions=(*result.decisions, note))
+
+
+def diagonal_views(result: CaptureResult, label: str, target: Target, step: int) -> CaptureResult:
+    """Four more views, half-way between the sides, of a target that shows no face (a lamp, a
+    potted plant, a bottle): which way its maker turned it nobody can see, and four views a
+    quarter turn apart taken near the half-way bearings of its own sides (its front 45° off the
+    tester's, a chance of one in nine on a 10° orbit) show two of its sides twice and two not at
+    all. With the half-way views, every quarter of the way round has a view within 23° of its
+    middle, however the object is turned. Each takes the orbit frame nearest its bearing, within
+    ``FILL_DEG``, in which the target was made out: no input is spent. Named by
+    ``DIAGONAL_OFFSET_DEG`` ("front-right", ...), they are no side: nothing expects them."""
+    shots, taken = list(result.shots), list(result.taken)
+    for name, offset in DIAGONAL_OFFSET_DEG.items():
+        best = nearest_frame(result, label, target, (result.axis_deg + offset) % 360)
+        if best is not None:
+            shot = Shot(name, *best, step)
+            shots.append(shot)
+            taken.append(shot)
+    return replace(result, shots=tuple(shots), taken=tuple(taken))
+
+
+def shows_no_face(result: CaptureResult, label: str, target: Target) -> bool:
+    """Whether a target shows no face: a round one (``ROUND``), or one whose footprint, outlined
+    by the orbit's frames so far, shows none (:func:`footprint_axis`: judged, and no axis)."""
+    return label in ROUND or footprint_axis(result, label, target) == (True, None)
+
+
+def faceless_views(result: CaptureResult, label: str, target: Target, tol_deg: float, step: int) -> CaptureResult:
+    """The views of a target that shows no face (:func:`shows_no_face`; anything else, a face
+    seen from all round or too little seen to judge, keeps its views as they are). Where its
+    footprint was judged faceless, the front turns to where four views lie a quarter turn apart
+    (:func:`free_axis`); then the half-way views are added (:func:`diagonal_views`)."""
+    if not shows_no_face(result, label, target):
+        return result
+    if footprint_axis(result, label, target) == (True, None):
+        result = free_axis(result, label, target, tol_deg, step)
+    return diagonal_views(result, label, target, step)
 
 
 #: how far the footprint fitted from the whole orbit may turn the axis before the sides follow it

@@ -412,7 +412,7 @@ class _Refusing:
         self.orbit = _Orbit.__new__(_Orbit)
         self.orbit.grid, self.orbit.stride_cap, self.orbit.wanted = 10.0, None, ("front", "right", "back", "left")
         self.orbit.done, self.orbit.oblique, self.orbit.reached, self.orbit.shots = {"front"}, set(), {}, []
-        self.orbit.unsided, self.orbit.flat_from, self.orbit.start_flat = "", [], None
+        self.orbit.unsided, self.orbit.flat_from, self.orbit.start_flat, self.orbit.half_way = "", [], None, False
         self.orbit.centre = type("C", (), {"target": Target("table", 0.0, 0.0)})()
         self.visited: list[float] = []
         self.at = 0.0
@@ -492,10 +492,12 @@ def test_a_solid_object_is_never_taken_for_a_picture_facing_every_viewer():
         assert centre_on(driver, detector, table) is not None
         result = orbit_capture(driver, detector, table)
     assert result.unsided == ""
-    assert {s.side for s in result.shots if s.confirmed} == {"front", "right", "back", "left"}
+    # a round table: its footprint from all round shows no face, so the half-way views come too
+    from exploreai.sides import DIAGONAL_OFFSET_DEG
+    assert {s.side for s in result.shots if s.confirmed} == {"front", "right", "back", "left", *DIAGONAL_OFFSET_DEG}
 
 
-def _round_orbit(bearings, shot_bearings, axis=0.0, r=1.5):
+def _round_orbit(bearings, shot_bearings, axis=0.0, r=1.5, label="table"):
     """A target at the origin seen from orbit positions at ``bearings`` (each frame's box made out),
     and shots taken for the sides at ``shot_bearings`` (side -> bearing)."""
     import numpy as np
@@ -508,7 +510,7 @@ def _round_orbit(bearings, shot_bearings, axis=0.0, r=1.5):
         a = math.radians(b)
         obs = Observation(rgb=np.zeros((36, 64, 3), np.uint8), pose=Pose(r * math.sin(a), 1.6, r * math.cos(a),
                                                                           (b + 180.0) % 360, 0.0), hfov_deg=90.0)
-        return obs, [Detection("table", 0.9, (28.0, 14.0, 36.0, 22.0))]
+        return obs, [Detection(label, 0.9, (28.0, 14.0, 36.0, 22.0))]
 
     frames = tuple(frame(b) for b in bearings)
     shots = tuple(Shot(side, *frame(b), 0) for side, b in shot_bearings.items())
@@ -542,3 +544,52 @@ def test_a_faceless_targets_front_turns_to_where_four_views_lie_a_quarter_turn_a
     hemmed = _round_orbit([b for b in range(0, 360, 10) if not 100 <= b <= 250], {"front": 0, "right": 90, "left": 270})
     assert free_axis(hemmed, "table", Target("table", 0.0, 0.0, 1.0), 5.0, 99) is hemmed
 
+
+
+def test_a_faceless_target_also_gets_the_views_half_way_between_its_sides():
+    """A lamp whose maker turned it 45° from the tester's front: the four views a quarter turn
+    apart lie on the boundaries between its sides, and a few degrees off put two on one side.
+    The half-way views, taken from the orbit's frames, put a view near the middle of every
+    quarter of the way round, however it is turned."""
+    from exploreai.evaluation.audit import _side_of
+    from exploreai.evaluation.manifest import ManifestTarget
+    from exploreai.exploration.views import diagonal_views, faceless_views
+    from exploreai.sides import DIAGONAL_OFFSET_DEG, angle_diff, front_of, heading_to
+
+    sides = {"front": 2, "right": 94, "back": 178, "left": 272}  # the tester's four, each a few degrees off
+    result = _round_orbit(range(0, 360, 10), sides)
+    target = Target("table", 0.0, 0.0, 1.0)
+    out = diagonal_views(result, "table", target, 99)
+    extra = {s.side: round(heading_to(0.0, 0.0, *s.obs.pose.xz)) % 360 for s in out.shots if s.side not in sides}
+    assert set(extra) == set(DIAGONAL_OFFSET_DEG)  # each from the orbit's frame nearest its bearing: 5° off
+    assert all(abs(angle_diff(DIAGONAL_OFFSET_DEG[name], b)) == pytest.approx(5.0) for name, b in extra.items())
+    assert all(s.confirmed and s.step == 99 for s in out.shots if s.side in extra)
+    assert out.shots[:4] == result.shots and len(out.taken) == 8
+
+    def shown(res, yaw):  # the sides of a lamp turned to ``yaw`` that the views' stands show
+        lamp = ManifestTarget("lamp_1", "lamp", "floor", (0.0, 0.0, 0.0), (0.4, 1.6, 0.4), ("front", "right", "back", "left"),
+                              4, "free-standing", yaw_deg=yaw)
+        return {_side_of(lamp, (s.obs.pose.x_m, 0.0, s.obs.pose.z_m)) for s in res.shots}
+
+    assert shown(result, 47.0) - {""} != {"front", "right", "back", "left"}  # two of its sides twice
+    for yaw in range(0, 360, 15):
+        assert {"front", "right", "back", "left"} <= shown(out, float(yaw)), yaw
+    # frames that do not make the target out give no half-way view
+    blind = replace_frames(result, lambda b: not 110 <= b <= 160)  # none within FILL_DEG of 135°
+    assert "back-right" not in {s.side for s in diagonal_views(blind, "table", target, 99).shots}
+    # a table's footprint too little seen to judge (no depth here) may hide a face: nothing added;
+    # a lamp is round whatever its footprint showed
+    assert faceless_views(result, "table", target, 5.0, 99) is result
+    lamp = _round_orbit(range(0, 360, 10), sides, label="lamp")
+    assert len(faceless_views(lamp, "lamp", Target("lamp", 0.0, 0.0, 0.4), 5.0, 99).shots) == 8
+    # the half-way views give no estimate of the front
+    stands = [(s.side, *s.obs.pose.xz) for s in out.shots]
+    assert front_of((0.0, 0.0), stands) == pytest.approx(front_of((0.0, 0.0), stands[:4]))
+
+
+def replace_frames(result, keep):
+    """``result`` with only the frames whose bearing from the origin ``keep`` accepts."""
+    from dataclasses import replace
+
+    from exploreai.sides import heading_to
+    return replace(result, frames=tuple(f for f in result.frames if keep(round(heading_to(0.0, 0.0, *f[0].pose.xz)))))

@@ -10,6 +10,7 @@ from exploreai.evaluation.oracle_detector import OracleDetector
 from exploreai.exploration.engine import ExploreConfig, Explorer
 from exploreai.oracle import oracle_for
 from exploreai.runfolder import FolderSink
+from exploreai.sides import CLOCKWISE
 
 
 def test_a_short_run_writes_a_scorable_ekb(tmp_path):
@@ -66,10 +67,13 @@ def test_a_shelf_orbit_documents_its_bottles_from_their_sides(tmp_path):
              for o in oracle.objects() if o.id.startswith("bottle_1_")}
     seen = {oid: [m for m in bottles if math.dist(m.position, p) < 0.1] for oid, p in truth.items()}
     assert {oid: len(ms) for oid, ms in seen.items()} == dict.fromkeys(truth, 1)
-    sides = {oid: {v.angle for v in ms[0].views} for oid, ms in seen.items()}
+    sides = {oid: {v.angle for v in ms[0].views if v.angle in CLOCKWISE} for oid, ms in seen.items()}
     assert sides == {"bottle_1_1": {"front", "right"}, "bottle_1_2": {"front", "left", "right"},
                      "bottle_1_3": {"front", "left"}, "bottle_1_4": {"front", "right"},
                      "bottle_1_5": {"front", "left", "right"}, "bottle_1_6": {"front", "left"}}, sides
+    # round, each bottle also has the half-way views in front of the wall (group._member_views)
+    halves = {oid: {v.angle for v in ms[0].views if v.angle not in CLOCKWISE} for oid, ms in seen.items()}
+    assert halves == dict.fromkeys(truth, {"front-left", "front-right"}), halves
     scans = [str(s) for s in kb.graph.subjects(RDF.type, EKB.Scan)]
     assert any("/scan/g" in s for s in scans)  # the near-view scan holding them
     # each member has its own capture policy (from the sides the shelf's orbit stood on): the

@@ -84,6 +84,19 @@ def test_a_second_estimate_named_from_another_front_is_renamed_when_merged():
     assert merged[0].views == (("front", 1.0, 2.0), ("left", 0.0, 1.0), ("right", 2.0, 1.0))
 
 
+def test_half_way_views_are_kept_by_their_names_when_estimates_merge():
+    from exploreai.exploration.plan import merge_known
+
+    # two estimates of a round lamp, the second's views half-way between its sides too
+    lamp = Known("t1", "lamp", (1.0, 0.0, 1.0), 0.4, ("front",), ((1.0, 2.0),), views=(("front", 1.0, 2.0),))
+    again = Known("t2", "lamp", (1.1, 0.0, 1.0), 0.4, ("front",), ((2.0, 1.0), (1.7, 1.7)),
+                  views=(("front", 2.0, 1.0), ("front-left", 1.7, 1.7)))
+    merged = merge_known([lamp, again])
+    assert [k.trace_id for k in merged] == ["t1"]
+    # the second took its front at the east, the first's right: its front-left is the first's front-right
+    assert merged[0].views == (("front", 1.0, 2.0), ("right", 2.0, 1.0), ("front-right", 1.7, 1.7))
+
+
 def test_the_front_is_read_from_the_stands_of_the_views():
     # an object at the origin whose front faces east (90°): the front view's camera stands east of it
     views = (("front", 2.0, 0.0), ("left", 0.0, -2.0), ("back", -2.0, 0.0))
