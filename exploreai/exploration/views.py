@@ -272,9 +272,10 @@ def faceless_views(result: CaptureResult, label: str, target: Target, tol_deg: f
     seen from all round or too little seen to judge, keeps its views as they are). Where its
     footprint was judged faceless, the front turns to where four views lie a quarter turn apart
     (:func:`free_axis`); then the half-way views are added (:func:`diagonal_views`)."""
-    if not shows_no_face(result, label, target):
+    faceless = footprint_axis(result, label, target) == (True, None)
+    if not faceless and label not in ROUND:
         return result
-    if footprint_axis(result, label, target) == (True, None):
+    if faceless:
         result = free_axis(result, label, target, tol_deg, step)
     return diagonal_views(result, label, target, step)
 
