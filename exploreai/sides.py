@@ -29,7 +29,8 @@ CLOCKWISE: tuple[str, ...] = tuple(SIDE_OFFSET_DEG)
 #: the paper's order (front, left, back, right): how capture policies list and report sides
 ANGLES: tuple[str, ...] = ("front", "left", "back", "right")
 #: the bearings half-way between two sides, as the extra views of a target that shows no face name
-#: them (views.diagonal_views): not sides, so nothing expects, completes or renames them
+#: them (views.diagonal_views): not sides, so nothing expects or completes them (they turn with the
+#: sides when an estimate is renamed: turned_labels)
 DIAGONAL_OFFSET_DEG: dict[str, float] = {"front-right": 45.0, "back-right": 135.0, "back-left": 225.0,
                                          "front-left": 315.0}
 

@@ -160,12 +160,12 @@ def _member_views(kit: Kit, c: Candidate, detections, front_bearing: float) -> t
         if off <= MEMBER_SIDE_DEG:
             passed.add(side)
         # a half-way view within 22.5° of its bearing: nearer it than any side's
-        for name, o, limit in ((side, off, MEMBER_SIDE_DEG), (half, half_off, 45.0 / 2 if c.label in ROUND else -1.0)):
-            if o > limit or (name in best and best[name][0] <= o):
-                continue
-            det = _projected(c, obs, found)
-            if det is not None:
-                best[name] = (o, obs, det, path)
+        better = [(name, o) for name, o, limit in ((side, off, MEMBER_SIDE_DEG),
+                                                   (half, half_off, 45.0 / 2 if c.label in ROUND else -1.0))
+                  if o <= limit and not (name in best and best[name][0] <= o)]
+        det = _projected(c, obs, found) if better else None
+        for name, o in better if det is not None else ():
+            best[name] = (o, obs, det, path)
     views = []
     for side in (a for a in (*CLOCKWISE, *DIAGONAL_OFFSET_DEG) if a in best):
         _, obs, det, path = best[side]

@@ -23,8 +23,8 @@ from .centre import Target, match_target
 from .face import ROUND, square_axis, surface_points
 
 __all__ = ["Shot", "CaptureResult", "to_view", "camera_of", "label_by_heading", "fill_from_frames", "refit_axis", "FILL_DEG",
-           "REFIT_DEG", "SIDE_HEADING_DEG", "free_axis", "diagonal_views", "faceless_views", "shows_no_face", "footprint_axis", "flatness",
-           "seen_from", "FLAT", "FLAT_DEPTH_TOLERANCE",
+           "REFIT_DEG", "SIDE_HEADING_DEG", "free_axis", "diagonal_views", "faceless_views", "shows_no_face",
+           "footprint_axis", "flatness", "seen_from", "FLAT", "FLAT_DEPTH_TOLERANCE",
            "RELIEF_TOLERANCES", "BILLBOARD_SPREAD_DEG"]
 
 
