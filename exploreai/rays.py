@@ -17,7 +17,7 @@ import numpy as np
 from .app.types import Pose
 from .sides import angle_diff
 
-__all__ = ["Ray", "Crossing", "pixel_ray", "camera_axes", "view_ray", "cross_rays", "spread_deg", "crossing"]
+__all__ = ["Ray", "Crossing", "pixel_ray", "project", "camera_axes", "view_ray", "cross_rays", "spread_deg", "crossing"]
 
 
 def camera_axes(pose: Pose) -> tuple[tuple[float, float], tuple[float, float, float], tuple[float, float, float]]:
@@ -36,6 +36,20 @@ def pixel_ray(pose: Pose, u: float, v: float, width: int, height: int, hfov_deg:
     yc = -(v - height / 2) / (width / 2) * t
     (rx, rz), (ux, uy, uz), (fx, fy, fz) = camera_axes(pose)
     return np.array([xc * rx + yc * ux + fx, yc * uy + fy, xc * rz + yc * uz + fz])
+
+
+def project(pose: Pose, point: Sequence[float], width: int, height: int, hfov_deg: float) \
+        -> tuple[float, float, float] | None:
+    """Where the world ``point`` (x, y, z) shows in the image: ``(u, v, planar depth)``, the inverse
+    of :func:`pixel_ray`; None for a point not in front of the camera."""
+    (rx, rz), (ux, uy, uz), (fx, fy, fz) = camera_axes(pose)
+    dx, dy, dz = point[0] - pose.x_m, point[1] - pose.y_m, point[2] - pose.z_m
+    depth = dx * fx + dy * fy + dz * fz
+    if depth <= 1e-6:
+        return None
+    t = math.tan(math.radians(hfov_deg) / 2)
+    xc, yc = (dx * rx + dz * rz) / depth, (dx * ux + dy * uy + dz * uz) / depth
+    return (xc / t + 1) * width / 2, height / 2 - yc / t * width / 2, depth
 
 
 @dataclass(frozen=True)

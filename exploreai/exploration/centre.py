@@ -15,9 +15,10 @@ import numpy as np
 from ..app import Action, Observation
 from ..perception import Detection, Detector
 from ..perception.tracking import HEIGHT_PRIOR_M, box_depth
+from ..rays import project
 from .motion import Driver
 
-__all__ = ["Target", "match_target", "centre_on", "aim_pitch", "AT_RANGE_M", "MIN_HEIGHT_SHARE"]
+__all__ = ["Target", "match_target", "centre_on", "aim_pitch", "AT_RANGE_M", "AIM_SLACK_M", "MIN_HEIGHT_SHARE"]
 
 
 @dataclass(frozen=True)
@@ -36,7 +37,9 @@ class Target:
 
 
 def match_target(dets: list[Detection], label: str, obs: Observation, target: Target | None = None) -> Detection | None:
-    """The detection of ``label`` nearest the image centre (the target once it is centred).
+    """The detection of ``label`` nearest the image centre (the target once it is centred); with a
+    ``target``, nearest (across) where its estimate projects, and none that stands off that column
+    by more than ``AIM_SLACK_M`` (or half the target's width) at its depth.
 
     With depth and a ``target``, a detection showing only what lies beyond the target (a cabinet
     in the next room, seen through a doorway) is another object of the label and confirms nothing;
@@ -58,9 +61,16 @@ def match_target(dets: list[Detection], label: str, obs: Observation, target: Ta
         # close, its box cut by the frame's bottom) has its nearest depth there, not its middle
         middle = [d for d in at_range if _middle_at_range(obs, d, target)]
         same = middle or at_range or same
+    column = _column(obs, target) if target is not None else None
+    if column is not None:
+        # of those, the ones standing where the estimate projects, nearest it across: another
+        # glass on the counter nearer the image centre, where the camera's turn left the target
+        # off to one side, is another glass
+        same = [d for d in same if _at_column(obs, d, column, target)]
     if not same:
         return None
-    return min(same, key=lambda d: math.hypot(d.centre[0] - w / 2, d.centre[1] - h / 2))
+    u = w / 2 if column is None else column[0]
+    return min(same, key=lambda d: math.hypot(d.centre[0] - u, d.centre[1] - h / 2))
 
 
 #: a whole box (not cut by the frame's top or bottom) that would stand less than this share of the
@@ -82,6 +92,34 @@ def _too_small(obs: Observation, det: Detection, target: Target) -> bool:
     if typical is None or y0 <= 2 or y1 >= h - 2 or ahead <= 0.1:
         return False
     return (y1 - y0) / (w / 2) * math.tan(math.radians(obs.hfov_deg) / 2) * ahead < MIN_HEIGHT_SHARE * typical
+
+
+#: how far across the line of sight (metres) from where the target's estimate projects a box's
+#: edge may stand and still show the target, at least; a wider target's estimate strays further
+#: (from whichever part of it was seen), by up to half its width. Of the views audited on the
+#: places of seeds 80049-80050 whose box held something else, the traces' estimates stood 0.01-0.31 m
+#: from the objects' centres, and their boxes up to 250 px from the estimates' columns
+AIM_SLACK_M = 0.3
+
+
+def _column(obs: Observation, target: Target) -> tuple[float, float] | None:
+    """The image column where the target's estimate (its ground position at its aim height)
+    projects, and its planar depth; None where it is not in front of the camera."""
+    w, h = obs.size
+    at = project(obs.pose, (target.x_m, target.height_m, target.z_m), w, h, obs.hfov_deg)
+    return None if at is None or at[2] < 0.2 else (float(at[0]), float(at[2]))
+
+
+def _at_column(obs: Observation, det: Detection, column: tuple[float, float], target: Target) -> bool:
+    """Whether the box, widened by ``AIM_SLACK_M`` (or half the target's width) either side at the
+    target's depth, takes in the column; a box cut by the frame's side reaches on beyond it."""
+    w, _ = obs.size
+    u, depth = column
+    slack = max(AIM_SLACK_M, target.width_m / 2) * (w / 2) / math.tan(math.radians(obs.hfov_deg) / 2) / depth
+    x0, _, x1, _ = det.box
+    lo = -math.inf if x0 <= 2 else x0 - slack
+    hi = math.inf if x1 >= w - 2 else x1 + slack
+    return lo <= u <= hi
 
 
 #: how far a box's nearest surface may lie from where the target's would (half its width in front

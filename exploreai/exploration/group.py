@@ -19,6 +19,7 @@ from ..ekb.records import View
 from ..perception import Tracker, signature
 from ..perception.signature import crop
 from ..perception.tracking import Candidate, box_depth
+from ..rays import project
 from ..sides import CLOCKWISE, DIAGONAL_OFFSET_DEG, SIDE_OFFSET_DEG, angle_diff, completes, heading_to, nearest_side
 from .document import Documented, unwalled
 from .face import ROUND
@@ -28,7 +29,7 @@ from .sink import Image
 from .state import Kit, Spot
 from .views import camera_of
 
-__all__ = ["Grouped", "group_members", "distinct", "same_object", "GROUP_REACH_M", "ON_TOP_REACH_M",
+__all__ = ["Grouped", "group_members", "distinct", "documented_already", "same_object", "GROUP_REACH_M", "ON_TOP_REACH_M",
            "MEMBER_SIDE_DEG"]
 
 #: how far beyond the anchor's half width a group member may stand (metres)
@@ -67,16 +68,17 @@ def distinct(cands: list[Candidate]) -> list[Candidate]:
 
 def _image_row(obs, point) -> float | None:
     """The image row a 3-D point projects to in ``obs``'s camera (None behind it)."""
-    p = obs.pose
-    yaw, pitch = math.radians(p.yaw_deg), math.radians(p.pitch_deg)
-    dx, dy, dz = point[0] - p.x_m, point[1] - p.y_m, point[2] - p.z_m
-    fwd = dx * math.sin(yaw) * math.cos(pitch) + dy * math.sin(pitch) + dz * math.cos(yaw) * math.cos(pitch)
-    up = -dx * math.sin(yaw) * math.sin(pitch) + dy * math.cos(pitch) - dz * math.cos(yaw) * math.sin(pitch)
-    if fwd <= 1e-3:
-        return None
-    w, h = obs.rgb.shape[1], obs.rgb.shape[0]
-    focal = (w / 2) / math.tan(math.radians(obs.hfov_deg) / 2)
-    return h / 2 - up / fwd * focal
+    at = project(obs.pose, point, obs.rgb.shape[1], obs.rgb.shape[0], obs.hfov_deg)
+    return None if at is None or at[2] <= 1e-3 else at[1]
+
+
+def documented_already(c: Candidate, documented: list[Spot]) -> bool:
+    """Whether ``c`` was documented already (its own trace, or a member of another group): an
+    estimate of its label within half its width of one documented (room 80049's chair, documented
+    on its own, then 0.1 m from there as a member of the table's set: the partial member is the
+    trace the audit scored). A neighbour (the next chair, 0.6 m on) is not."""
+    return any(s.label == c.label and math.dist((s.x_m, s.z_m), (c.position[0], c.position[2]))
+               < 0.5 * max(c.width_m, 0.3) for s in documented)
 
 
 def _projected(c: Candidate, obs, found):
@@ -194,11 +196,9 @@ def group_members(kit: Kit, driver: Driver, tracker: Tracker, task: Task, doc: D
             beyond = min(beyond, ON_TOP_REACH_M.get(label, beyond))
         return anchor.width_m / 2 + beyond
 
-    done = {(s.label, round(s.x_m, 1), round(s.z_m, 1)) for s in documented}
     pool = distinct([c for c in tracker.candidates if c.label in member_labels and c.id != anchor.id
                      and math.dist((c.position[0], c.position[2]), (trace.position[0], trace.position[2]))
-                     <= reach(c.label)
-                     and (c.label, round(c.position[0], 1), round(c.position[2], 1)) not in done])
+                     <= reach(c.label) and not documented_already(c, documented)])
     if not pool:
         return Grouped(replace(trace, group=name), scan, tuple(images), det_ids)
     # sides are relative to the anchor's front (where its orbit began, squared up to its face)

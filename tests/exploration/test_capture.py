@@ -186,6 +186,40 @@ def test_match_target_prefers_the_box_whose_middle_is_at_the_targets_range():
     assert _match([far], "chair", obs, target) == far  # alone it is kept, as before (a sign's pole)
 
 
+def test_match_target_takes_the_box_where_the_estimate_projects_not_one_nearer_the_centre():
+    """Café 80050's glasses on a counter: the camera's turn left the target (its estimate within
+    0.01 m of it) at the frame's left, column 61, and another glass at the counter's far end sat
+    near the image centre. That glass is not the target; with the target's own box in the frame
+    too, the target's is taken; with only the other one's, nothing is (no view is confirmed)."""
+    import math
+
+    import numpy as np
+
+    from exploreai.app.types import Observation, Pose
+    from exploreai.exploration.centre import match_target as _match
+    from exploreai.perception import Detection
+
+    obs = Observation(rgb=np.zeros((360, 640, 3), np.uint8), pose=Pose(0, 1.6, 0, 0, 0.0), hfov_deg=90.0,
+                      depth_m=np.full((360, 640), 1.6, np.float32))
+    # 1.6 m ahead and 1.2 m to the left: column 320 - 320 * 1.2 / 1.6 = 80
+    glass = Target("glass", -1.2, 1.6, 0.3, 1.1)
+    other = Detection("glass", 0.8, (307.0, 141.0, 320.0, 173.0))
+    mine = Detection("glass", 0.6, (70.0, 150.0, 88.0, 182.0))
+    assert _match([other, mine], "glass", obs, glass) == mine
+    assert _match([other], "glass", obs, glass) is None
+    # within the slack (0.3 m at 1.6 m: 60 px) of the column, the box is the target's, seen from
+    # an estimate a little off
+    near = Detection("glass", 0.8, (130.0, 150.0, 140.0, 182.0))
+    assert _match([near], "glass", obs, glass) == near
+    # a box cut by the frame's side reaches on beyond it: a car beside the camera, its centre out of view
+    car = Target("car", -3.0, 1.0, 1.8, 0.7)
+    assert math.degrees(math.atan2(3.0, 1.0)) > 45  # out of the 90° frame
+    cut = Detection("car", 0.8, (0.0, 60.0, 200.0, 300.0))
+    assert _match([cut], "car", obs, car) == cut
+    # without a target, the box nearest the centre, as before
+    assert _match([other, mine], "glass", obs) == other
+
+
 def test_a_box_too_short_for_the_target_at_its_range_is_something_further_off():
     """Garage 80031: the orbit stood 0.4 m off a car's side; the car filled the frame unboxed and the
     detector boxed the car beyond, over its roof (51 px high: 0.3 m at the target's range, where a

@@ -124,6 +124,19 @@ def test_group_members_seen_twice_are_one_member_and_neighbours_stay_two():
     assert [c.id for c in _distinct([low, high])] == ["c1", "c2"]
 
 
+def test_a_group_member_documented_already_on_its_own_is_not_a_member_again():
+    """Room 80049: a chair documented on its own at (7.35, 3.01), then seen 0.1 m from there in the
+    table's orbit: the same chair (the old test, positions rounded to 0.1 m, kept it as a second,
+    partial trace); the next chair round the table, 0.6 m on, is another."""
+    from exploreai.exploration.group import documented_already
+    from exploreai.exploration.state import Spot
+
+    spots = [Spot("chair", 7.35, 3.01, 0.8), Spot("table", 7.76, 2.99, 0.8)]
+    assert documented_already(_cand("c012", "chair", 7.31, 3.11, 0.58, 4), spots)
+    assert not documented_already(_cand("c070", "chair", 7.35, 3.61, 0.58, 4), spots)
+    assert not documented_already(_cand("c004", "bottle", 7.31, 3.11, 0.08, 4), spots)  # another label
+
+
 def test_recovery_skips_a_partial_trace_whose_object_another_trace_completed():
     from exploreai.ekb.records import ObjectTrace, Recovery
     from exploreai.exploration.recover import documented_twin as _documented_twin

@@ -185,17 +185,17 @@ def test_closing_keeps_the_first_error_and_notes_the_rest():
 
 def test_the_shipped_detector_documents_parking_against_its_frozen_manifest(tmp_path):
     """End to end with the shipped YOLO weights (not the oracle's boxes): a complete exploration of
-    parking at the defaults (640x360 with depth, 30 cycles, 6,000 inputs), seed 0, documents four of
-    the five vehicles of the frozen manifest from every side it asks for, and the 12 m bus from
-    three (heading-only scorer, measured with session 20's weights: 0.800 / 0.950 in 3,862 steps;
-    session 5's weights documented all five, 1.000 / 1.000; over three jittered seeds, audited,
-    both give parking 0.933 / 0.983: docs/exploration.md). About 30 s on two cores."""
+    parking at the defaults (640x360 with depth, 30 cycles, 6,000 inputs), seed 0, documents all
+    five vehicles of the frozen manifest from every side it asks for (heading-only scorer, measured
+    in session 27: 1.000 / 1.000 in 2,704 steps; before, the 12 m bus got three sides, 0.800 /
+    0.950 in 3,862: a view took the box nearest the image centre, not the one where the bus's
+    estimate projects; docs/exploration.md). About 30 s on two cores."""
     result = explore("parking", out=tmp_path / "yolo", detector="yolo", seed=0, width=640, height=360, depth=True,
                      max_scan_cycles=30, step_budget=6000, video=False)
     assert result.ekb.run["detector"] == "yolo:exploreai-yolo11n.pt" and result.ekb.run["seed"] == 0
     s = result.score
-    assert (s.mode, s.targets, s.completed) == ("complete", 5, 4)
-    assert (s.object, s.view) == (0.8, 0.95)
+    assert (s.mode, s.targets, s.completed) == ("complete", 5, 5)
+    assert (s.object, s.view) == (1.0, 1.0)
     assert {d.target: d.views_captured for d in s.detail} == {
-        "sedan": 4, "hatchback": 4, "box_truck": 4, "pickup": 4, "city_bus": 3}
+        "sedan": 4, "hatchback": 4, "box_truck": 4, "pickup": 4, "city_bus": 4}
     assert result.steps < 6000  # ended by itself, not by the step budget
