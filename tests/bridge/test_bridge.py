@@ -151,6 +151,17 @@ class Dropping(BridgeServer):
         return super().reply(header)
 
 
+@pytest.fixture(scope="module", autouse=True)
+def _renderer_compiled():
+    """The renderer's kernels compiled (numba, cached beside the package) in the main thread before
+    a server thread renders: a fresh clone compiles them on first use, and compiling inside a
+    server thread on a loaded machine outlasted these tests' timeouts and then aborted the
+    interpreter (a fresh-clone CI run beside two benchmarks, session 27)."""
+    with make("world:living-room", width=64, height=36, depth=True) as app:
+        app.reset()
+        app.act(Action.turn(10.0))
+
+
 def _serve(app, server_cls=BridgeServer):
     server = server_cls(app).open()
     threading.Thread(target=server.serve, daemon=True).start()
