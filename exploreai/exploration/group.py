@@ -29,8 +29,8 @@ from .sink import Image
 from .state import Kit, Spot
 from .views import camera_of
 
-__all__ = ["Grouped", "group_members", "distinct", "documented_already", "same_object", "GROUP_REACH_M", "ON_TOP_REACH_M",
-           "MEMBER_SIDE_DEG"]
+__all__ = ["Grouped", "group_members", "distinct", "documented_already", "same_object", "GROUP_REACH_M",
+           "ON_TOP_REACH_M", "MEMBER_SIDE_DEG"]
 
 #: how far beyond the anchor's half width a group member may stand (metres)
 GROUP_REACH_M = {"table": 1.0, "shelf": 0.45, "bar_counter": 1.1, "cabinet": 0.25}
