@@ -26,7 +26,7 @@ from .navigate import approach, approach_radius
 from .orbit import orbit_capture
 from .sink import Image
 from .state import Kit
-from .views import CaptureResult, Shot, to_view
+from .views import CaptureResult, Shot, label_by_stand, to_view
 
 __all__ = ["Documented", "Judged", "document", "judge_views", "keep_views", "unwalled", "trace_position"]
 
@@ -170,13 +170,14 @@ def document(kit: Kit, driver: Driver, cand: Candidate, trace_id: str, selected:
     else:
         failures.append(Failure("path_failure" if outcome == "failed" else "blocked",
                                 f"could not reach {goal[0]:.1f},{goal[1]:.1f}", driver.steps))
-    shots: tuple[Shot, ...] = result.shots if result is not None else ()
-    views, images, kept_paths, policy, status, failures, rationale = judge_views(
-        kit, driver, cand, shots, reached, failures, result.unsided if result is not None else "")
     found = crossing([r for r in (view_ray(s.obs, s.det) for s in result.taken) if r is not None]) \
         if result is not None else None
     position = trace_position(cand.position, found.xz if found else None, result.centre_xz if result else None,
                               width, agreed=bool(found and found.agreed))
+    shots: tuple[Shot, ...] = label_by_stand(result.shots, result.axis_deg, (position[0], position[2])) \
+        if result is not None else ()
+    views, images, kept_paths, policy, status, failures, rationale = judge_views(
+        kit, driver, cand, shots, reached, failures, result.unsided if result is not None else "")
     trace = ObjectTrace(
         trace_id, cand.label, position, status, (width, cand.height_m, width), detections=support[0],
         scans=support[1],

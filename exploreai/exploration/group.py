@@ -22,7 +22,6 @@ from ..perception.tracking import Candidate, box_depth
 from ..rays import project
 from ..sides import CLOCKWISE, DIAGONAL_OFFSET_DEG, SIDE_OFFSET_DEG, angle_diff, completes, heading_to, nearest_side
 from .document import Documented, unwalled
-from .face import ROUND
 from .motion import Driver
 from .scan import frame_rec
 from .sink import Image
@@ -147,9 +146,9 @@ def _near_view_scan(kit: Kit, driver: Driver, tracker: Tracker, doc: Documented,
 
 def _member_views(kit: Kit, c: Candidate, detections, front_bearing: float) -> tuple[list[View], set[str]]:
     """A member's best view per side (the frame nearest the side's bearing that shows it), and the
-    sides the group's orbit stood on, whether it was made out there or not. A round member (a
-    bottle, a glass: ``ROUND``) also gets its best view half-way between each two sides, within
-    22.5° of that bearing (views.diagonal_views: which way it was turned nobody can see)."""
+    sides the group's orbit stood on, whether it was made out there or not. A member also gets its
+    best view half-way between each two sides, within 22.5° of that bearing (views.diagonal_views:
+    the sides are named from the anchor's front, and which way the member was turned nobody saw)."""
     best: dict[str, tuple] = {}  # side -> (offset from the side's bearing, frame, detection, its saved path)
     passed: set[str] = set()
     for obs, found, path in detections:
@@ -163,7 +162,7 @@ def _member_views(kit: Kit, c: Candidate, detections, front_bearing: float) -> t
             passed.add(side)
         # a half-way view within 22.5° of its bearing: nearer it than any side's
         better = [(name, o) for name, o, limit in ((side, off, MEMBER_SIDE_DEG),
-                                                   (half, half_off, 45.0 / 2 if c.label in ROUND else -1.0))
+                                                   (half, half_off, 45.0 / 2))
                   if o <= limit and not (name in best and best[name][0] <= o)]
         det = _projected(c, obs, found) if better else None
         for name, o in better if det is not None else ():

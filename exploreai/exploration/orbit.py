@@ -291,7 +291,7 @@ class _Orbit:
             result = refit_axis(result, target.label, centre)
         result = label_by_heading(result)
         result = fill_from_frames(result, target.label, centre, self.wanted, driver.steps)
-        if self.half_way and not result.unsided:
+        if not result.unsided:
             result = faceless_views(result, target.label, centre, self.grid / 2, driver.steps)
         return replace(result, reached={**{s: False for s in CLOCKWISE}, **result.reached},
                        waypoints=tuple(driver.waypoints[first_wp:]), centre_xz=centre.xz)

@@ -18,7 +18,7 @@ from ..ekb import NavigationPath, ObjectTrace, Recovery
 from ..ekb.records import View
 from ..perception import Detection
 from ..perception.tracking import HEIGHT_PRIOR_M
-from ..sides import SIDE_OFFSET_DEG, angle_diff, completes, nearest_side, side_bearing
+from ..sides import SIDE_OFFSET_DEG, angle_diff, completes, front_of, heading_to, nearest_side, side_bearing
 from .centre import Target, centre_on
 from .document import keep_views
 from .group import same_object
@@ -97,7 +97,9 @@ def _recover_sides(kit: Kit, driver: Driver, target: Target, r: float, views: li
     is tried. A view that shows another side not captured yet is kept for that side (a
     single view's side frame may be a corner off) as evidence of the object, but does not
     count as the one sought."""
-    front_bearing = (views[0].yaw_deg + 180.0 - SIDE_OFFSET_DEG.get(views[0].angle, 0.0)) % 360
+    stands = [(v.angle, v.camera[0], v.camera[2]) for v in views if v.camera is not None and v.angle in SIDE_OFFSET_DEG]
+    front_bearing = front_of(target.xz, stands) if stands else \
+        (views[0].yaw_deg + 180.0 - SIDE_OFFSET_DEG.get(views[0].angle, 0.0)) % 360
     order = [first_side] + [m for m in missing if m != first_side]
     have = {v.angle for v in views}
     added: list[Shot] = []
@@ -118,12 +120,12 @@ def _recover_sides(kit: Kit, driver: Driver, target: Target, r: float, views: li
             det = centre_on(driver, kit.detector, target, phase="near")
             if det is None:
                 continue
-            seen_from = (driver.pose.yaw_deg + 180.0) % 360
+            seen_from = heading_to(target.x_m, target.z_m, *driver.pose.xz)  # where the camera stands
             if 45.0 < abs(angle_diff(seen_from, bearing)) <= 90.0:
                 det = step_round(kit, driver, target, seen_from, bearing, det)
                 if det is None:
                     continue  # stepped round and lost it there
-                seen_from = (driver.pose.yaw_deg + 180.0) % 360
+                seen_from = heading_to(target.x_m, target.z_m, *driver.pose.xz)
             shown = nearest_side(angle_diff(front_bearing, seen_from))
             if shown != side and shown in have:
                 continue  # another side, captured before: no view for this one

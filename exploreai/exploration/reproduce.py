@@ -241,21 +241,18 @@ class Reproducer(Explorer):
         selected = SelectedTarget(f"reproduce {k.trace_id}: {k.category} {shift:.1f} m from its baseline place",
                                   1.0, state.cycle, ())
         state.cycle += 1  # one cycle per trace, as in a run: its near-view scan's id is the cycle's
-        # where it stands as before (within its estimates' spread), its views are re-taken from the
-        # baseline's stands; moved further, the stands no longer face its sides, and it is orbited
-        skill = None if shift > REVISIT_M or not k.views else \
+        # where it stands as before (within the same-place tolerance it was matched by), its views
+        # are re-taken from the baseline's stands, centred on it again at each; moved further, the
+        # stands no longer face its sides, and it is orbited. The tolerance, not the tracker's
+        # spread (REVISIT_M): a thin lamp's estimate from one glance can be 0.7 m out, and orbiting
+        # it afresh from there (its approach goal behind the sofa) spent the third of a cold run's
+        # steps a reproduction has (session 28: living room's changed version, its new plant
+        # left undocumented)
+        skill = None if shift > k.near_m or not k.views else \
             partial(revisit, views=k.views, known_xz=k.xz, extra=self._member_stands.get(k.trace_id, ()))
         if skill is not None and k.trace_id in self._member_stands:
             self._seen_groups.add(k.trace_id)
         trace = self._document(state, cand, selected, reverse=False, reproduces=k.trace_id, skill=skill)
-        if skill is None and not trace.views and k.views and shift <= k.near_m:
-            # orbited afresh for an estimate beyond REVISIT_M but within the same-place tolerance,
-            # and the way there failed (a thin lamp's estimate from one glance can be 0.7 m out,
-            # its approach goal behind the sofa): the baseline's stands, where the body stood
-            # before, are tried next
-            trace = self._document(state, cand, selected, reverse=False, reproduces=k.trace_id,
-                                   skill=partial(revisit, views=k.views, known_xz=k.xz,
-                                                 extra=self._member_stands.get(k.trace_id, ())))
         found = math.dist((trace.position[0], trace.position[2]), k.xz)
         outcome = "lost" if not trace.views else ("moved" if found > k.near_m else "confirmed")
         self.outcomes[k.trace_id] = outcome

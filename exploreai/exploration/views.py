@@ -22,7 +22,7 @@ from ..sides import DIAGONAL_OFFSET_DEG, SIDE_OFFSET_DEG, angle_diff, heading_to
 from .centre import Target, match_target
 from .face import ROUND, square_axis, surface_points
 
-__all__ = ["Shot", "CaptureResult", "to_view", "camera_of", "label_by_heading", "fill_from_frames", "refit_axis", "FILL_DEG",
+__all__ = ["Shot", "CaptureResult", "to_view", "camera_of", "label_by_heading", "label_by_stand", "fill_from_frames", "refit_axis", "FILL_DEG",
            "REFIT_DEG", "SIDE_HEADING_DEG", "free_axis", "diagonal_views", "faceless_views", "shows_no_face",
            "footprint_axis", "flatness", "seen_from", "FLAT", "FLAT_DEPTH_TOLERANCE",
            "RELIEF_TOLERANCES", "BILLBOARD_SPREAD_DEG"]
@@ -162,6 +162,26 @@ def label_by_heading(result: CaptureResult) -> CaptureResult:
     return replace(result, shots=tuple(shots))
 
 
+def label_by_stand(shots: tuple[Shot, ...], axis_deg: float, centre_xz) -> tuple[Shot, ...]:
+    """Name each view again by where its camera stood, seen from the trace's estimate ``centre_xz``
+    (the views' box rays crossed there): the side a view shows is the one its stand faces, as a
+    tester and the paper's ±45° rule count it. The orbit circled its own centre, which may lie
+    off the object (a table's depth taken on the chair before it, 1 m off): its positions, and
+    the frames taken at them with the camera turned to a part of the object, stood on other
+    sides of the object than the orbit meant. A side view more than 45° from its side's bearing
+    takes the side it stands on; a half-way view more than 22.5° from its bearing, the half-way
+    name it stands nearest (:data:`~exploreai.sides.DIAGONAL_OFFSET_DEG`)."""
+    out = []
+    for s in shots:
+        rel = angle_diff(axis_deg, heading_to(centre_xz[0], centre_xz[1], *s.obs.pose.xz)) % 360
+        names = SIDE_OFFSET_DEG if s.side in SIDE_OFFSET_DEG else DIAGONAL_OFFSET_DEG
+        limit = 45.0 if s.side in SIDE_OFFSET_DEG else 22.5
+        if s.side in names and abs(angle_diff(names[s.side], rel)) > limit:
+            s = replace(s, side=min(names, key=lambda n: abs(angle_diff(names[n], rel))))
+        out.append(s)
+    return tuple(out)
+
+
 #: how far from a side's bearing an orbit position's frame may stand to show that side instead
 FILL_DEG = 25.0
 
@@ -268,14 +288,13 @@ def shows_no_face(result: CaptureResult, label: str, target: Target) -> bool:
 
 
 def faceless_views(result: CaptureResult, label: str, target: Target, tol_deg: float, step: int) -> CaptureResult:
-    """The views of a target that shows no face (:func:`shows_no_face`; anything else, a face
-    seen from all round or too little seen to judge, keeps its views as they are). Where its
-    footprint was judged faceless, the front turns to where four views lie a quarter turn apart
-    (:func:`free_axis`); then the half-way views are added (:func:`diagonal_views`)."""
-    faceless = footprint_axis(result, label, target) == (True, None)
-    if not faceless and label not in ROUND:
-        return result
-    if faceless:
+    """The half-way views of every target, and the turned front of one that shows no face. Where
+    its footprint was judged faceless (:func:`shows_no_face`), the front turns to where four views
+    lie a quarter turn apart (:func:`free_axis`). Then the half-way views are added
+    (:func:`diagonal_views`), to any target: a front squared up to a face may still be off the
+    object's own (a chair's seat fitted 20° off its back, a round table's chosen front), and a
+    view taken near the edge of its side's quarter then shows the neighbouring side."""
+    if footprint_axis(result, label, target) == (True, None):
         result = free_axis(result, label, target, tol_deg, step)
     return diagonal_views(result, label, target, step)
 

@@ -12,6 +12,7 @@ from exploreai.exploration.motion import Driver
 from exploreai.exploration.orbit import _next_position, orbit_capture, orbit_stride
 from exploreai.exploration.views import to_view
 from exploreai.oracle import oracle_for
+from exploreai.sides import CLOCKWISE, DIAGONAL_OFFSET_DEG
 
 
 def orbit_the_table(stride_deg):
@@ -29,7 +30,9 @@ def test_four_views_of_a_free_standing_table():
     paper, strided = orbit_the_table(10.0), orbit_the_table(None)
     for result in (paper, strided):
         confirmed = {s.side for s in result.shots if s.confirmed}
-        assert confirmed == {"front", "right", "back", "left"}
+        # the four sides, and the half-way views the orbit's frames give (views.faceless_views)
+        assert confirmed & set(CLOCKWISE) == {"front", "right", "back", "left"}
+        assert confirmed - set(CLOCKWISE) <= set(DIAGONAL_OFFSET_DEG)
         assert all(len(to_view(s).signature) == 56 for s in result.shots)
         assert {w.phase for w in result.waypoints} == {"orbit"}  # in the open: no near-view walk to square up
     # in the open the walker circles sideways (a turn and a sidestep per position), not by
@@ -92,7 +95,7 @@ def orbit_the_bookcase(**kw):
 def test_a_shelf_against_the_wall_gives_its_reachable_sides():
     result = orbit_the_bookcase()
     assert result.reached == {"front": True, "right": True, "back": False, "left": True}  # the wall is behind it
-    assert {s.side for s in result.shots if s.confirmed} == {"front", "right", "left"}
+    assert {s.side for s in result.shots if s.confirmed} & set(CLOCKWISE) == {"front", "right", "left"}
     assert result.blocked_steps > 0
 
 
@@ -364,6 +367,27 @@ def test_a_view_is_labelled_with_the_side_its_camera_heading_shows():
     assert label_by_heading(result).shots[0].side == "left"
 
 
+def test_a_view_is_named_again_by_where_its_camera_stood_seen_from_the_traces_estimate():
+    """A table's orbit circled a centre 1 m off the table (its depth taken on the chair before
+    it): the frames it took for the sides stood elsewhere round the table itself. Seen from the
+    trace's estimate, where the views' box rays crossed, each view is named by the side its stand
+    faces; a view within 45° of its side's bearing (22.5° for a half-way view) keeps its name."""
+    from exploreai.evaluation.audit import _side_of
+    from exploreai.evaluation.manifest import ManifestTarget
+    from exploreai.exploration.views import label_by_stand
+
+    sides = {"front": 0.0, "right": 90.0, "back": 180.0, "left": 270.0, "back-left": 225.0}
+    result = _round_orbit((), sides, r=1.25)  # the orbit's centre: the origin
+    assert label_by_stand(result.shots, 0.0, (0.0, 0.0)) == result.shots  # no change where it was right
+    table = (0.6, 0.8)  # the table itself
+    named = label_by_stand(result.shots, 0.0, table)
+    assert [s.side for s in named] == ["left", "back", "back", "left", "back-left"]
+    # the audit's ±45° rule, for the table squared to the same axis, counts the views the same way
+    t = ManifestTarget("table_1", "table", "floor", (table[0], 0.0, table[1]), (1.0, 0.75, 1.0),
+                       ("front", "right", "back", "left"), 4, "free-standing", yaw_deg=0.0)
+    assert [_side_of(t, (s.obs.pose.x_m, 0.0, s.obs.pose.z_m)) for s in named[:4]] == [s.side for s in named[:4]]
+
+
 def test_the_capture_policy_decides_what_a_blocked_orbit_does():
     from exploreai.brain import OrbitDecision
 
@@ -386,7 +410,7 @@ def test_the_capture_policy_decides_what_a_blocked_orbit_does():
     # and is blocked the other way round too
     assert len(reasoned.decisions) == 2 and "other way round" in reasoned.decisions[0]
     assert len(asked) == 1 and asked[0][3]  # the fixed orbit stopped at its first block
-    got = lambda r: {s.side for s in r.shots if s.confirmed}
+    got = lambda r: {s.side for s in r.shots if s.confirmed} & set(CLOCKWISE)
     # turning back (and capturing at an angle where blocked) gets a side the fixed orbit never reaches
     assert got(blind) == {"front", "right"} and got(reasoned) == {"front", "right", "left"}
 
@@ -611,9 +635,11 @@ def test_a_faceless_target_also_gets_the_views_half_way_between_its_sides():
     # frames that do not make the target out give no half-way view
     blind = replace_frames(result, lambda b: not 110 <= b <= 160)  # none within FILL_DEG of 135°
     assert "back-right" not in {s.side for s in diagonal_views(blind, "table", target, 99).shots}
-    # a table's footprint too little seen to judge (no depth here) may hide a face: nothing added;
-    # a lamp is round whatever its footprint showed
-    assert faceless_views(result, "table", target, 5.0, 99) is result
+    # a table's footprint too little seen to judge (no depth here) may hide a face: its front
+    # stays where it was squared up, and it gets the half-way views all the same, as a lamp does
+    # (round whatever its footprint showed)
+    kept = faceless_views(result, "table", target, 5.0, 99)
+    assert kept.axis_deg == result.axis_deg and kept.shots == out.shots
     lamp = _round_orbit(range(0, 360, 10), sides, label="lamp")
     assert len(faceless_views(lamp, "lamp", Target("lamp", 0.0, 0.0, 0.4), 5.0, 99).shots) == 8
     # the half-way views give no estimate of the front

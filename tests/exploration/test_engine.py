@@ -10,7 +10,7 @@ from exploreai.evaluation.oracle_detector import OracleDetector
 from exploreai.exploration.engine import ExploreConfig, Explorer
 from exploreai.oracle import oracle_for
 from exploreai.runfolder import FolderSink
-from exploreai.sides import CLOCKWISE
+from exploreai.sides import CLOCKWISE, DIAGONAL_OFFSET_DEG
 
 
 def test_a_short_run_writes_a_scorable_ekb(tmp_path):
@@ -57,7 +57,8 @@ def test_a_shelf_orbit_documents_its_bottles_from_their_sides(tmp_path):
     assert math.dist((shelf.position[0], shelf.position[2]), (2.2, 9.69)) < 0.2  # shelf_1
     # the wall is behind it: two of front, left and right suffice, and it has all three
     assert (shelf.expected.angles, shelf.expected.required) == (("front", "left", "right"), 2)
-    assert shelf.status == "completed" and {v.angle for v in shelf.views} == {"front", "left", "right"}
+    assert shelf.status == "completed" and {v.angle for v in shelf.views} & set(CLOCKWISE) == {"front", "left", "right"}
+    assert {v.angle for v in shelf.views} - set(CLOCKWISE) <= set(DIAGONAL_OFFSET_DEG)  # half-way views from its frames
     bottles = [m for m in shelf.members if m.category == "bottle"]
     # each of the shelf's six bottles is one member (its centre within 0.1 m), seen from the front;
     # the shelf faces south, so its right lies west: an orbit frame from the south-west sees the

@@ -143,12 +143,12 @@ def test_a_run_that_fails_midway_still_closes_its_folder(tmp_path):
                 max_scan_cycles=2, video=False)
     assert not [t for t in threading.enumerate() if t.name in ("exploreai-png", "exploreai-metrics")]
     ekb = exploreai.load(tmp_path / "run")
-    # the first trace (the bookcase, 3 views) was checkpointed before the crash at input 151
-    assert ekb.metrics("coverage")[["traces", "completed", "views"]].values.tolist() == [[1, 1, 3]]
+    # the first trace (the bookcase: 3 sides and 2 half-way views) was checkpointed before the crash at input 151
+    assert ekb.metrics("coverage")[["traces", "completed", "views"]].values.tolist() == [[1, 1, 5]]
     images = [str(p) for p in ekb.query("""PREFIX ekb: <urn:exploreai:ekb:> SELECT ?p WHERE {
         { ?f ekb:imagePath ?p } UNION { ?v ekb:cropPath ?p } UNION { ?v ekb:framePath ?p } }""")["p"]]
-    # two sweeps' 12 frames each (the crash came during the second cycle) and 3 views (crop + frame)
-    assert len(images) == 24 + 2 * 3 and all(p.endswith(".png") for p in images)
+    # two sweeps' 12 frames each (the crash came during the second cycle) and 5 views (crop + frame)
+    assert len(images) == 24 + 2 * 5 and all(p.endswith(".png") for p in images)
     missing = [p for p in images if not (tmp_path / "run" / p).exists()]
     assert not missing, missing
 
