@@ -1,9 +1,11 @@
 """The views an orbit captured: their records, and a tester's checks of each photo afterwards.
 
 After the orbit, in this order: an object set at an angle is squared up again from the footprint
-seen all round (:func:`refit_axis`); each view is labelled with the side its camera really stood on
+seen all round (:func:`refit_axis`); each view is labelled with the side its camera heading shows
 (:func:`label_by_heading`); a side with no confirmed view takes the orbit frame nearest its bearing
-in which the target was made out (:func:`fill_from_frames`). :func:`to_view` turns a shot into the
+in which the target was made out (:func:`fill_from_frames`); the half-way views are added
+(:func:`faceless_views`). Once the trace's position is known, each view is named again by where its
+camera stood, seen from there (:func:`label_by_stand`). :func:`to_view` turns a shot into the
 EKB's :class:`~exploreai.ekb.records.View`. All pure: nothing here writes a file.
 """
 
