@@ -37,9 +37,11 @@ from .state import SWEEP_SPACING_M, RunState, Spot
 
 __all__ = ["Known", "Plan", "Reproducer", "gap", "tour_order", "visit_order", "REVISIT_M", "SWEEP_SPACING_M"]
 
-#: an object found within this distance of its baseline place has its views re-taken from the
-#: baseline's stands (:mod:`~exploreai.exploration.revisit`); further off it is orbited afresh (the
-#: tracker's estimates of an unmoved object spread by up to ~0.45 m in the six scenes' runs)
+#: a member of a group documented from its members' stands is taken to be a candidate within this
+#: distance of its baseline place (the tracker's estimates of an unmoved object spread by up to
+#: ~0.45 m in the six scenes' runs); an object standing alone, within its same-place tolerance
+#: (``Known.near_m``), has its views re-taken from the baseline's stands
+#: (:mod:`~exploreai.exploration.revisit`), and further off it is orbited afresh
 REVISIT_M = 0.5
 
 

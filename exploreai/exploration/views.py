@@ -24,8 +24,8 @@ from ..sides import DIAGONAL_OFFSET_DEG, SIDE_OFFSET_DEG, angle_diff, heading_to
 from .centre import Target, match_target
 from .face import ROUND, square_axis, surface_points
 
-__all__ = ["Shot", "CaptureResult", "to_view", "camera_of", "label_by_heading", "label_by_stand", "fill_from_frames", "refit_axis", "FILL_DEG",
-           "REFIT_DEG", "SIDE_HEADING_DEG", "free_axis", "diagonal_views", "faceless_views", "shows_no_face",
+__all__ = ["Shot", "CaptureResult", "to_view", "camera_of", "label_by_heading", "label_by_stand", "fill_from_frames",
+           "refit_axis", "FILL_DEG", "REFIT_DEG", "SIDE_HEADING_DEG", "free_axis", "diagonal_views", "faceless_views", "shows_no_face",
            "footprint_axis", "flatness", "seen_from", "FLAT", "FLAT_DEPTH_TOLERANCE",
            "RELIEF_TOLERANCES", "BILLBOARD_SPREAD_DEG"]
 
