@@ -131,7 +131,7 @@ def _middle_at_range(obs: Observation, det: Detection, target: Target) -> bool:
     """Whether what the middle of the box shows (the planar depth the tracker ranges it by,
     ``box_depth``) lies where the target's surface would: within its half width and ``AT_RANGE_M``
     of its centre."""
-    r = box_depth(obs, det.box)
+    r = box_depth(obs, det.box, det.label)
     return r is not None and abs(r - _ahead(obs, target)) <= AT_RANGE_M + target.width_m / 2
 
 

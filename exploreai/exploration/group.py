@@ -104,7 +104,7 @@ def _projected(c: Candidate, obs, found):
         if v is not None and not (y0 - 0.15 * (y1 - y0) - 4 <= v <= y1 + 0.15 * (y1 - y0) + 4):
             continue
         if obs.depth_m is not None:
-            r = box_depth(obs, d.box)
+            r = box_depth(obs, d.box, d.label)
             if r is not None and abs(r * math.cos(math.radians(obs.pose.pitch_deg)) - ahead) > max(0.25, c.width_m / 2):
                 continue
         if x0 - slack <= u <= x1 + slack:

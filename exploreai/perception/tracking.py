@@ -106,9 +106,18 @@ class Candidate:
         return float(statistics.median(seen)) if seen else 0.0
 
 
-def box_depth(obs: Observation, box) -> float | None:
-    """Range (metres along the ray) of what a box shows: the near quartile of the depth in the
-    box's central part (the object, not the background through its gaps); None without depth."""
+def box_depth(obs: Observation, box, label: str | None = None) -> float | None:
+    """Range (planar depth) of what a box shows: the near quartile of the depth in the box's
+    central part (the object, not the background through its gaps); None without depth.
+
+    With the box's ``label``: a thin object (a floor lamp's pole, a street sign's post, a table
+    seen past its top) leaves that central part to what lies behind it. Where, row by row,
+    something nearer spans the box (the nearest depth of ``THIN_ROW_SHARE`` of the rows of the
+    box's middle within half the label's typical length of their median, at least 0.3 m) and the
+    central part lies beyond it by more than that length (at least 0.5 m: no one object's surface
+    spreads further in depth), the central part shows something else: the rows' median is the
+    range. On held-out places (``benchmarks/ranging.py``) lamps were ranged over 0.5 m too far in
+    53 % of their boxes by the central part alone and in 17 % this way; street signs in 55 % and 7 %."""
     if obs.depth_m is None:
         return None
     x0, y0, x1, y1 = box
@@ -116,7 +125,39 @@ def box_depth(obs: Observation, box) -> float | None:
     iy0, iy1 = int(y0 + 0.3 * (y1 - y0)), int(math.ceil(y1 - 0.3 * (y1 - y0)))
     patch = obs.depth_m[max(iy0, 0):max(iy1, iy0 + 1), max(ix0, 0):max(ix1, ix0 + 1)]
     finite = patch[np.isfinite(patch)]
-    return _lower_quartile(finite) if finite.size else None
+    if not finite.size:
+        return None
+    central = _lower_quartile(finite)
+    if label is None:
+        return central
+    length = max(TYPICAL_LENGTH_M.get(label, 0.5), 0.5)
+    rows = _row_nearest(obs.depth_m, box)
+    if rows is None or central - rows[0] <= length:
+        return central
+    near, mins = rows
+    return near if np.mean(np.abs(mins - near) <= max(0.3, length / 2)) >= THIN_ROW_SHARE else central
+
+
+#: the share of a box's middle rows whose nearest depth must agree for a thin object's range. At
+#: 0.6, more boxes of trees, plants and shelves took the range of something in front of part of
+#: them (``benchmarks/ranging.py``: 17 % of all boxes ranged over 0.5 m too near, against 16 %)
+#: while lamps gained (11 % too far, against 17 %)
+THIN_ROW_SHARE = 0.8
+
+
+def _row_nearest(depth: np.ndarray, box) -> tuple[float, np.ndarray] | None:
+    """The nearest depth of each row of the box's middle (15-85 % of its height, its whole width)
+    where something was measured, and their median; None where no row was."""
+    x0, y0, x1, y1 = box
+    h, w = depth.shape
+    ya, yb = int(y0 + 0.15 * (y1 - y0)), int(math.ceil(y0 + 0.85 * (y1 - y0)))
+    xa, xb = max(int(x0), 0), min(int(math.ceil(x1)), w)
+    band = depth[max(ya, 0):max(min(yb, h), ya + 1), xa:max(xb, xa + 1)]
+    if not band.size:
+        return None
+    mins = band.min(axis=1)
+    mins = mins[np.isfinite(mins)]
+    return (float(np.median(mins)), mins) if mins.size else None
 
 
 def _lower_quartile(a: np.ndarray) -> float:
@@ -151,7 +192,7 @@ class Tracker:
         norm = math.hypot(bx, bz) or 1.0
         point, depth, method = None, None, "none"
         if obs.depth_m is not None:
-            depth = box_depth(obs, det.box)
+            depth = box_depth(obs, det.box, det.label)
             if depth is not None:
                 p = np.array([pose.x_m, pose.y_m, pose.z_m]) + depth * ray
                 point = (float(p[0]), float(p[1]), float(p[2]))

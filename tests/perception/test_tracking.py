@@ -166,3 +166,78 @@ def test_a_candidate_knows_the_height_its_whole_ranged_sightings_show():
     # a box the frame cuts measures nothing (its height is only a lower bound)
     cut = Tracker().sighting(obs, Detection("lamp", 0.9, (100.0, 0.0, 120.0, 90.0)))
     assert cut.height_m == 0.0
+
+
+def _thin_boxes(categories=("lamp", "street_sign"), frames=48):
+    """Oracle boxes of floor lamps and street signs seen from 3-15 m in held-out places of the wider
+    generator (seeds the generalisation benchmark never draws), with the depth image and the
+    near quartile of the object's own pixels (what the box's range should be)."""
+    import random
+
+    from exploreai.oracle import WorldOracle
+    from exploreai.training.dataset import HELD_OUT_SEEDS, frame_boxes
+    from exploreai.training.places import random_place
+    from exploreai.world.app import load_world
+
+    rng, out = random.Random(3), []
+    for seed, kind in ((HELD_OUT_SEEDS["places"] + 700 + i, kind) for i in range(6) for kind in ("plaza", "street")):
+        world = load_world(random_place(seed, kind))
+        oracle = WorldOracle(world, 640, 360)
+        objects = [o for o in oracle.objects() if o.category in categories]
+        inst = {o.id: o.instance_id for o in objects}
+        for o in objects[:3]:
+            for _ in range(12):
+                d, b = rng.uniform(3.0, 15.0), rng.uniform(0, 2 * math.pi)
+                x, z = o.position[0] + d * math.sin(b), o.position[2] + d * math.cos(b)
+                if world.grid.is_free(x, z):
+                    break
+            else:
+                continue
+            yaw = math.degrees(math.atan2(o.position[0] - x, o.position[2] - z)) + rng.uniform(-25, 25)
+            res = oracle.frame(Pose(x, 1.6, z, yaw % 360, rng.uniform(-12, 8)))
+            for box in frame_boxes(res.instance_ids, oracle):
+                if box.object_id in inst:
+                    own = res.depth_m[res.instance_ids == inst[box.object_id]]
+                    xyxy = (box.x0, box.y0, box.x1, box.y1)
+                    out.append((box.category, xyxy, res.depth_m, float(np.percentile(own, 25))))
+        if len(out) >= frames:
+            break
+    return out
+
+
+def test_a_thin_objects_box_is_ranged_by_the_object_not_by_what_its_middle_shows():
+    """A floor lamp's pole or a street sign's post fills little of its box: the box's middle shows
+    the ground or the wall behind, metres further (session 29: lamps ranged 1-2 m too far, their
+    traces failing at the near view). Ranged with its label, the box takes the nearest surface that
+    spans its rows; without it (the category unknown), the middle's range as before."""
+    from exploreai.perception.tracking import box_depth
+
+    boxes = _thin_boxes()
+    assert len(boxes) >= 30
+    far_labelled = far_unlabelled = 0
+    for label, box, depth, truth in boxes:
+        obs = Observation(np.zeros(depth.shape + (3,), np.uint8), Pose(0, 1.6, 0, 0, 0), 90.0, depth_m=depth)
+        far_labelled += box_depth(obs, box, label) - truth > 0.5
+        far_unlabelled += box_depth(obs, box) - truth > 0.5
+    assert far_unlabelled / len(boxes) > 0.3  # the failure this guards against is common
+    assert far_labelled / len(boxes) < 0.15
+
+
+def test_something_in_front_of_part_of_a_box_does_not_range_it():
+    """A box whose middle shows the object 5 m off, with a chair 2 m off across its lower rows:
+    the middle's range stands; so it does where the rows agree on no nearer surface."""
+    from exploreai.perception.tracking import box_depth
+
+    depth = np.full((180, 320), 5.0, np.float32)
+    depth[:, :100] = depth[:, 220:] = 12.0  # a wall behind, either side of the object
+    depth[130:170, 100:220] = 2.0  # the chair in front of the box's lower rows
+    obs = Observation(np.zeros((180, 320, 3), np.uint8), Pose(0, 1.6, 0, 0, 0), 90.0, depth_m=depth)
+    assert box_depth(obs, (100, 40, 220, 170), "table") == pytest.approx(5.0)
+    depth[40:170, 100:220] = 12.0  # the box's middle shows the wall; two things at its edges,
+    depth[40:105, 100:110] = 3.0  # 3 m off across its upper rows, 6 m off across its lower ones,
+    depth[105:170, 210:220] = 6.0  # agree on no surface: the middle's range stands
+    assert box_depth(obs, (100, 40, 220, 170), "table") == pytest.approx(12.0)
+    depth[40:170, 100:220] = 12.0
+    depth[40:170, 158:162] = 3.0  # now a post alone at 3 m, the wall behind it
+    assert box_depth(obs, (100, 40, 220, 170), "street_sign") == pytest.approx(3.0)
+    assert box_depth(obs, (100, 40, 220, 170)) == pytest.approx(12.0)
