@@ -46,7 +46,7 @@ MODE_HOOKS = {"plan": ("task", "tour", "policy", "review"), "choices": ("task", 
               "all": ("task", "rank", "capture", "blocked", "record", "verify")}
 _COLS = ("id", "label", "dist_m", "frames", "tries", "fails", "score")
 _TOUR_COLS = ("n", "label", "dist_m", "frames", "score")
-_VERIFY_COLS = ("trace", "label", "status", "missing", "failure")
+_VERIFY_COLS = ("trace", "label", "status", "missing", "failure", "seen")  # seen: frames its target was detected in
 VERIFY_ROWS = 30  # incomplete traces per verification call
 REVIEW_ROWS = 60  # ask="plan": per review call (its rows are shorter)
 
@@ -372,8 +372,9 @@ class LLMBrain:
             return [VerifyDecision(got[t].retry, got[t].side if got[t].retry else "",
                                    got[t].why.strip()[:200] or "the model's decision") for t in ids]
 
-        data = {"budget_left": reviews[0].budget_left, "cols": list(_VERIFY_COLS),
-                "rows": [[r.trace, r.label, r.status, list(r.missing_angles), r.failure] for r in reviews]}
+        data = {"budget_left": reviews[0].budget_left, "typical_seen": reviews[0].typical_support,
+                "cols": list(_VERIFY_COLS),
+                "rows": [[r.trace, r.label, r.status, list(r.missing_angles), r.failure, r.support] for r in reviews]}
         return self._ask("verify", data, decide, lambda: [self.rules.verify(r) for r in reviews])
 
 

@@ -50,9 +50,11 @@ TEMPLATES: dict[str, Template] = {t.hook: t for t in (
                         '{"at_angle":[side],"other_way":bool,"why":str}'),
     Template("record", 'Write the evidence rationale (one sentence, at most 30 words): why it matters for '
                        'regression checks, what supports it. {"rationale":str}'),
-    Template("verify", 'Incomplete traces (DATA.rows): retry each before the run ends, and from which side? '
+    # v2 (session 30): each row's seen (frames its target was detected in) and DATA.typical_seen
+    Template("verify", 'Incomplete traces (DATA.rows; seen: frames the target was detected in, DATA.typical_seen: '
+                       'the median over completed traces): retry each before the run ends, and from which side? '
                        'One decision per row. {"decisions":[{"trace":id,"retry":bool,'
-                       '"side":"front"|"left"|"back"|"right"|"","why":str}]}'),
+                       '"side":"front"|"left"|"back"|"right"|"","why":str}]}', "v2"),
     # ask="plan": decisions made once and reused
     Template("tour", 'Order DATA.rows into the tour of objects to inspect next, first first (score: the rules '
                      'score). Prefer in scope, well seen, near. {"order":[n],"why":str (8 words)}'),

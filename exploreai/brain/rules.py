@@ -206,9 +206,15 @@ class RulesBrain:
         if not review.missing_angles and review.failure in ("path_failure", "blocked"):
             # the walk there found no way (kept bumping, or the map walled it off): in the six
             # scenes' YOLO runs 1 such retry in 56 reached its target (most are far false
-            # estimates past the walkable ground), each costing a long walk
-            return VerifyDecision(False, "", f"{review.failure.replace('_', ' ')}: no way there was found; "
-                                             "not retried")
+            # estimates past the walkable ground, seen in a frame or two), each costing a long
+            # walk; one seen about as often as the objects documented here is retried, the map
+            # by now knowing more of the place
+            if not review.well_seen:
+                return VerifyDecision(False, "", f"{review.failure.replace('_', ' ')}: no way there was found; "
+                                                 "not retried")
+            return VerifyDecision(True, "front", f"{review.failure.replace('_', ' ')}, but seen in {review.support} "
+                                                 f"frames (the completed traces' median {review.typical_support:g}): "
+                                                 "approach again")
         if review.missing_angles:  # recovery visits every missing side, this one first
             side = review.missing_angles[0]
             return VerifyDecision(True, side, f"{side} view missing")

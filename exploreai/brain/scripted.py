@@ -49,7 +49,8 @@ def rules_answer(hook: str, data: dict, rules: RulesBrain | None = None) -> dict
         for row in data["rows"]:
             r = dict(zip(data["cols"], row))
             d = rules.verify(TraceReview(r["trace"], r["label"], r["status"], tuple(r["missing"] or ()),
-                                         r["failure"], data["budget_left"]))
+                                         r["failure"], data["budget_left"], r.get("seen", 0),
+                                         data.get("typical_seen", 0.0)))
             out.append({"trace": r["trace"], "retry": d.retry, "side": d.side, "why": d.reason})
         return {"decisions": out}
     if hook == "tour":  # ask="plan": the rows in the rules' order

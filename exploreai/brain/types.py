@@ -91,6 +91,12 @@ class OrbitDecision:
     reason: str
 
 
+#: a trace's target counts as well seen when detected in at least this share of the frames behind
+#: the run's completed traces (their median): over 80049–80062 and 80091–80097, failed traces'
+#: targets were seen in a median of 2–4 frames a place, completed ones' in 10–35
+WELL_SEEN_SHARE = 0.5
+
+
 @dataclass(frozen=True)
 class TraceReview:
     """What self-verification looks at for one trace."""
@@ -101,6 +107,16 @@ class TraceReview:
     missing_angles: tuple[str, ...]
     failure: str  # the failure kind, or ""
     budget_left: int  # steps
+    # the frames the trace's target was detected in, and the median of that over the run's
+    # completed traces (what a real object seen here gets; 0 before any was completed)
+    support: int = 0
+    typical_support: float = 0.0
+
+    @property
+    def well_seen(self) -> bool:
+        """Whether the target was seen about as often as the objects this run documented
+        (``WELL_SEEN_SHARE`` of their median): not a false detection seen in a frame or two."""
+        return self.typical_support > 0 and self.support >= WELL_SEEN_SHARE * self.typical_support
 
 
 @dataclass(frozen=True)

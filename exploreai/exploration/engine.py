@@ -370,8 +370,8 @@ class Explorer:
         exp = trace.expected
         confirmed = {v.angle for v in trace.views if v.confirmed}
         missing = tuple(a for a in (exp.angles if exp else ()) if a not in confirmed)
-        return TraceReview(tid, trace.category, trace.status, missing,
-                           trace.failures[0].kind if trace.failures else "", state.budget.steps_left)
+        return TraceReview(tid, trace.category, trace.status, missing, trace.failures[0].kind if trace.failures else "",
+                           state.budget.steps_left, len(trace.detections), state.typical_support())
 
     def _recover_one(self, state: RunState, tid: str, trace: ObjectTrace, home, decision=None) -> Iterator[Event]:
         """Self-verification of one trace short of its views; ``home()``: where to walk afterwards;
@@ -390,7 +390,7 @@ class Explorer:
             kb.add_recovery(tid, Recovery(False, "not_attempted", "", (), decision.reason))
             yield _event("recover", {"trace": tid, "retry": False, "reason": decision.reason})
             return
-        done = recover_trace(state.kit, state.driver, trace, decision, home)
+        done = recover_trace(state.kit, state.driver, trace, decision, home, self._review(state, tid, trace).well_seen)
         for path, rgb in done.images:
             self.sink.image(path, rgb)
         kb.link_calls(tid, self._calls(state))

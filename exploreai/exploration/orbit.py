@@ -29,10 +29,10 @@ from ..perception import Detection, Detector
 from ..rays import cross_rays, view_ray
 from ..sides import CLOCKWISE, angle_diff, heading_to, side_bearing
 from .centre import Target, centre_on, match_target
-from .face import ANGLED, ROUND, face_bearing
+from .face import ANGLED, face_bearing
 from .motion import Driver
 from .views import (BILLBOARD_SPREAD_DEG, FLAT, CaptureResult, Shot, faceless_views, fill_from_frames, flatness,
-                    label_by_heading, refit_axis, seen_from, shows_no_face)
+                    label_by_heading, refit_axis, seen_from)
 
 __all__ = ["Shot", "CaptureResult", "WhenBlocked", "orbit_capture", "orbit_stride", "capture_at_angle_and_turn_back",
            "step_to", "MAX_STRAFE_M"]
@@ -101,8 +101,8 @@ class _Orbit:
         self.oblique: set[str] = set()  # sides captured up to 40° off their bearing, where the way was blocked
         self.flat_from: list[float] = []  # lines of sight (headings) of the latest run of frames flat to the camera
         self.unsided = ""  # why the target has no sides, once its frames show it
-        self.blocked_steps, self.faceless = 0, False  # faceless: no face to square up to (views.faceless_views)
-        self.half_way = False  # views half-way between the sides too: a faceless or round target's
+        self.blocked_steps = 0
+        self.half_way = False  # walk on to the front-left's frame (views.diagonal_views): a four-sided target's
         self.start_flat: float | None = None  # the start frame's line of sight, where it was flat
 
     def seen_flat(self, obs: Observation, det: Detection | None) -> None:
@@ -219,9 +219,8 @@ class _Orbit:
                         # not made out at the side's own bearing: on one position at a time, so the
                         # frames just past it can show the side instead (views.fill_from_frames)
                         resume, stride = _next_position(rel, stride, direction), self.grid
-            if not self.open_sides() and not (self.half_way and direction > 0 and rel - rel0 < 315 - self.grid / 2 and
-                                              shows_no_face(CaptureResult(frames=tuple(self.frames)), tgt.label, tgt)):
-                break  # (a target that shows no face goes on to the front-left's frame: views.diagonal_views)
+            if not self.open_sides() and not (self.half_way and direction > 0 and rel - rel0 < 315 - self.grid / 2):
+                break  # (a four-sided target goes on to the front-left's frame: views.diagonal_views)
         return True
 
     def stride(self, r: float) -> float:
@@ -235,7 +234,7 @@ class _Orbit:
         det = match_target(self.detector.detect(driver.obs), target.label, driver.obs, target)
         face = face_bearing(driver.obs, det, corner=target.label in ANGLED) if det is not None else None
         if face is None:  # no clear face: built scenes square their furniture to the walls
-            face, self.faceless = 0.0, True
+            face = 0.0
         axis = (face + 90.0 * round(angle_diff(face, bearing0) / 90.0)) % 360  # the face normal nearest to us
         if abs(angle_diff(bearing0, axis)) > 4.0 and self.walk_arc(bearing0, axis, dist):
             return axis, axis, driver.pose.xz
@@ -275,7 +274,10 @@ class _Orbit:
         if abs(rel0) <= 5.0 and "front" in self.wanted:
             self.reached["front"] = True
             self.capture("front")
-        turn_back, self.half_way = True, (self.faceless or target.label in ROUND) and len(self.wanted) == 4
+        # every four-sided target's orbit walks on past its left side to the front-left's frame: a
+        # front squared up to a face may lie up to 45° off the object's own (a hydrant's nozzle, a
+        # table's chosen front), and then the arc between left and front holds a side of its own
+        turn_back, self.half_way = True, len(self.wanted) == 4
         for direction in (1.0, -1.0):  # clockwise first, then the other way round for what was missed
             if not self.open_sides() or not turn_back:
                 break

@@ -56,9 +56,11 @@ def documented_twin(trace: ObjectTrace, traces) -> ObjectTrace | None:
 
 
 def recover_trace(kit: Kit, driver: Driver, trace: ObjectTrace, decision: VerifyDecision,
-                  home: Callable[[], tuple[float, float]]) -> Recovered:
+                  home: Callable[[], tuple[float, float]], further: bool = False) -> Recovered:
     """One self-verification attempt at ``trace`` (the hook chose to retry it from ``decision.side``);
-    afterwards the agent walks back to ``home()``, the scan state nearest where the attempt ended."""
+    afterwards the agent walks back to ``home()``, the scan state nearest where the attempt ended.
+    ``further``: a trace with no views whose target was well seen (``TraceReview.well_seen``) is
+    also approached from further back where the near stands are walled off or do not make it out."""
     exp = trace.expected
     angles, required = (exp.angles, exp.required) if exp is not None else ((), 2)
     confirmed = {v.angle for v in trace.views if v.confirmed}
@@ -75,7 +77,7 @@ def recover_trace(kit: Kit, driver: Driver, trace: ObjectTrace, decision: Verify
         added, images, _ = keep_views(key, shots, recovered=True, t_s=kit.clock())
         ok = bool(added) and completes(confirmed | {v.angle for v in added}, angles, required)
     else:
-        shots, ok = _recover_orbit(kit, driver, target, r, trace)
+        shots, ok = _recover_orbit(kit, driver, target, r, trace, further)
         added, images, _ = keep_views(key, shots, recovered=True, t_s=kit.clock())
     # back to the nearest scan state, as after every capture; the walk is the recovery's path
     back = driver.go_to(*home(), within_m=0.3, phase="return")
@@ -153,16 +155,23 @@ def step_round(kit: Kit, driver: Driver, target: Target, seen_from: float, beari
     return centre_on(driver, kit.detector, target, phase="near")
 
 
-def _recover_orbit(kit: Kit, driver: Driver, target: Target, r: float, trace: ObjectTrace) -> tuple[list[Shot], bool]:
-    """A trace with no views: approach from the side opposite the failed approach, orbit again."""
+def _recover_orbit(kit: Kit, driver: Driver, target: Target, r: float, trace: ObjectTrace,
+                   further: bool = False) -> tuple[list[Shot], bool]:
+    """A trace with no views: approach from the side opposite the failed approach, orbit again.
+    ``further``: where no stand at the approach radius is reached or makes the target out, from
+    1.6 and 2.2 times as far, looking over what stands between (a picture over a bed's headboard,
+    a chair hemmed in by its neighbours: every stand near it is on them), as the missing sides are."""
     start = trace.path.waypoints[0] if trace.path and trace.path.waypoints else None
     if start is not None:
         away = math.atan2(target.x_m - start.x_m, target.z_m - start.z_m)  # beyond the target
         towards = (target.x_m + 3 * r * math.sin(away), target.z_m + 3 * r * math.cos(away))
     else:
         towards = None
-    outcome, _ = approach(driver, target, r, towards=towards)
-    if outcome != "reached" or centre_on(driver, kit.detector, target, phase="near") is None:
+    for radius in (r, 1.6 * r, 2.2 * r) if further else (r,):
+        outcome, _ = approach(driver, target, radius, towards=towards, look_over=radius > r)
+        if outcome == "reached" and centre_on(driver, kit.detector, target, phase="near") is not None:
+            break
+    else:
         return [], False
     result = orbit_capture(driver, kit.detector, target, steps=kit.orbit_steps, stride_deg=kit.orbit_stride_deg,
                            when_blocked=partial(kit.brain.when_blocked, trace.category))

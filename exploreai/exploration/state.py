@@ -112,6 +112,12 @@ class RunState:
         ids = [known[k] for k in ((s.frame, s.detection.label, s.detection.box) for s in c.sightings) if k in known]
         return tuple(dict.fromkeys(i[0] for i in ids)), tuple(dict.fromkeys(i[1] for i in ids))
 
+    def typical_support(self) -> float:
+        """The median number of frames behind this run's completed traces (0 before one is): how
+        often the sweeps see an object that turns out real, in this place, with this detector."""
+        seen = sorted(len(t.detections) for t in self.kb.traces.values() if t.status == "completed")
+        return float(seen[len(seen) // 2] + seen[(len(seen) - 1) // 2]) / 2 if seen else 0.0
+
     def swept_near(self) -> bool:
         """Whether a sweep was made within :data:`SWEEP_SPACING_M` of where the tester stands."""
         return any(math.dist(p, self.driver.pose.xz) < SWEEP_SPACING_M for p in self.scan_states)

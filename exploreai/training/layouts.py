@@ -211,13 +211,28 @@ def finish(rng, seed, p: Placer, bounds, env, areas, walls, name: str = "random"
                      ceiling_m=round(rng.uniform(2.6, 3.4), 2), sun=sun, ambient=round(rng.uniform(0.25, 0.45), 3),
                      source=f"<random layout {seed}>")
     grid = occupancy(spec)
+    # the spawn lies where the body can reach most of the place: in the largest free region, not a
+    # pocket walled in by a bed and a table's chairs (room 80098's spawn stood in one holding 5 %
+    # of the free floor, 13 of 140 rooms' and 2 of 140 garages' over seeds 80000-80139); a place
+    # whose first free draw is in the largest region is drawn as before
+    main = _largest_region(grid)
     for _ in range(500):
         x, z = rng.uniform(bounds[0], bounds[2]), rng.uniform(bounds[1], bounds[3])
-        if grid.is_free(x, z):
+        if grid.is_free(x, z) and main[grid.cell(x, z)]:
             break
     import dataclasses
 
     return dataclasses.replace(spec, spawn=(round(x, 3), round(z, 3), round(rng.uniform(0, 360), 1)))
+
+
+def _largest_region(grid) -> np.ndarray:
+    """The cells of the largest 8-connected region of free cells of an occupancy grid."""
+    import cv2
+
+    _, labels = cv2.connectedComponents((~grid.blocked).astype(np.uint8), connectivity=8)
+    sizes = np.bincount(labels.ravel())
+    sizes[0] = 0  # the blocked cells' label
+    return labels == int(sizes.argmax())
 
 
 def random_layout(seed: int) -> SceneSpec:

@@ -64,10 +64,24 @@ def test_a_scripted_model_answering_as_rules_decides_as_rules_and_every_call_is_
     for c in calls:
         assert c.outcome == "accepted" and not c.fallback and c.attempt == 1
         assert c.tokens_in > 40 and c.tokens_out > 5 and c.cost_usd > 0  # counted and priced, not litellm's 10/20
-        assert c.template == f"{c.hook}@v1" and len(c.digest) == 20
+        # the verification table's template is v2 (each row's frames seen, session 30)
+        assert c.template == f"{c.hook}@{'v2' if c.hook == 'verify' else 'v1'}" and len(c.digest) == 20
         assert "DATA: {" in c.prompt and json.loads(c.response)
     assert b.drain_calls() == []  # drained
 
+
+
+def test_the_verification_table_carries_how_often_each_target_was_seen():
+    """A blocked trace of a target seen as often as the documented ones is retried by the rules
+    brain; the model's table carries the frames seen, so a model answering as rules does too."""
+    seen = TraceReview("t017", "picture_frame", "failed", (), "blocked", 900, 45, 26.0)
+    once = TraceReview("t018", "lamp", "failed", (), "blocked", 900, 2, 26.0)
+    b = brain(ask="all")
+    assert [d.retry for d in b.verify_all([seen, once])] == [True, False]
+    assert [d.retry for d in b.verify_all([seen, once])] == [d.retry for d in RulesBrain().verify_all([seen, once])]
+    call = [c for c in b.drain_calls() if c.hook == "verify"][0]
+    data = json.loads(call.prompt.split("DATA: ", 1)[1])
+    assert data["cols"][-1] == "seen" and [r[-1] for r in data["rows"]] == [45, 2] and data["typical_seen"] == 26.0
 
 def test_choices_asks_only_where_the_answer_can_change_what_the_tester_does():
     b = brain(ask="choices")

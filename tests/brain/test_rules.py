@@ -117,6 +117,19 @@ def test_verification_decisions(brain):
     assert not no_way.retry and "no way" in no_way.reason
 
 
+def test_a_blocked_walk_is_retried_only_for_a_target_seen_as_often_as_the_documented_ones(brain):
+    blocked = dict(missing_angles=(), status="failed", failure="blocked")
+    # a false estimate past the walkable ground, seen in two frames where documented objects get 20
+    assert not brain.verify(review(**blocked, support=2, typical_support=20.0)).retry
+    # a picture frame seen in 37 frames whose wall the map had walled off: approached again
+    again = brain.verify(review(**blocked, support=37, typical_support=20.0))
+    assert again.retry and "37 frames" in again.reason
+    assert brain.verify(review(**blocked, support=10, typical_support=20.0)).retry  # half the median
+    assert not brain.verify(review(**blocked, support=9, typical_support=20.0)).retry
+    # nothing documented yet: no measure of how often a real object is seen, so not retried
+    assert not brain.verify(review(**blocked, support=37, typical_support=0.0)).retry
+
+
 def test_a_blocked_orbit_captures_what_is_in_reach_and_turns_back_once(brain):
     first = brain.when_blocked("shelf", ("front",), ("right", "back", "left"), ("right",), True)
     assert first.at_angle == ("right",) and first.other_way and "other way round" in first.reason

@@ -37,13 +37,15 @@ def test_four_views_of_a_free_standing_table():
         assert {w.phase for w in result.waypoints} == {"orbit"}  # in the open: no near-view walk to square up
     # in the open the walker circles sideways (a turn and a sidestep per position), not by
     # turning away, walking and turning back; the four captures add a few centring inputs each.
-    # The paper's orbit walks 27 positions beyond where it stood, to the left side at 270°
-    assert len(paper.frames) == 28
-    assert len(paper.waypoints) <= 2 * 27 + 4 * 4 + 8, len(paper.waypoints)  # 8: refused steps round chairs
-    # striding 30° on this 1.25 m circle it walks 9, and 10° at a time over the three arcs where
-    # the table's chairs refused a stride (6 more positions); each refused sidestep costs 2 inputs
-    assert len(strided.frames) == 16
-    assert len(strided.waypoints) <= 60 < len(paper.waypoints), (len(strided.waypoints), len(paper.waypoints))
+    # The paper's orbit walks 31 positions beyond where it stood: to the left side at 270°, and
+    # on to 310°, the front-left's frame (a front squared up to a face may be 45° off the table's)
+    assert len(paper.frames) == 32
+    assert len(paper.waypoints) <= 2 * 31 + 4 * 4 + 8, len(paper.waypoints)  # 8: refused steps round chairs
+    # striding 30° on this 1.25 m circle it walks 11 (to 330°, past the front-left), and 10° at a
+    # time over the three arcs where the table's chairs refused a stride (6 more positions); each
+    # refused sidestep costs 2 inputs
+    assert len(strided.frames) == 18
+    assert len(strided.waypoints) <= 64 < len(paper.waypoints), (len(strided.waypoints), len(paper.waypoints))
 
 
 def test_the_orbit_strides_as_far_as_one_sidestep_keeps_the_target_in_view():

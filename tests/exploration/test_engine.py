@@ -267,3 +267,56 @@ def test_without_the_return_a_run_goes_on_from_the_orbit_and_sweeps_only_where_n
     assert len(onward_run.state.scans) < len(paper_run.state.scans)
     assert json.loads(onward_run.kb.run.config_json) == {"orbit_stride_deg": 10.0, "return_to_scan": False}
     assert json.loads(paper_run.kb.run.config_json) == {"orbit_stride_deg": 10.0, "return_to_scan": True}
+
+
+def test_a_well_seen_target_whose_near_stands_are_taken_is_approached_again_from_further_back():
+    """Room 80091's portrait hangs over a double bed's headboard: every stand at the approach
+    radius is on the bed or behind the wall, so the first walk there found no way. A trace of a
+    target seen about as often as the documented ones (``further``) is approached from 1.6 and 2.2
+    times as far, looking over the bed, and documented; otherwise the retry finds no way again."""
+    from dataclasses import replace
+
+    from exploreai.brain import VerifyDecision
+    from exploreai.ekb import Failure, NavigationPath, ObjectTrace
+    from exploreai.exploration.motion import Driver
+    from exploreai.exploration.recover import recover_trace
+    from exploreai.exploration.scan import sweep
+    from exploreai.exploration.state import Kit
+    from exploreai.perception import Tracker
+    from exploreai.training.places import random_place
+    from exploreai.world.app import WorldApp
+
+    spec = replace(random_place(80091, "room"), spawn=(3.6, 3.6, 180.0))
+    frame = next(o for o in spec.objects if o.category == "picture_frame")
+    assert math.dist(frame.position, (3.568, 0.115)) < 1e-6  # over the bed's headboard
+    trace = ObjectTrace("t017-c013", "picture_frame", (3.57, 1.11, 0.15), "failed", (0.5, 0.75, 0.5),
+                        path=NavigationPath((), "blocked"),
+                        failures=(Failure("blocked", "could not reach 4.5,-0.6", 0),))
+    decision = VerifyDecision(True, "front", "blocked, but seen in 45 frames: approach again")
+    outcomes = {}
+    for further in (False, True):
+        with WorldApp(spec, width=320, height=180, depth=True) as app:
+            driver = Driver.start(app)
+            kit = Kit(OracleDetector(oracle_for(app)), RulesBrain())
+            sweep(kit, driver, Tracker(), 0)
+            done = recover_trace(kit, driver, trace, decision, lambda: (3.6, 3.6), further=further)
+            outcomes[further] = done
+    assert outcomes[False].recovery.result == "unresolved" and not outcomes[False].views
+    assert outcomes[True].recovery.result == "recovered"
+    assert "front" in {v.angle for v in outcomes[True].views if v.confirmed}
+
+
+def test_the_typical_support_is_the_median_of_the_completed_traces_frames():
+    from types import SimpleNamespace
+
+    from exploreai.exploration.state import RunState
+
+    def trace(status, n):
+        return SimpleNamespace(status=status, detections=tuple(f"d{i}" for i in range(n)))
+
+    kb = SimpleNamespace(traces={})
+    state = RunState(None, None, kb, None, None, None, frozenset())
+    assert state.typical_support() == 0.0  # nothing completed yet: no measure
+    kb.traces = {"a": trace("completed", 10), "b": trace("failed", 2), "c": trace("completed", 30),
+                 "d": trace("partial", 40), "e": trace("completed", 21), "f": trace("completed", 25)}
+    assert state.typical_support() == 23.0  # the median of 10, 21, 25, 30; failed and partial ones aside

@@ -34,3 +34,23 @@ def test_the_same_seed_gives_the_same_place_and_another_seed_another():
     assert random_place(7, "garage").objects != random_place(8, "garage").objects
     with pytest.raises(ExploreAIError, match="unknown kind of place 'moon'"):
         random_place(1, "moon")
+
+
+def test_the_spawn_lies_in_the_largest_region_the_body_can_walk():
+    """Room 80098 once spawned in a pocket walled in by a bed and a table's chairs (5 % of the free
+    floor): the tester could reach 9 of its 37 objects, and then from one side each."""
+    import cv2
+    import numpy as np
+
+    from exploreai.world.layout import occupancy
+
+    for seed in (80098, 80104, 80092, 80013, 80035):  # each of them spawned in a pocket before
+        spec = random_place(seed, "room")
+        grid = occupancy(spec)
+        _, labels = cv2.connectedComponents((~grid.blocked).astype(np.uint8), connectivity=8)
+        sizes = np.bincount(labels.ravel())
+        sizes[0] = 0
+        region = labels[grid.cell(*spec.spawn[:2])]
+        assert region == sizes.argmax(), (seed, sizes[region] / sizes.sum())
+    # a place whose spawn was in its largest region already is drawn as before
+    assert random_place(80091, "room").spawn == (5.786, 7.575, 289.9)
