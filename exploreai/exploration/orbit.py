@@ -274,9 +274,7 @@ class _Orbit:
         if abs(rel0) <= 5.0 and "front" in self.wanted:
             self.reached["front"] = True
             self.capture("front")
-        # every four-sided target's orbit walks on past its left side to the front-left's frame: a
-        # front squared up to a face may lie up to 45° off the object's own (a hydrant's nozzle, a
-        # table's chosen front), and then the arc between left and front holds a side of its own
+        # on to the front-left's frame: a front squared up to a face may lie 45° off the object's own
         turn_back, self.half_way = True, len(self.wanted) == 4
         for direction in (1.0, -1.0):  # clockwise first, then the other way round for what was missed
             if not self.open_sides() or not turn_back:
