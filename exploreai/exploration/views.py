@@ -22,10 +22,10 @@ from ..perception import Detection, signature
 from ..perception.signature import crop
 from ..sides import DIAGONAL_OFFSET_DEG, SIDE_OFFSET_DEG, angle_diff, heading_to, nearest_quarter, nearest_side, side_bearing
 from .centre import Target, match_target
-from .face import ROUND, square_axis, surface_points
+from .face import square_axis, surface_points
 
 __all__ = ["Shot", "CaptureResult", "to_view", "camera_of", "label_by_heading", "label_by_stand", "fill_from_frames",
-           "refit_axis", "FILL_DEG", "REFIT_DEG", "SIDE_HEADING_DEG", "free_axis", "diagonal_views", "faceless_views", "shows_no_face",
+           "refit_axis", "FILL_DEG", "REFIT_DEG", "SIDE_HEADING_DEG", "free_axis", "diagonal_views", "faceless_views",
            "footprint_axis", "flatness", "seen_from", "FLAT", "FLAT_DEPTH_TOLERANCE",
            "RELIEF_TOLERANCES", "BILLBOARD_SPREAD_DEG"]
 
@@ -283,15 +283,9 @@ def diagonal_views(result: CaptureResult, label: str, target: Target, step: int)
     return replace(result, shots=tuple(shots), taken=tuple(taken))
 
 
-def shows_no_face(result: CaptureResult, label: str, target: Target) -> bool:
-    """Whether a target shows no face: a round one (``ROUND``), or one whose footprint, outlined
-    by the orbit's frames so far, shows none (:func:`footprint_axis`: judged, and no axis)."""
-    return label in ROUND or footprint_axis(result, label, target) == (True, None)
-
-
 def faceless_views(result: CaptureResult, label: str, target: Target, tol_deg: float, step: int) -> CaptureResult:
     """The half-way views of every target, and the turned front of one that shows no face. Where
-    its footprint was judged faceless (:func:`shows_no_face`), the front turns to where four views
+    its footprint was judged faceless (:func:`footprint_axis`: judged, and no axis), the front turns to where four views
     lie a quarter turn apart (:func:`free_axis`). Then the half-way views are added
     (:func:`diagonal_views`), to any target: a front squared up to a face may still be off the
     object's own (a chair's seat fitted 20° off its back, a round table's chosen front), and a
